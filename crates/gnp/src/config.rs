@@ -1,0 +1,286 @@
+//! Every parameter of the algorithm (SPEC §1-3), with the paper's values as defaults.
+//!
+//! The structs deserialise from TOML/JSON sections with unknown keys rejected
+//! (`deny_unknown_fields`) and missing keys taking their default. A configuration is only used after
+//! [`GnpConfig::validate`] accepted it; its errors name the key and the value.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// A configuration value out of its allowed range. The message names the key and the value.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("{key} = {value}: {expected}")]
+pub struct ConfigError {
+    /// Dotted key, e.g. `learning.alpha`.
+    pub key: String,
+    pub value: String,
+    pub expected: String,
+}
+
+impl ConfigError {
+    pub fn new(key: &str, value: impl ToString, expected: impl Into<String>) -> Self {
+        ConfigError {
+            key: key.to_string(),
+            value: value.to_string(),
+            expected: expected.into(),
+        }
+    }
+}
+
+/// The whole algorithm's configuration.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GnpConfig {
+    pub program: ProgramConfig,
+    pub timing: TimingConfig,
+    pub learning: LearningConfig,
+    pub evolution: EvolutionConfig,
+    pub episode: EpisodeConfig,
+}
+
+/// Shape of an individual (paper Table 2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ProgramConfig {
+    /// Judgment nodes. Paper: 8.
+    pub judgment_nodes: u32,
+    /// Processing nodes. Paper: 6.
+    pub processing_nodes: u32,
+    /// Subnodes per macro node, `m`. 1 is standard GNP (SGNP); the paper compares 1..=5. Default 2.
+    pub subnodes: u32,
+}
+
+impl Default for ProgramConfig {
+    fn default() -> Self {
+        ProgramConfig {
+            judgment_nodes: 8,
+            processing_nodes: 6,
+            subnodes: 2,
+        }
+    }
+}
+
+/// Time delays (paper §2.1, §3.3), in abstract time units.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TimingConfig {
+    /// Delay of the start node, used once per episode. Default 0.
+    pub start_delay: u32,
+    /// Delay of a judgment node. Paper: 1.
+    pub judgment_delay: u32,
+    /// Delay of a processing node. Paper: 5.
+    pub processing_delay: u32,
+    /// A step ends right after the node that brings the step's time to this value or more.
+    /// Paper: "exceeds nine", i.e. 10.
+    pub step_threshold: u32,
+}
+
+impl Default for TimingConfig {
+    fn default() -> Self {
+        TimingConfig {
+            start_delay: 0,
+            judgment_delay: 1,
+            processing_delay: 5,
+            step_threshold: 10,
+        }
+    }
+}
+
+/// Sarsa and ε-greedy (paper §2.3, §2.4.1, Table 2).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LearningConfig {
+    /// Learning rate α, in (0, 1]. Paper: 0.9.
+    pub alpha: f64,
+    /// Discount rate γ, in [0, 1). Paper: 0.3. (The paper allows 1; we refuse it because Q values
+    /// then grow without bound over a long episode.)
+    pub gamma: f64,
+    /// Exploration rate ε of the ε-greedy choice, in [0, 1]. Paper: 0.1.
+    pub epsilon: f64,
+    /// Whether Sarsa updates Q values while a program runs. Default true (the paper learns in
+    /// training and in testing); false freezes Q.
+    pub enabled: bool,
+    /// Reset every Q value to 0 before each evaluation (non-Lamarckian). Default false: learned
+    /// Q values stay in the individual and offspring inherit them.
+    pub reset_q_before_evaluation: bool,
+}
+
+impl Default for LearningConfig {
+    fn default() -> Self {
+        LearningConfig {
+            alpha: 0.9,
+            gamma: 0.3,
+            epsilon: 0.1,
+            enabled: true,
+            reset_q_before_evaluation: false,
+        }
+    }
+}
+
+/// Evolution (paper §2.4.2, §3.2, Table 2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EvolutionConfig {
+    /// Population size N. Paper: 600.
+    pub population: u32,
+    /// Best individuals copied unchanged (with their Q values). Paper: 1.
+    pub elite: u32,
+    /// Offspring made by crossover. Paper: 240.
+    pub crossover: u32,
+    /// Offspring made by mutation. Paper: 359.
+    pub mutation: u32,
+    /// Tournament size; the paper gives none. Default 6 (decision).
+    pub tournament: u32,
+    /// Probability `Pc` that a node is exchanged by crossover. Paper: 0.1.
+    pub crossover_rate: f64,
+    /// Probability `Pm` of each mutation of each gene. Paper: 0.01.
+    pub mutation_rate: f64,
+    /// Generations. The paper's count is not available; default 500 (decision, SPEC §3).
+    pub generations: u32,
+}
+
+impl Default for EvolutionConfig {
+    fn default() -> Self {
+        EvolutionConfig {
+            population: 600,
+            elite: 1,
+            crossover: 240,
+            mutation: 359,
+            tournament: 6,
+            crossover_rate: 0.1,
+            mutation_rate: 0.01,
+            generations: 500,
+        }
+    }
+}
+
+/// One evaluation episode.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EpisodeConfig {
+    /// Steps per episode T. Paper: 1000.
+    pub steps: u32,
+}
+
+impl Default for EpisodeConfig {
+    fn default() -> Self {
+        EpisodeConfig { steps: 1000 }
+    }
+}
+
+fn unit_interval(key: &str, value: f64) -> Result<(), ConfigError> {
+    if value.is_finite() && (0.0..=1.0).contains(&value) {
+        Ok(())
+    } else {
+        Err(ConfigError::new(key, value, "expected a number in [0, 1]"))
+    }
+}
+
+impl GnpConfig {
+    /// Checks every value; the first problem found is returned, naming its key.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let p = &self.program;
+        if p.judgment_nodes + p.processing_nodes < 2 {
+            return Err(ConfigError::new(
+                "program.judgment_nodes + program.processing_nodes",
+                p.judgment_nodes + p.processing_nodes,
+                "expected at least 2 nodes (connections never point to their own node)",
+            ));
+        }
+        if p.processing_nodes == 0 {
+            return Err(ConfigError::new(
+                "program.processing_nodes",
+                0,
+                "expected at least 1 (a program without processing nodes never acts)",
+            ));
+        }
+        if p.judgment_nodes + p.processing_nodes > 65_535 {
+            return Err(ConfigError::new(
+                "program.judgment_nodes + program.processing_nodes",
+                p.judgment_nodes + p.processing_nodes,
+                "expected at most 65535 nodes",
+            ));
+        }
+        if !(1..=64).contains(&p.subnodes) {
+            return Err(ConfigError::new(
+                "program.subnodes",
+                p.subnodes,
+                "expected 1..=64",
+            ));
+        }
+        let t = &self.timing;
+        if t.judgment_delay == 0 {
+            return Err(ConfigError::new(
+                "timing.judgment_delay",
+                0,
+                "expected >= 1 (a step must end)",
+            ));
+        }
+        if t.processing_delay == 0 {
+            return Err(ConfigError::new(
+                "timing.processing_delay",
+                0,
+                "expected >= 1 (a step must end)",
+            ));
+        }
+        if t.step_threshold == 0 {
+            return Err(ConfigError::new(
+                "timing.step_threshold",
+                0,
+                "expected >= 1",
+            ));
+        }
+        let l = &self.learning;
+        if !(l.alpha.is_finite() && l.alpha > 0.0 && l.alpha <= 1.0) {
+            return Err(ConfigError::new(
+                "learning.alpha",
+                l.alpha,
+                "expected a number in (0, 1]",
+            ));
+        }
+        if !(l.gamma.is_finite() && (0.0..1.0).contains(&l.gamma)) {
+            return Err(ConfigError::new(
+                "learning.gamma",
+                l.gamma,
+                "expected a number in [0, 1) (gamma >= 1 lets Q values diverge)",
+            ));
+        }
+        unit_interval("learning.epsilon", l.epsilon)?;
+        let e = &self.evolution;
+        if e.population == 0 {
+            return Err(ConfigError::new(
+                "evolution.population",
+                0,
+                "expected at least 1",
+            ));
+        }
+        let sum = u64::from(e.elite) + u64::from(e.crossover) + u64::from(e.mutation);
+        if sum != u64::from(e.population) {
+            return Err(ConfigError::new(
+                "evolution.elite + evolution.crossover + evolution.mutation",
+                format!("{} + {} + {} = {sum}", e.elite, e.crossover, e.mutation),
+                format!("expected the population size {}", e.population),
+            ));
+        }
+        if e.tournament == 0 || e.tournament > e.population {
+            return Err(ConfigError::new(
+                "evolution.tournament",
+                e.tournament,
+                format!("expected 1..={} (the population size)", e.population),
+            ));
+        }
+        unit_interval("evolution.crossover_rate", e.crossover_rate)?;
+        unit_interval("evolution.mutation_rate", e.mutation_rate)?;
+        if self.episode.steps == 0 {
+            return Err(ConfigError::new("episode.steps", 0, "expected at least 1"));
+        }
+        Ok(())
+    }
+
+    /// The paper's Table 2 with `subnodes` subnodes per node.
+    pub fn paper(subnodes: u32) -> Self {
+        let mut config = GnpConfig::default();
+        config.program.subnodes = subnodes;
+        config
+    }
+}

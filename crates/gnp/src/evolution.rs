@@ -1,0 +1,392 @@
+//! How programs change: initialisation, evaluation, selection, crossover and mutation (paper §2.4).
+//!
+//! One generation reads like the paper's procedure:
+//! 1. evaluate every individual for one episode (Sarsa learning as it runs) — [`evaluate_population`];
+//! 2. copy the elite unchanged, with its Q values — [`next_generation`];
+//! 3. fill the crossover share with pairs of tournament-selected parents exchanging whole nodes
+//!    with probability `Pc` each — [`crossover`];
+//! 4. fill the mutation share with tournament-selected parents whose every connection, function
+//!    and parameter changes with probability `Pm` each — [`mutate`].
+//!
+//! Invariants: Q values are Lamarckian (offspring copy them with the genes), except that a subnode
+//! whose function or parameter mutates starts again from Q = 0. Every random stream is derived from
+//! (run seed, generation, index), so the result does not depend on the number of threads.
+
+use crate::config::GnpConfig;
+use crate::exec::{EpisodeOutcome, ExecParams, run_episode};
+use crate::program::{NodeId, Program};
+use crate::seed::{self, GnpRng, derive, purpose};
+use crate::task::{Library, Task};
+use rand::RngExt;
+use rayon::prelude::*;
+
+/// The initial population of `config.evolution.population` random individuals (paper §2.4).
+pub fn initial_population(config: &GnpConfig, library: &Library, run_seed: u64) -> Vec<Program> {
+    (0..config.evolution.population)
+        .map(|i| {
+            let mut rng = seed::rng(derive(run_seed, &[purpose::INIT, u64::from(i)]));
+            Program::random(&config.program, library, &mut rng)
+        })
+        .collect()
+}
+
+/// The seed a task is reset with when individual `index` is evaluated in `generation`.
+pub fn task_seed(run_seed: u64, generation: u32, index: usize) -> u64 {
+    derive(
+        run_seed,
+        &[purpose::TASK, u64::from(generation), index as u64],
+    )
+}
+
+/// The seed of individual `index`'s ε-greedy stream in `generation`.
+pub fn evaluation_seed(run_seed: u64, generation: u32, index: usize) -> u64 {
+    derive(
+        run_seed,
+        &[purpose::EVALUATE, u64::from(generation), index as u64],
+    )
+}
+
+/// Evaluates one individual for one episode on a fresh copy of `template` (its Q values learn).
+pub fn evaluate<T: Task + Clone>(
+    program: &mut Program,
+    template: &T,
+    config: &GnpConfig,
+    task_seed: u64,
+    evaluation_seed: u64,
+) -> EpisodeOutcome {
+    if config.learning.reset_q_before_evaluation {
+        program.reset_q();
+    }
+    let mut task = template.clone();
+    task.reset(task_seed);
+    let mut rng = seed::rng(evaluation_seed);
+    run_episode(
+        program,
+        &mut task,
+        &ExecParams::from_config(config),
+        &mut rng,
+        &mut (),
+    )
+}
+
+/// Evaluates the whole population in parallel (rayon); `outcomes[i]` belongs to `population[i]`.
+/// Bit-identical for any number of threads.
+pub fn evaluate_population<T: Task + Clone + Send + Sync>(
+    population: &mut [Program],
+    template: &T,
+    config: &GnpConfig,
+    run_seed: u64,
+    generation: u32,
+) -> Vec<EpisodeOutcome> {
+    population
+        .par_iter_mut()
+        .enumerate()
+        .map(|(i, program)| {
+            evaluate(
+                program,
+                template,
+                config,
+                task_seed(run_seed, generation, i),
+                evaluation_seed(run_seed, generation, i),
+            )
+        })
+        .collect()
+}
+
+/// Tournament selection: `size` individuals drawn uniformly with replacement, the fittest wins
+/// (the first drawn among equals).
+pub fn tournament(fitness: &[f64], size: u32, rng: &mut GnpRng) -> usize {
+    let mut winner = rng.random_range(0..fitness.len());
+    for _ in 1..size {
+        let challenger = rng.random_range(0..fitness.len());
+        if fitness[challenger] > fitness[winner] {
+            winner = challenger;
+        }
+    }
+    winner
+}
+
+/// Node-exchange crossover (paper §2.4.2): every node index, the start node included, is chosen
+/// with probability `rate`, and the two offspring swap the whole gene of every chosen node.
+pub fn crossover(
+    first: &Program,
+    second: &Program,
+    rate: f64,
+    rng: &mut GnpRng,
+) -> (Program, Program) {
+    let mut a = first.clone();
+    let mut b = second.clone();
+    debug_assert_eq!(
+        (a.node_count(), a.subnodes, a.branches),
+        (b.node_count(), b.subnodes, b.branches)
+    );
+    let m = a.subnodes as usize;
+    let stride = a.branches as usize;
+    for node in 0..a.node_count() {
+        if !rng.random_bool(rate) {
+            continue;
+        }
+        if node == 0 {
+            std::mem::swap(&mut a.start_next, &mut b.start_next);
+            continue;
+        }
+        let s = a.flat(node, 0);
+        a.functions[s..s + m].swap_with_slice(&mut b.functions[s..s + m]);
+        a.params[s..s + m].swap_with_slice(&mut b.params[s..s + m]);
+        a.q[s..s + m].swap_with_slice(&mut b.q[s..s + m]);
+        a.next[s * stride..(s + m) * stride]
+            .swap_with_slice(&mut b.next[s * stride..(s + m) * stride]);
+    }
+    (a, b)
+}
+
+/// A uniformly random value of `0..count` other than `current` (or `current` if there is none).
+fn other_index(current: usize, count: usize, rng: &mut GnpRng) -> usize {
+    if count < 2 {
+        return current;
+    }
+    let r = rng.random_range(0..count - 1);
+    if r >= current { r + 1 } else { r }
+}
+
+/// Mutation (paper §2.4.2): with probability `rate` each, independently, every connection is
+/// re-pointed to another valid node, every function changes to another of its kind and every
+/// parameter to another value of its range. A subnode whose function or parameter changed gets
+/// Q = 0; one whose connection changed keeps its Q.
+pub fn mutate(parent: &Program, rate: f64, library: &Library, rng: &mut GnpRng) -> Program {
+    let mut child = parent.clone();
+    if rng.random_bool(rate) {
+        child.start_next = child.random_target(0, Some(child.start_next), rng);
+    }
+    for node in 1..child.node_count() {
+        let kind = child.kind(NodeId(node));
+        let functions = child.functions_of_kind(library, kind);
+        for p in 0..child.subnodes {
+            let s = child.flat(node, p);
+            for branch in 0..child.connection_count(kind) {
+                if rng.random_bool(rate) {
+                    let current = child.next[s * child.branches as usize + branch as usize];
+                    let target = child.random_target(node, Some(current), rng);
+                    child.set_next_raw(s, kind, branch, target);
+                }
+            }
+            let mut changed = false;
+            if rng.random_bool(rate) {
+                let current = usize::from(child.functions[s]);
+                let function = other_index(current, functions, rng);
+                if function != current {
+                    child.functions[s] = function as u16;
+                    // The old parameter may not fit the new function's range.
+                    let range = child.range_of(library, node, function);
+                    child.params[s] = child.params[s].clamp(range.min, range.max);
+                    changed = true;
+                }
+            }
+            if rng.random_bool(rate) {
+                let range = child.range_of(library, node, usize::from(child.functions[s]));
+                let current = (i64::from(child.params[s]) - i64::from(range.min)) as usize;
+                let len = usize::try_from(range.len()).unwrap_or(usize::MAX);
+                let value = other_index(current, len, rng);
+                if value != current {
+                    child.params[s] = (i64::from(range.min) + value as i64) as i32;
+                    changed = true;
+                }
+            }
+            if changed {
+                child.q[s] = 0.0;
+            }
+        }
+    }
+    child
+}
+
+/// Indices of the `count` fittest individuals, best first (ties: lower index first).
+pub fn elite_indices(fitness: &[f64], count: usize) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..fitness.len()).collect();
+    order.sort_by(|&a, &b| fitness[b].total_cmp(&fitness[a]).then(a.cmp(&b)));
+    order.truncate(count);
+    order
+}
+
+/// Breeds the next population from an evaluated one: elite, then crossover offspring, then
+/// mutation offspring, in the counts of `config.evolution` (validated to sum to the population).
+pub fn next_generation(
+    population: &[Program],
+    fitness: &[f64],
+    config: &GnpConfig,
+    library: &Library,
+    rng: &mut GnpRng,
+) -> Vec<Program> {
+    let e = &config.evolution;
+    let mut next = Vec::with_capacity(e.population as usize);
+    for i in elite_indices(fitness, e.elite as usize) {
+        next.push(population[i].clone());
+    }
+    let mut remaining = e.crossover as usize;
+    while remaining > 0 {
+        let first = tournament(fitness, e.tournament, rng);
+        let second = tournament(fitness, e.tournament, rng);
+        let (a, b) = crossover(
+            &population[first],
+            &population[second],
+            e.crossover_rate,
+            rng,
+        );
+        next.push(a);
+        remaining -= 1;
+        if remaining > 0 {
+            next.push(b);
+            remaining -= 1;
+        }
+    }
+    for _ in 0..e.mutation {
+        let parent = tournament(fitness, e.tournament, rng);
+        next.push(mutate(&population[parent], e.mutation_rate, library, rng));
+    }
+    next
+}
+
+/// The random stream that breeds generation `generation + 1` from generation `generation`.
+pub fn breeding_rng(run_seed: u64, generation: u32) -> GnpRng {
+    seed::rng(derive(run_seed, &[purpose::BREED, u64::from(generation)]))
+}
+
+/// Summary statistics of one generation's fitness values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FitnessStats {
+    pub best: f64,
+    pub mean: f64,
+    pub median: f64,
+    pub worst: f64,
+    /// Index of the best individual (the lowest among equals).
+    pub best_index: usize,
+}
+
+impl FitnessStats {
+    /// Panics on an empty slice (a population is never empty).
+    pub fn of(fitness: &[f64]) -> FitnessStats {
+        assert!(!fitness.is_empty(), "no fitness values");
+        let best_index = elite_indices(fitness, 1)[0];
+        let mut sorted = fitness.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        let n = sorted.len();
+        let median = if n % 2 == 1 {
+            sorted[n / 2]
+        } else {
+            (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0
+        };
+        FitnessStats {
+            best: fitness[best_index],
+            mean: fitness.iter().sum::<f64>() / n as f64,
+            median,
+            worst: sorted[0],
+            best_index,
+        }
+    }
+}
+
+/// What one call of [`Run::advance`] did.
+#[derive(Clone, Debug)]
+pub struct GenerationReport {
+    /// The generation that was evaluated (0-based).
+    pub generation: u32,
+    pub stats: FitnessStats,
+    pub outcomes: Vec<EpisodeOutcome>,
+    /// The best individual of the evaluated generation, with the Q values it learned.
+    pub best: Program,
+}
+
+/// A training run: a population and the generation it is at. A pure function of
+/// (configuration, task template, seed): stopping after any generation and continuing from
+/// [`Run::resume`] gives the same populations as running straight through.
+#[derive(Clone, Debug)]
+pub struct Run {
+    config: GnpConfig,
+    library: Library,
+    seed: u64,
+    generation: u32,
+    population: Vec<Program>,
+}
+
+impl Run {
+    /// A fresh run at generation 0 with a random population. `config` must be validated.
+    pub fn new(config: GnpConfig, library: Library, seed: u64) -> Run {
+        let population = initial_population(&config, &library, seed);
+        Run {
+            config,
+            library,
+            seed,
+            generation: 0,
+            population,
+        }
+    }
+
+    /// A run continuing at `generation` with `population` (e.g. from a checkpoint).
+    pub fn resume(
+        config: GnpConfig,
+        library: Library,
+        seed: u64,
+        generation: u32,
+        population: Vec<Program>,
+    ) -> Run {
+        Run {
+            config,
+            library,
+            seed,
+            generation,
+            population,
+        }
+    }
+
+    /// The generation the next [`advance`](Run::advance) evaluates.
+    pub fn generation(&self) -> u32 {
+        self.generation
+    }
+
+    pub fn population(&self) -> &[Program] {
+        &self.population
+    }
+
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    pub fn config(&self) -> &GnpConfig {
+        &self.config
+    }
+
+    /// Whether every configured generation has been evaluated.
+    pub fn is_finished(&self) -> bool {
+        self.generation >= self.config.evolution.generations
+    }
+
+    /// One generation: evaluate the population, then breed its successor.
+    pub fn advance<T: Task + Clone + Send + Sync>(&mut self, template: &T) -> GenerationReport {
+        let generation = self.generation;
+        let outcomes = evaluate_population(
+            &mut self.population,
+            template,
+            &self.config,
+            self.seed,
+            generation,
+        );
+        let fitness: Vec<f64> = outcomes.iter().map(|o| o.fitness).collect();
+        let stats = FitnessStats::of(&fitness);
+        let best = self.population[stats.best_index].clone();
+        let mut rng = breeding_rng(self.seed, generation);
+        self.population = next_generation(
+            &self.population,
+            &fitness,
+            &self.config,
+            &self.library,
+            &mut rng,
+        );
+        self.generation += 1;
+        GenerationReport {
+            generation,
+            stats,
+            outcomes,
+            best,
+        }
+    }
+}

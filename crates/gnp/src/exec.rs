@@ -1,0 +1,224 @@
+//! Running a program on a task for one episode: node transitions, ε-greedy and Sarsa.
+//!
+//! The rules (paper §2.1, §2.3, §2.4.1; SPEC §1-2):
+//! * Within a step nodes execute one after another, each adding its delay; the step ends right
+//!   after the node that brings the step's time to `step_threshold` or more. The node pointer
+//!   carries over to the next step; the time restarts at 0. The start node runs once per episode.
+//! * On arriving at a node one subnode is chosen ε-greedy (ties among the largest Q broken
+//!   uniformly at random) and that choice is the one executed there (on-policy).
+//! * After each transition `i --(p1)--> j` with `p2` chosen at `j`:
+//!   `Q[i][p1] += α (r + γ Q[j][p2] − Q[i][p1])`, where `r` is the step's reward when executing `i`
+//!   ended the step and 0 otherwise.
+//!
+//! Invariant: the hot loop allocates nothing (one small `Vec` of agent pointers per episode).
+
+use crate::config::{GnpConfig, LearningConfig, TimingConfig};
+use crate::program::Program;
+use crate::seed::GnpRng;
+use crate::task::Task;
+use rand::{Rng, RngExt};
+
+/// What one episode needs from the configuration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExecParams {
+    pub timing: TimingConfig,
+    pub learning: LearningConfig,
+    /// Steps in the episode.
+    pub steps: u32,
+}
+
+impl ExecParams {
+    pub fn from_config(config: &GnpConfig) -> Self {
+        ExecParams {
+            timing: config.timing,
+            learning: config.learning,
+            steps: config.episode.steps,
+        }
+    }
+}
+
+/// One ended step of one agent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepRecord {
+    /// 0-based step index.
+    pub step: u32,
+    pub agent: u32,
+    pub reward: f64,
+    /// Node transitions executed in this step by this agent.
+    pub transitions: u32,
+}
+
+/// Sees every ended step. Implemented for every `FnMut(&StepRecord)`; `()` records nothing.
+pub trait EpisodeObserver {
+    fn on_step(&mut self, record: &StepRecord);
+}
+
+impl EpisodeObserver for () {
+    #[inline]
+    fn on_step(&mut self, _: &StepRecord) {}
+}
+
+impl<F: FnMut(&StepRecord)> EpisodeObserver for F {
+    #[inline]
+    fn on_step(&mut self, record: &StepRecord) {
+        self(record)
+    }
+}
+
+/// The result of one episode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EpisodeOutcome {
+    /// The task's fitness of the episode (Eq. 2 by default: mean reward).
+    pub fitness: f64,
+    pub total_reward: f64,
+    pub steps: u32,
+    /// Node transitions executed, all agents together.
+    pub transitions: u64,
+}
+
+/// Where one agent stands: its current node and the subnode already chosen there.
+#[derive(Clone, Copy, Debug)]
+struct Pointer {
+    node: u32,
+    /// Flat subnode index of the choice made on arrival.
+    sub: usize,
+}
+
+/// ε as a threshold on a uniform `u64`: `draw < threshold` has probability ε (1 is "always").
+#[derive(Clone, Copy)]
+struct Exploration(Option<u64>);
+
+impl Exploration {
+    fn new(epsilon: f64) -> Self {
+        if epsilon >= 1.0 {
+            Exploration(Some(u64::MAX))
+        } else if epsilon > 0.0 {
+            // 2^64 · ε, exact to within one part in 2^53, the resolution of ε itself.
+            Exploration(Some((epsilon * 18_446_744_073_709_551_616.0) as u64))
+        } else {
+            Exploration(None)
+        }
+    }
+
+    #[inline]
+    fn explore(self, rng: &mut GnpRng) -> bool {
+        match self.0 {
+            None => false,
+            Some(u64::MAX) => true,
+            Some(threshold) => rng.next_u64() < threshold,
+        }
+    }
+}
+
+/// Chooses a subnode of `node` ε-greedy and returns its flat index.
+#[inline]
+fn choose(program: &Program, node: u32, exploration: Exploration, rng: &mut GnpRng) -> usize {
+    let m = program.subnodes as usize;
+    let base = program.flat(node, 0);
+    if m == 1 {
+        return base;
+    }
+    if exploration.explore(rng) {
+        return base + rng.random_range(0..m);
+    }
+    let qs = &program.q[base..base + m];
+    // Branch-light: the maximum, then a bit mask of the subnodes that reach it.
+    let best = qs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut maxima = 0u64;
+    for (p, &q) in qs.iter().enumerate() {
+        maxima |= u64::from(q == best) << p;
+    }
+    let ties = maxima.count_ones();
+    if ties > 1 {
+        // Drop a uniformly random number of the lowest maxima: the next one is the pick.
+        for _ in 0..rng.random_range(0..ties) {
+            maxima &= maxima - 1;
+        }
+    }
+    base + maxima.trailing_zeros() as usize
+}
+
+/// Runs `program` on `task` for `params.steps` steps, learning with Sarsa when enabled, and
+/// returns the episode's outcome. The task must have been [`reset`](Task::reset) by the caller.
+pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
+    program: &mut Program,
+    task: &mut T,
+    params: &ExecParams,
+    rng: &mut GnpRng,
+    observer: &mut O,
+) -> EpisodeOutcome {
+    let timing = params.timing;
+    let LearningConfig {
+        alpha,
+        gamma,
+        epsilon,
+        enabled: learning,
+        ..
+    } = params.learning;
+    let exploration = Exploration::new(epsilon);
+    let judgment_nodes = program.judgment_nodes;
+    let stride = program.branches as usize;
+    let agents = task.agents().max(1);
+
+    let start = program.start_next;
+    let mut pointers: Vec<Pointer> = (0..agents)
+        .map(|_| Pointer {
+            node: start,
+            sub: choose(program, start, exploration, rng),
+        })
+        .collect();
+
+    let mut total_reward = 0.0;
+    let mut transitions = 0u64;
+    for step in 0..params.steps {
+        for (agent, pointer) in pointers.iter_mut().enumerate() {
+            let mut time = if step == 0 { timing.start_delay } else { 0 };
+            let mut step_transitions = 0u32;
+            loop {
+                let Pointer { node, sub } = *pointer;
+                let function = usize::from(program.functions[sub]);
+                let param = program.params[sub];
+                let next = if node <= judgment_nodes {
+                    time += timing.judgment_delay;
+                    let branch = task.judge(agent, function, param);
+                    debug_assert!(branch < stride, "task returned branch {branch}");
+                    program.next[sub * stride + branch]
+                } else {
+                    time += timing.processing_delay;
+                    task.process(agent, function, param);
+                    program.next[sub * stride]
+                };
+                let ended = time >= timing.step_threshold;
+                let reward = if ended { task.end_step(agent) } else { 0.0 };
+                let next_sub = choose(program, next, exploration, rng);
+                if learning {
+                    let target = reward + gamma * program.q[next_sub];
+                    let q = &mut program.q[sub];
+                    *q += alpha * (target - *q);
+                }
+                *pointer = Pointer {
+                    node: next,
+                    sub: next_sub,
+                };
+                step_transitions += 1;
+                if ended {
+                    total_reward += reward;
+                    transitions += u64::from(step_transitions);
+                    observer.on_step(&StepRecord {
+                        step,
+                        agent: agent as u32,
+                        reward,
+                        transitions: step_transitions,
+                    });
+                    break;
+                }
+            }
+        }
+    }
+    EpisodeOutcome {
+        fitness: task.fitness(total_reward, params.steps),
+        total_reward,
+        steps: params.steps,
+        transitions,
+    }
+}

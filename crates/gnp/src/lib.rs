@@ -1,0 +1,46 @@
+//! # gnp — Genetic Network Programming with Reinforcement Learning
+//!
+//! The algorithm of Mabu, Tjahjadi, Sendari and Hirasawa, "Adaptability analysis of genetic network
+//! programming with reinforcement learning in dynamically changing environments", as a library that
+//! knows nothing about the task it controls.
+//!
+//! ## Brief overview
+//!
+//! * [`Program`] — one individual: a directed graph of a start node, judgment nodes and processing
+//!   nodes, each judgment/processing node a *macro node* of `m` subnodes holding a function ID, a
+//!   parameter `a`, a Q value and its connections. Stored as flat vectors for the hot loop.
+//! * [`Task`] — what a program controls. The task declares its function [`Library`] (how many judgment
+//!   and processing functions, the integer range of each parameter, how many branches a judgment has),
+//!   executes functions, ends a step and returns the step's reward.
+//! * [`run_episode`] — execution: the time-unit step rule, ε-greedy choice of subnodes and Sarsa, exactly
+//!   as the paper's §2.3-2.4.1.
+//! * [`evolution`] — how programs change: initialisation, tournament selection, node-exchange
+//!   crossover, the three mutations, one generation ([`evolution::next_generation`]) and parallel,
+//!   deterministic evaluation ([`evolution::evaluate_population`]).
+//! * [`EpisodeObserver`] — what is recorded: a callback that sees every step's reward.
+//!
+//! ## Invariants
+//!
+//! * This crate never does IO and never names a sensor, a wheel or a robot.
+//! * All randomness comes from an explicit [`GnpRng`] argument; a run is a pure function of
+//!   (configuration, task, seed). Evaluation seeds are derived from (run seed, generation, index), so
+//!   1 thread and N threads give bit-identical results.
+//! * A [`Program`] that passed [`Program::validate`] stays valid under every operator of this crate.
+
+pub mod config;
+pub mod evolution;
+mod exec;
+mod program;
+pub mod seed;
+mod serial;
+mod task;
+
+pub use config::{
+    ConfigError, EpisodeConfig, EvolutionConfig, GnpConfig, LearningConfig, ProgramConfig,
+    TimingConfig,
+};
+pub use exec::{EpisodeObserver, EpisodeOutcome, ExecParams, StepRecord, run_episode};
+pub use program::{NodeId, NodeKind, Program, ProgramError};
+pub use seed::GnpRng;
+pub use serial::{FORMAT_VERSION, LoadError, ProgramDocument};
+pub use task::{Library, LibraryError, ParamRange, Task};

@@ -1,0 +1,275 @@
+//! The step rule, ε-greedy and Sarsa on hand-built programs (SPEC §1-2).
+
+use super::{Event, Script};
+use gnp::{ExecParams, GnpConfig, NodeId, Program, ProgramConfig, StepRecord, run_episode, seed};
+
+fn shape(judgment_nodes: u32, processing_nodes: u32, subnodes: u32) -> ProgramConfig {
+    ProgramConfig {
+        judgment_nodes,
+        processing_nodes,
+        subnodes,
+    }
+}
+
+fn params(steps: u32, alpha: f64, gamma: f64, epsilon: f64, learning: bool) -> ExecParams {
+    let mut config = GnpConfig::default();
+    config.episode.steps = steps;
+    config.learning.alpha = alpha;
+    config.learning.gamma = gamma;
+    config.learning.epsilon = epsilon;
+    config.learning.enabled = learning;
+    ExecParams::from_config(&config)
+}
+
+/// Runs and returns the task (with its log) and the step records.
+fn run(program: &mut Program, task: &mut Script, params: &ExecParams) -> Vec<StepRecord> {
+    let mut records = Vec::new();
+    let mut rng = seed::rng(1);
+    run_episode(program, task, params, &mut rng, &mut |r: &StepRecord| {
+        records.push(*r)
+    });
+    records
+}
+
+#[test]
+fn seven_judgments_and_one_processing_make_one_step() {
+    // start -> J1 -> ... -> J7 -> P8 -> J1: 7 + 5 = 12 units, one step each time round.
+    let mut task = Script::new(1, 1, 2);
+    let mut p = Program::blank(&shape(7, 1, 1), &task.library);
+    for j in 1..=7 {
+        p.set_subnode(NodeId(j), 0, 0, 0, &[NodeId(j + 1), NodeId(j + 1)]);
+    }
+    p.set_subnode(NodeId(8), 0, 0, 4, &[NodeId(1)]);
+    p.set_start_next(NodeId(1));
+    p.validate(&task.library).unwrap();
+    let records = run(&mut p, &mut task, &params(3, 0.9, 0.3, 0.0, true));
+    let steps = task.steps_log();
+    assert_eq!(steps.len(), 3);
+    for step in &steps {
+        let judges = step
+            .iter()
+            .filter(|e| matches!(e, Event::Judge { .. }))
+            .count();
+        assert_eq!(judges, 7);
+        assert_eq!(
+            step[7],
+            Event::Process {
+                function: 0,
+                param: 4
+            }
+        );
+        assert_eq!(
+            step.len(),
+            9,
+            "7 judgments, 1 processing, end of step: {step:?}"
+        );
+    }
+    assert!(records.iter().all(|r| r.transitions == 8));
+}
+
+#[test]
+fn two_processings_make_one_step_and_the_pointer_carries_over() {
+    // start -> P1 -> P2 -> P3 -> P1 ...; two processings (10 units) per step, so step 2 starts
+    // at P3 where step 1 stopped — not at P1, where the start node points.
+    let mut task = Script::new(1, 1, 2);
+    let mut p = Program::blank(&shape(0, 3, 1), &task.library);
+    for (node, speed, next) in [(1, 1, 2), (2, 2, 3), (3, 3, 1)] {
+        p.set_subnode(NodeId(node), 0, 0, speed, &[NodeId(next)]);
+    }
+    p.set_start_next(NodeId(1));
+    p.validate(&task.library).unwrap();
+    run(&mut p, &mut task, &params(3, 0.9, 0.3, 0.0, true));
+    let speeds: Vec<Vec<i32>> = task
+        .steps_log()
+        .iter()
+        .map(|s| {
+            s.iter()
+                .filter_map(|e| match e {
+                    Event::Process { param, .. } => Some(*param),
+                    _ => None,
+                })
+                .collect()
+        })
+        .collect();
+    assert_eq!(speeds, vec![vec![1, 2], vec![3, 1], vec![2, 3]]);
+}
+
+#[test]
+fn task_state_persists_across_a_step_without_processing() {
+    // start -> P11 (speed 7) -> J1 .. J10 -> J1 ...: step 1 is P11 + J1..J5, step 2 is J6..J10 and
+    // J1..J5 with no processing at all; the speed set in step 1 is still the task's in step 2.
+    let mut task = Script::new(1, 1, 2);
+    let mut p = Program::blank(&shape(10, 1, 1), &task.library);
+    for j in 1..=10 {
+        let next = if j == 10 { 1 } else { j + 1 };
+        p.set_subnode(NodeId(j), 0, 0, 0, &[NodeId(next), NodeId(next)]);
+    }
+    p.set_subnode(NodeId(11), 0, 0, 7, &[NodeId(1)]);
+    p.set_start_next(NodeId(11));
+    p.validate(&task.library).unwrap();
+    run(&mut p, &mut task, &params(3, 0.9, 0.3, 0.0, true));
+    let steps = task.steps_log();
+    assert_eq!(steps[0].len(), 1 + 5 + 1);
+    assert_eq!(steps[1].len(), 10 + 1);
+    assert!(steps[1].iter().all(|e| !matches!(e, Event::Process { .. })));
+    assert_eq!(steps[1].last(), Some(&Event::EndStep { speed: 7 }));
+}
+
+#[test]
+fn judgment_branch_selects_the_connection() {
+    // J1 with param 1 returns branch B (index 1) -> P3; branch A would go to P2.
+    let mut task = Script::new(1, 1, 2);
+    let mut p = Program::blank(&shape(1, 2, 1), &task.library);
+    p.set_subnode(NodeId(1), 0, 0, 1, &[NodeId(2), NodeId(3)]);
+    p.set_subnode(NodeId(2), 0, 0, -2, &[NodeId(1)]);
+    p.set_subnode(NodeId(3), 0, 0, 3, &[NodeId(1)]);
+    p.set_start_next(NodeId(1));
+    run(&mut p, &mut task, &params(2, 0.9, 0.3, 0.0, true));
+    assert!(task.log.contains(&Event::Process {
+        function: 0,
+        param: 3
+    }));
+    assert!(!task.log.contains(&Event::Process {
+        function: 0,
+        param: -2
+    }));
+}
+
+/// Counts how often each subnode of node 1 runs, over `steps` steps of P1 <-> P2 with frozen Q.
+fn choice_counts(q: [f64; 4], epsilon: f64, steps: u32) -> [usize; 4] {
+    let mut task = Script::new(1, 4, 2);
+    let mut p = Program::blank(&shape(0, 2, 4), &task.library);
+    for s in 0..4 {
+        p.set_subnode(NodeId(1), s, s, 0, &[NodeId(2)]);
+        p.set_subnode(NodeId(2), s, 0, 0, &[NodeId(1)]);
+        p.set_q(NodeId(1), s, q[s as usize]);
+    }
+    p.set_start_next(NodeId(1));
+    run(&mut p, &mut task, &params(steps, 0.9, 0.3, epsilon, false));
+    let mut counts = [0; 4];
+    // Every step runs P1 then P2 (two processings); the first processing of each step is P1's.
+    for step in task.steps_log() {
+        if let Some(Event::Process { function, .. }) = step.first() {
+            counts[*function] += 1;
+        }
+    }
+    counts
+}
+
+#[test]
+fn greedy_choice_picks_the_largest_q() {
+    assert_eq!(
+        choice_counts([1.0, 3.0, 2.0, 0.0], 0.0, 1000),
+        [0, 1000, 0, 0]
+    );
+}
+
+#[test]
+fn greedy_ties_are_broken_uniformly_among_all_maxima() {
+    let counts = choice_counts([1.0, 3.0, 3.0, 2.0], 0.0, 4000);
+    assert_eq!(counts[0] + counts[3], 0, "{counts:?}");
+    for &c in &counts[1..3] {
+        assert!((1800..=2200).contains(&c), "tie not uniform: {counts:?}");
+    }
+}
+
+#[test]
+fn epsilon_one_is_uniform() {
+    let counts = choice_counts([1.0, 3.0, 2.0, 0.0], 1.0, 4000);
+    for c in counts {
+        assert!((850..=1150).contains(&c), "not uniform: {counts:?}");
+    }
+}
+
+#[test]
+fn epsilon_explores_at_its_rate() {
+    // ε = 0.2: the greedy subnode with probability 0.8 + 0.2/4 = 0.85.
+    let counts = choice_counts([1.0, 3.0, 2.0, 0.0], 0.2, 10_000);
+    assert!((8300..=8700).contains(&counts[1]), "{counts:?}");
+}
+
+#[test]
+fn sarsa_matches_a_hand_computed_sequence() {
+    // P1 <-> P2, one step = P1 then P2, so P1 -> P2 carries r = 0 and P2 -> P1 ends the step and
+    // carries its reward. α = 0.5, γ = 0.5, Q1 = 1, Q2 = 2 at the start; rewards 1.0, 0.5, 0.25.
+    //  t1 P1->P2 r=0   : Q1 = 1    + 0.5 (0    + 0.5·2      − 1)    = 1
+    //  t2 P2->P1 r=1   : Q2 = 2    + 0.5 (1    + 0.5·1      − 2)    = 1.75
+    //  t3 P1->P2 r=0   : Q1 = 1    + 0.5 (0    + 0.5·1.75   − 1)    = 0.9375
+    //  t4 P2->P1 r=0.5 : Q2 = 1.75 + 0.5 (0.5  + 0.5·0.9375 − 1.75) = 1.359375
+    //  t5 P1->P2 r=0   : Q1 = 0.9375 + 0.5 (0  + 0.5·1.359375 − 0.9375) = 0.80859375
+    //  t6 P2->P1 r=0.25: Q2 = 1.359375 + 0.5 (0.25 + 0.5·0.80859375 − 1.359375) = 1.0068359375
+    let mut task = Script::new(1, 1, 2);
+    task.rewards = vec![1.0, 0.5, 0.25];
+    let mut p = Program::blank(&shape(0, 2, 1), &task.library);
+    p.set_subnode(NodeId(1), 0, 0, 1, &[NodeId(2)]);
+    p.set_subnode(NodeId(2), 0, 0, 2, &[NodeId(1)]);
+    p.set_q(NodeId(1), 0, 1.0);
+    p.set_q(NodeId(2), 0, 2.0);
+    p.set_start_next(NodeId(1));
+    let mut trace = Vec::new();
+    for steps in 1..=3 {
+        let mut q = p.clone();
+        let mut t = task.clone();
+        run(&mut q, &mut t, &params(steps, 0.5, 0.5, 0.0, true));
+        trace.push((q.q(NodeId(1), 0), q.q(NodeId(2), 0)));
+    }
+    let expected = [(1.0, 1.75), (0.9375, 1.359375), (0.80859375, 1.0068359375)];
+    for ((q1, q2), (e1, e2)) in trace.iter().zip(expected) {
+        assert!(
+            (q1 - e1).abs() < 1e-12 && (q2 - e2).abs() < 1e-12,
+            "{trace:?}"
+        );
+    }
+}
+
+#[test]
+fn sarsa_uses_the_q_of_the_subnode_chosen_next() {
+    // P2 has Q = [0.3, 0.8]; greedy chooses subnode 1, so the update of P1 uses 0.8:
+    // Q1 = 0 + 1.0 (0 + 0.5·0.8 − 0) = 0.4 after the first transition (α = 1, γ = 0.5).
+    let mut task = Script::new(1, 1, 2);
+    let mut p = Program::blank(&shape(0, 2, 2), &task.library);
+    for s in 0..2 {
+        p.set_subnode(NodeId(1), s, 0, 1, &[NodeId(2)]);
+        p.set_subnode(NodeId(2), s, 0, 2, &[NodeId(1)]);
+    }
+    p.set_q(NodeId(1), 0, 0.0);
+    p.set_q(NodeId(1), 1, -1.0);
+    p.set_q(NodeId(2), 0, 0.3);
+    p.set_q(NodeId(2), 1, 0.8);
+    p.set_start_next(NodeId(1));
+    // Threshold 5: P1 alone ends a step with reward 0, so exactly one update of Q1 happens in step 1.
+    let mut ep = params(1, 1.0, 0.5, 0.0, true);
+    ep.timing.step_threshold = 5;
+    run(&mut p, &mut task, &ep);
+    assert!((p.q(NodeId(1), 0) - 0.4).abs() < 1e-12);
+    assert_eq!(p.q(NodeId(2), 1), 0.8, "node 2 has not been left yet");
+}
+
+#[test]
+fn frozen_learning_leaves_q_unchanged() {
+    let mut task = Script::new(1, 1, 2);
+    task.rewards = vec![1.0; 10];
+    let mut p = Program::blank(&shape(0, 2, 1), &task.library);
+    p.set_start_next(NodeId(1));
+    let before = p.clone();
+    run(&mut p, &mut task, &params(10, 0.9, 0.3, 0.1, false));
+    assert_eq!(p, before);
+}
+
+#[test]
+fn fitness_is_the_mean_reward() {
+    let mut task = Script::new(1, 1, 2);
+    task.rewards = vec![1.0, 0.0, 0.5, 0.5];
+    let mut p = Program::blank(&shape(0, 2, 1), &task.library);
+    p.set_start_next(NodeId(1));
+    let mut rng = seed::rng(3);
+    let outcome = run_episode(
+        &mut p,
+        &mut task,
+        &params(4, 0.9, 0.3, 0.1, true),
+        &mut rng,
+        &mut (),
+    );
+    assert_eq!(outcome.total_reward, 2.0);
+    assert_eq!(outcome.fitness, 0.5);
+}
