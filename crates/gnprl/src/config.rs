@@ -1,0 +1,158 @@
+//! The experiment configuration: every parameter of a run in one TOML file.
+//!
+//! Sections `[program] [timing] [learning] [evolution] [episode]` are the algorithm's
+//! ([`gnp::GnpConfig`]), `[task]` the wall-following task's, `[sim]` the simulator's
+//! ([`khepera::SimConfig`]) and `[run]` the run's own (seed, checkpoints). Missing keys take the
+//! paper's defaults; unknown keys are errors. Invariant: an [`ExperimentConfig`] handed to a run has
+//! passed [`ExperimentConfig::validate`], and [`ExperimentConfig::to_toml`] writes it back exactly.
+
+use crate::error::Error;
+use gnp::{EpisodeConfig, EvolutionConfig, GnpConfig, LearningConfig, ProgramConfig, TimingConfig};
+use khepera::SimConfig;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Everything a training run needs besides its output directory.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExperimentConfig {
+    pub run: RunConfig,
+    pub task: TaskConfig,
+    pub program: ProgramConfig,
+    pub timing: TimingConfig,
+    pub learning: LearningConfig,
+    pub evolution: EvolutionConfig,
+    pub episode: EpisodeConfig,
+    pub sim: SimConfig,
+    pub test: TestConfig,
+}
+
+/// The testing protocols of SPEC §5 (paper §3.5).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TestConfig {
+    /// Simulation I: steps per segment; one more sensor fails after each (6 segments). Paper: 1000.
+    pub sim1_segment: u32,
+    /// Simulation II: steps per episode. Paper: 1000.
+    pub sim2_steps: u32,
+    /// Simulation II: the sensors fail after this many steps. Paper: 500.
+    pub sim2_fault_at: u32,
+}
+
+impl Default for TestConfig {
+    fn default() -> Self {
+        TestConfig {
+            sim1_segment: 1000,
+            sim2_steps: 1000,
+            sim2_fault_at: 500,
+        }
+    }
+}
+
+/// The run itself.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunConfig {
+    /// Seed of the run; every random number derives from it. Default 1.
+    pub seed: u64,
+    /// Write a checkpoint every this many generations (and always after the last). Default 10.
+    pub checkpoint_every: u32,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        RunConfig {
+            seed: 1,
+            checkpoint_every: 10,
+        }
+    }
+}
+
+/// The wall-following task (SPEC §4).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TaskConfig {
+    /// A built-in arena name (`default`, `square`, `maze`) or the path of an arena file.
+    pub arena: String,
+    /// Compute the reward's C from the true sensor values (default, SPEC §4 decision) rather than
+    /// from the faulty values the program sees.
+    pub reward_from_true_sensors: bool,
+}
+
+impl Default for TaskConfig {
+    fn default() -> Self {
+        TaskConfig {
+            arena: "default".to_string(),
+            reward_from_true_sensors: true,
+        }
+    }
+}
+
+impl ExperimentConfig {
+    /// The algorithm's part.
+    pub fn gnp(&self) -> GnpConfig {
+        GnpConfig {
+            program: self.program.clone(),
+            timing: self.timing,
+            learning: self.learning,
+            evolution: self.evolution.clone(),
+            episode: self.episode,
+        }
+    }
+
+    /// Checks every section; the error names the key and the value.
+    pub fn validate(&self) -> Result<(), Error> {
+        self.gnp().validate()?;
+        self.sim
+            .validate()
+            .map_err(|e| Error::Invalid(format!("sim.{e}")))?;
+        if self.evolution.generations == 0 {
+            return Err(Error::Invalid(
+                "evolution.generations = 0: expected at least 1".into(),
+            ));
+        }
+        if self.test.sim1_segment == 0 {
+            return Err(Error::Invalid(
+                "test.sim1_segment = 0: expected at least 1".into(),
+            ));
+        }
+        if self.test.sim2_fault_at == 0 || self.test.sim2_fault_at >= self.test.sim2_steps {
+            return Err(Error::Invalid(format!(
+                "test.sim2_fault_at = {}: expected 1..{} (test.sim2_steps)",
+                self.test.sim2_fault_at, self.test.sim2_steps
+            )));
+        }
+        if self.run.checkpoint_every == 0 {
+            return Err(Error::Invalid(
+                "run.checkpoint_every = 0: expected at least 1".into(),
+            ));
+        }
+        if self.task.arena.trim().is_empty() {
+            return Err(Error::Invalid(
+                "task.arena = \"\": expected an arena name or path".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Parses TOML text (`origin` names the file in errors) and validates it.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, Error> {
+        let config: ExperimentConfig = toml::from_str(text).map_err(|e| Error::Toml {
+            path: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        config.validate().map_err(|e| e.in_file(origin))?;
+        Ok(config)
+    }
+
+    /// Reads and validates a configuration file.
+    pub fn load(path: &Path) -> Result<Self, Error> {
+        let text = crate::io::read_text(path)?;
+        Self::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// The fully resolved configuration as TOML (what `config.toml` holds).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("an experiment configuration always serialises")
+    }
+}

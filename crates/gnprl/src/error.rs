@@ -1,0 +1,82 @@
+//! The library's error type. Every variant names the file, key or value at fault, so the binary
+//! can print it as one line and exit with code 2 (bad input) or 1 (anything else).
+
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum Error {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: {message}")]
+    Toml { path: String, message: String },
+    #[error("{0}")]
+    Config(#[from] gnp::ConfigError),
+    #[error("{0}")]
+    Invalid(String),
+    #[error("{path}: {message}")]
+    InFile { path: String, message: String },
+    #[error("arena {spec}: {source}")]
+    Arena {
+        spec: String,
+        source: khepera::ArenaError,
+    },
+    #[error("{path}: {source}")]
+    Program {
+        path: String,
+        source: gnp::LoadError,
+    },
+    #[error("{0}")]
+    Plot(#[from] gnprl_plot::PlotError),
+    #[error("interrupted")]
+    Interrupted,
+}
+
+impl Error {
+    /// Whether the error is the user's input (exit code 2) rather than the machine's.
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            Error::Io { source, .. } => matches!(
+                source.kind(),
+                std::io::ErrorKind::NotFound
+                    | std::io::ErrorKind::IsADirectory
+                    | std::io::ErrorKind::InvalidData
+                    | std::io::ErrorKind::PermissionDenied
+            ),
+            Error::Toml { .. }
+            | Error::Config(_)
+            | Error::Invalid(_)
+            | Error::InFile { .. }
+            | Error::Arena { .. }
+            | Error::Program { .. } => true,
+            Error::Plot(_) | Error::Interrupted => false,
+        }
+    }
+
+    /// The same error, prefixed with the file it came from.
+    pub fn in_file(self, path: &str) -> Error {
+        match self {
+            Error::Config(e) => Error::InFile {
+                path: path.to_string(),
+                message: e.to_string(),
+            },
+            Error::Invalid(message) => Error::InFile {
+                path: path.to_string(),
+                message,
+            },
+            other => other,
+        }
+    }
+
+    pub fn io(path: &Path, source: std::io::Error) -> Error {
+        Error::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,38 @@
+//! # gnprl — GNP-RL wall following and the paper's experiments
+//!
+//! Joins the algorithm ([`gnp`]) and the simulator ([`khepera`]) into the wall-following task of
+//! Mabu et al., and runs the paper's method as library functions that the `gnprl` binary and the
+//! tests call alike.
+//!
+//! ## Brief overview
+//! * [`wall`] — the task: judgments on IR sensors, wheel-speed processing, Eq. 1 reward, faults.
+//! * [`train`] — one training run with checkpoints and byte-identical resume.
+//! * [`scenario`] — Simulation I and II and custom fault schedules on a trained individual.
+//! * [`reproduce`] — the whole experiment: five configurations × R runs, tables, figures, report.
+//! * [`config`] — every parameter in one TOML file.
+//!
+//! ## Invariants
+//! * A run is a pure function of (configuration, seed): results do not depend on thread count.
+//! * Every file is written atomically ([`io::write_atomic`]).
+//! * Errors name the file, key or value at fault ([`Error`]).
+
+pub mod config;
+pub mod error;
+pub mod figures;
+pub mod io;
+pub mod report;
+pub mod reproduce;
+pub mod scenario;
+pub mod train;
+pub mod wall;
+
+pub use config::ExperimentConfig;
+pub use error::{Error, Result};
+
+/// Resolves an arena name or path into an [`khepera::Arena`], with the spec in the error.
+pub fn load_arena(spec: &str) -> Result<khepera::Arena> {
+    khepera::Arena::by_name_or_path(spec).map_err(|source| Error::Arena {
+        spec: spec.to_string(),
+        source,
+    })
+}

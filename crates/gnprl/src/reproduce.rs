@@ -1,0 +1,412 @@
+//! The paper's experiment in one call: SGNP and GNP-RL with 2..=5 subnodes, R runs each, trained
+//! and then tested in Simulation I and II; tables, figures and a claim-by-claim report.
+//!
+//! Layout of the output directory:
+//! * `runs/m{M}/run{R}/` — one training run (see [`crate::train`]) plus `result.json`, written
+//!   last: a run with `result.json` is finished and is skipped when the experiment is rerun; a run
+//!   without it resumes from its checkpoint.
+//! * `table3.md`, `table4.md`, `report.md`, `results.json`, `fig8|fig9|fig10.{svg,png,csv}`.
+//! * `timing.json` — wall-clock seconds (kept out of every other file, so that results are
+//!   byte-identical across machines and thread counts).
+//!
+//! Invariant: the results are a pure function of (configuration, preset, runs); the run seeds are
+//! derived from the master seed, the subnode count and the run index.
+
+use crate::config::ExperimentConfig;
+use crate::error::{Error, Result};
+use crate::io;
+use crate::report::{self, ConfigSummary, ExperimentSummary, MeanSd};
+use crate::scenario::{Row, Scenario, run_scenario};
+use crate::train::{GenerationRow, TrainOptions, train};
+use crate::wall;
+use gnp::seed::derive;
+use khepera::Arena;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::Instant;
+
+/// The configurations of the paper: SGNP (1 subnode) and GNP-RL with 2, 3, 4, 5 subnodes.
+pub const PAPER_SUBNODES: [u32; 5] = [1, 2, 3, 4, 5];
+
+/// A named size of the experiment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    /// Seconds: for the test suite.
+    Tiny,
+    /// The README's main command: the shape of the results in minutes.
+    Quick,
+    /// The paper's scale: N = 600, 500 generations, 10 runs, T = 1000.
+    Paper,
+}
+
+impl Preset {
+    pub fn parse(name: &str) -> Option<Preset> {
+        match name {
+            "tiny" => Some(Preset::Tiny),
+            "quick" => Some(Preset::Quick),
+            "paper" => Some(Preset::Paper),
+            _ => None,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Tiny => "tiny",
+            Preset::Quick => "quick",
+            Preset::Paper => "paper",
+        }
+    }
+
+    /// Runs per configuration.
+    pub fn runs(self) -> u32 {
+        match self {
+            Preset::Tiny => 2,
+            Preset::Quick => 3,
+            Preset::Paper => 10,
+        }
+    }
+
+    /// The preset's base configuration (the paper's values, resized).
+    pub fn config(self) -> ExperimentConfig {
+        let mut c = ExperimentConfig::default();
+        match self {
+            Preset::Tiny => {
+                set_population(&mut c, 12);
+                c.evolution.generations = 3;
+                c.evolution.tournament = 3;
+                c.episode.steps = 150;
+                c.test.sim1_segment = 100;
+                c.test.sim2_steps = 200;
+                c.test.sim2_fault_at = 100;
+            }
+            Preset::Quick => {
+                set_population(&mut c, 150);
+                c.evolution.generations = 100;
+            }
+            Preset::Paper => {}
+        }
+        c.run.checkpoint_every = match self {
+            Preset::Paper => 25,
+            _ => 10,
+        };
+        c
+    }
+}
+
+/// Resizes the population keeping the paper's split: 1 elite, 40 % crossover, the rest mutation.
+pub fn set_population(config: &mut ExperimentConfig, population: u32) {
+    let e = &mut config.evolution;
+    e.population = population;
+    e.elite = population.min(1);
+    e.crossover = (u64::from(population) * 240 / 600) as u32;
+    e.mutation = population - e.elite - e.crossover;
+    e.tournament = e.tournament.min(population.max(1));
+}
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub preset: Preset,
+    /// The base configuration; `program.subnodes` is replaced by each configuration's.
+    pub config: ExperimentConfig,
+    pub runs: u32,
+    pub subnodes: Vec<u32>,
+}
+
+impl Plan {
+    pub fn new(preset: Preset) -> Plan {
+        Plan {
+            preset,
+            config: preset.config(),
+            runs: preset.runs(),
+            subnodes: PAPER_SUBNODES.to_vec(),
+        }
+    }
+
+    /// The configuration of run `run` of the configuration with `subnodes` subnodes.
+    pub fn run_config(&self, subnodes: u32, run: u32) -> ExperimentConfig {
+        let mut c = self.config.clone();
+        c.program.subnodes = subnodes;
+        c.run.seed = derive(self.config.run.seed, &[u64::from(subnodes), u64::from(run)]);
+        c
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        if self.runs == 0 {
+            return Err(Error::Invalid("--runs 0: expected at least 1".into()));
+        }
+        if self.subnodes.is_empty() {
+            return Err(Error::Invalid("no configurations to run".into()));
+        }
+        for &m in &self.subnodes {
+            self.run_config(m, 0).validate()?;
+        }
+        Ok(())
+    }
+
+    fn run_dir(&self, out: &Path, subnodes: u32, run: u32) -> PathBuf {
+        out.join("runs")
+            .join(format!("m{subnodes}"))
+            .join(format!("run{run:02}"))
+    }
+
+    fn total_runs(&self) -> u64 {
+        self.subnodes.len() as u64 * u64::from(self.runs)
+    }
+}
+
+/// Everything one finished run contributes (`result.json`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunResult {
+    pub subnodes: u32,
+    pub run: u32,
+    pub seed: u64,
+    pub history: Vec<GenerationRow>,
+    pub sim1: Vec<Row>,
+    pub sim2: Vec<Row>,
+    /// Simulation I reward per step.
+    pub sim1_rewards: Vec<f64>,
+    /// Simulation II with five faulty sensors, reward per step.
+    pub sim2_k5_rewards: Vec<f64>,
+}
+
+/// Progress across the whole experiment.
+#[derive(Clone, Copy, Debug)]
+pub struct ExperimentProgress {
+    pub generations_done: u64,
+    pub generations_total: u64,
+    pub runs_done: u64,
+    pub runs_total: u64,
+}
+
+/// How to run it.
+pub struct ReproduceOptions<'a> {
+    pub progress: &'a (dyn Fn(&ExperimentProgress) + Sync),
+    pub stop: Option<&'a AtomicBool>,
+}
+
+impl Default for ReproduceOptions<'_> {
+    fn default() -> Self {
+        ReproduceOptions {
+            progress: &|_| {},
+            stop: None,
+        }
+    }
+}
+
+/// Trains and tests one run, or loads it if it already finished.
+fn one_run(
+    plan: &Plan,
+    arena: &Arena,
+    out: &Path,
+    subnodes: u32,
+    run: u32,
+    options: &ReproduceOptions,
+    on_generation: &(dyn Fn() + Sync),
+) -> Result<(RunResult, bool)> {
+    let dir = plan.run_dir(out, subnodes, run);
+    let result_path = dir.join("result.json");
+    let config = plan.run_config(subnodes, run);
+    if result_path.exists() {
+        let text = io::read_text(&result_path)?;
+        let result: RunResult = serde_json::from_str(&text).map_err(|e| Error::InFile {
+            path: result_path.display().to_string(),
+            message: format!("not a valid run result: {e}"),
+        })?;
+        let config_path = dir.join("config.toml");
+        if io::read_text(&config_path)? != config.to_toml() {
+            return Err(Error::InFile {
+                path: config_path.display().to_string(),
+                message: "this run was made with a different configuration; rerun with the same arguments or choose another --out".into(),
+            });
+        }
+        return Ok((result, true));
+    }
+    let progress = |_: &crate::train::Progress| on_generation();
+    let trained = train(
+        &config,
+        arena,
+        &dir,
+        &TrainOptions {
+            resume: true,
+            progress: &progress,
+            stop: options.stop,
+        },
+    )?;
+    let test_seed = derive(config.run.seed, &[0x7e57]);
+    let sim1 = run_scenario(
+        &trained.best,
+        arena,
+        &config,
+        &Scenario::Sim1,
+        true,
+        test_seed,
+    );
+    let sim2 = run_scenario(
+        &trained.best,
+        arena,
+        &config,
+        &Scenario::Sim2,
+        true,
+        test_seed,
+    );
+    let result = RunResult {
+        subnodes,
+        run,
+        seed: config.run.seed,
+        history: trained.history,
+        sim1_rewards: sim1.episodes[0].rewards().collect(),
+        sim2_k5_rewards: sim2
+            .episodes
+            .iter()
+            .find(|e| e.k == 5)
+            .map(|e| e.rewards().collect())
+            .unwrap_or_default(),
+        sim1: sim1.rows.clone(),
+        sim2: sim2.rows.clone(),
+    };
+    io::write_atomic(
+        &dir.join("rewards.csv"),
+        crate::scenario::rewards_csv(&[sim1, sim2]).as_bytes(),
+    )?;
+    io::write_atomic(
+        &result_path,
+        serde_json::to_string(&result)
+            .expect("a run result serialises")
+            .as_bytes(),
+    )?;
+    Ok((result, false))
+}
+
+/// Runs (or finishes) the experiment into `out` and writes every result file.
+pub fn reproduce(plan: &Plan, out: &Path, options: &ReproduceOptions) -> Result<ExperimentSummary> {
+    plan.validate()?;
+    let arena = crate::load_arena(&plan.config.task.arena)?;
+    io::create_dir(out)?;
+    let started = Instant::now();
+    io::write_atomic(&out.join("config.toml"), plan.config.to_toml().as_bytes())?;
+
+    let jobs: Vec<(u32, u32)> = plan
+        .subnodes
+        .iter()
+        .flat_map(|&m| (0..plan.runs).map(move |r| (m, r)))
+        .collect();
+    let generations = u64::from(plan.config.evolution.generations);
+    let total = ExperimentProgress {
+        generations_done: 0,
+        generations_total: plan.total_runs() * generations,
+        runs_done: 0,
+        runs_total: plan.total_runs(),
+    };
+    let generations_done = AtomicU64::new(0);
+    let runs_done = AtomicU64::new(0);
+    let report_progress = || {
+        (options.progress)(&ExperimentProgress {
+            generations_done: generations_done.load(Ordering::Relaxed),
+            runs_done: runs_done.load(Ordering::Relaxed),
+            ..total
+        })
+    };
+    let on_generation = || {
+        generations_done.fetch_add(1, Ordering::Relaxed);
+        report_progress();
+    };
+    let results: Vec<Result<RunResult>> = jobs
+        .par_iter()
+        .map(|&(m, r)| {
+            let (result, skipped) = one_run(plan, &arena, out, m, r, options, &on_generation)?;
+            if skipped {
+                generations_done.fetch_add(generations, Ordering::Relaxed);
+            }
+            runs_done.fetch_add(1, Ordering::Relaxed);
+            report_progress();
+            Ok(result)
+        })
+        .collect();
+    // An interruption wins over other errors so that the caller can say how to resume.
+    if results.iter().any(|r| matches!(r, Err(Error::Interrupted))) {
+        return Err(Error::Interrupted);
+    }
+    let results: Vec<RunResult> = results.into_iter().collect::<Result<_>>()?;
+
+    let (open_loop, open_loop_speeds) = wall::best_open_loop(
+        &arena,
+        &plan.config.sim,
+        &plan.config.task,
+        plan.config.episode.steps,
+        derive(plan.config.run.seed, &[0x0e1]),
+    );
+    let summary = summarize(plan, &results, open_loop, open_loop_speeds);
+    report::write_all(out, plan, &summary, &results)?;
+    io::write_atomic(
+        &out.join("timing.json"),
+        format!(
+            "{{\"seconds\": {:.1}, \"threads\": {}}}\n",
+            started.elapsed().as_secs_f64(),
+            rayon::current_num_threads()
+        )
+        .as_bytes(),
+    )?;
+    Ok(summary)
+}
+
+fn rows_stats(results: &[&RunResult], pick: impl Fn(&RunResult) -> &[Row]) -> Vec<MeanSd> {
+    let rows = pick(results[0]).len();
+    (0..rows)
+        .map(|i| MeanSd::of(results.iter().map(|r| pick(r)[i].mean_reward)))
+        .collect()
+}
+
+/// Means and spreads over runs, per configuration.
+pub fn summarize(
+    plan: &Plan,
+    results: &[RunResult],
+    open_loop: f64,
+    open_loop_speeds: (i32, i32),
+) -> ExperimentSummary {
+    let configs = plan
+        .subnodes
+        .iter()
+        .map(|&m| {
+            let runs: Vec<&RunResult> = results.iter().filter(|r| r.subnodes == m).collect();
+            let generations = runs[0].history.len();
+            let best_per_generation = (0..generations)
+                .map(|g| MeanSd::of(runs.iter().map(|r| r.history[g].best)))
+                .collect();
+            let steps = runs[0].sim1_rewards.len();
+            let sim1_curve = (0..steps)
+                .map(|s| runs.iter().map(|r| r.sim1_rewards[s]).sum::<f64>() / runs.len() as f64)
+                .collect();
+            let steps2 = runs[0].sim2_k5_rewards.len();
+            let sim2_k5_curve = (0..steps2)
+                .map(|s| runs.iter().map(|r| r.sim2_k5_rewards[s]).sum::<f64>() / runs.len() as f64)
+                .collect();
+            ConfigSummary {
+                subnodes: m,
+                runs: runs.len() as u32,
+                final_best: MeanSd::of(
+                    runs.iter()
+                        .map(|r| r.history.last().map_or(0.0, |h| h.best)),
+                ),
+                best_per_generation,
+                sim1: rows_stats(&runs, |r| &r.sim1),
+                sim2: rows_stats(&runs, |r| &r.sim2),
+                sim1_curve,
+                sim2_k5_curve,
+            }
+        })
+        .collect();
+    ExperimentSummary {
+        preset: plan.preset.name().to_string(),
+        runs: plan.runs,
+        population: plan.config.evolution.population,
+        generations: plan.config.evolution.generations,
+        steps: plan.config.episode.steps,
+        arena: plan.config.task.arena.clone(),
+        open_loop,
+        open_loop_speeds,
+        configs,
+    }
+}

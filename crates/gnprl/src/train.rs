@@ -1,0 +1,359 @@
+//! Training: evolve wall-following programs, with checkpoints and byte-identical resume.
+//!
+//! Files in the output directory (all written atomically):
+//! * `config.toml` — the fully resolved configuration;
+//! * `generations.csv` — `generation,best,mean,median,worst` per generation (deterministic);
+//! * `timing.csv` — `generation,seconds` (wall clock, the only non-deterministic output; kept
+//!   out of `generations.csv` and the checkpoint for that reason);
+//! * `checkpoint.json` — the population (with Q values) and history, every `checkpoint_every`
+//!   generations and after the last;
+//! * `best.json` — the best individual of the last generation, with its Q values;
+//! * `summary.json` — the run's headline numbers.
+//!
+//! Invariant: a run is a pure function of its configuration; killing it at any moment and
+//! resuming gives the same `generations.csv`, `best.json`, `checkpoint.json` and `summary.json`
+//! bytes as a run that was never interrupted.
+
+use crate::config::ExperimentConfig;
+use crate::error::{Error, Result};
+use crate::io;
+use crate::wall::{self, WallTask};
+use gnp::evolution::Run;
+use gnp::{Program, ProgramDocument};
+use khepera::Arena;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+pub const CHECKPOINT_FORMAT: &str = "gnprl-checkpoint";
+pub const CHECKPOINT_VERSION: u32 = 1;
+
+/// One row of `generations.csv`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GenerationRow {
+    pub generation: u32,
+    pub best: f64,
+    pub mean: f64,
+    pub median: f64,
+    pub worst: f64,
+}
+
+/// What a checkpoint holds.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Checkpoint {
+    pub format: String,
+    pub version: u32,
+    /// The resolved configuration the run was started with, as TOML.
+    pub config: String,
+    /// The next generation to evaluate.
+    pub generation: u32,
+    pub history: Vec<GenerationRow>,
+    /// The best individual of the last evaluated generation.
+    pub last_best: Option<ProgramDocument>,
+    pub population: Vec<ProgramDocument>,
+}
+
+/// Headline numbers of a finished run (`summary.json`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrainSummary {
+    pub seed: u64,
+    pub subnodes: u32,
+    pub generations: u32,
+    pub population: u32,
+    pub arena: String,
+    pub final_best: f64,
+    pub final_mean: f64,
+    pub best_ever: f64,
+}
+
+/// Progress of a run, as seen by a progress display.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    pub generation: u32,
+    pub generations: u32,
+    pub best: f64,
+    pub mean: f64,
+}
+
+/// How to run.
+pub struct TrainOptions<'a> {
+    /// Continue from `checkpoint.json` in the output directory if there is one.
+    pub resume: bool,
+    /// Called after every generation.
+    pub progress: &'a (dyn Fn(&Progress) + Sync),
+    /// Checked between generations: when set, a checkpoint is written and training stops with
+    /// [`Error::Interrupted`].
+    pub stop: Option<&'a AtomicBool>,
+}
+
+impl Default for TrainOptions<'_> {
+    fn default() -> Self {
+        TrainOptions {
+            resume: false,
+            progress: &|_| {},
+            stop: None,
+        }
+    }
+}
+
+/// The result of a finished run.
+#[derive(Clone, Debug)]
+pub struct TrainOutcome {
+    pub best: Program,
+    pub history: Vec<GenerationRow>,
+    pub summary: TrainSummary,
+}
+
+fn checkpoint_path(out: &Path) -> std::path::PathBuf {
+    out.join("checkpoint.json")
+}
+
+/// Loads `checkpoint.json` of `out` if it exists, checking it belongs to `config`.
+fn load_checkpoint(out: &Path, config_toml: &str) -> Result<Option<Checkpoint>> {
+    let path = checkpoint_path(out);
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = io::read_text(&path)?;
+    let shown = path.display().to_string();
+    let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| Error::InFile {
+        path: shown.clone(),
+        message: format!("not a valid checkpoint: {e}"),
+    })?;
+    if checkpoint.format != CHECKPOINT_FORMAT || checkpoint.version != CHECKPOINT_VERSION {
+        return Err(Error::InFile {
+            path: shown,
+            message: format!(
+                "format {:?} version {} is not a {CHECKPOINT_FORMAT:?} version {CHECKPOINT_VERSION} checkpoint",
+                checkpoint.format, checkpoint.version
+            ),
+        });
+    }
+    if checkpoint.config != config_toml {
+        return Err(Error::InFile {
+            path: shown,
+            message: "the checkpoint was made with a different configuration; resume with the same settings or choose another output directory".into(),
+        });
+    }
+    if checkpoint.history.len() != checkpoint.generation as usize {
+        return Err(Error::InFile {
+            path: shown,
+            message: format!(
+                "inconsistent checkpoint: generation {} with {} history rows",
+                checkpoint.generation,
+                checkpoint.history.len()
+            ),
+        });
+    }
+    Ok(Some(checkpoint))
+}
+
+fn load_programs(docs: Vec<ProgramDocument>, origin: &str) -> Result<Vec<Program>> {
+    docs.into_iter()
+        .enumerate()
+        .map(|(i, doc)| {
+            doc.into_program(wall::library())
+                .map_err(|source| Error::Program {
+                    path: format!("{origin} (individual {i})"),
+                    source,
+                })
+        })
+        .collect()
+}
+
+/// `generations.csv` text.
+pub fn generations_csv(history: &[GenerationRow]) -> String {
+    let mut s = String::from("generation,best,mean,median,worst\n");
+    for r in history {
+        s.push_str(&format!(
+            "{},{},{},{},{}\n",
+            r.generation, r.best, r.mean, r.median, r.worst
+        ));
+    }
+    s
+}
+
+/// The seconds of the first `generations` generations from an existing `timing.csv` (timing is
+/// kept out of the checkpoint so that the checkpoint is deterministic); NaN where unknown.
+fn previous_seconds(out: &Path, generations: u32) -> Vec<f64> {
+    let text = std::fs::read_to_string(out.join("timing.csv")).unwrap_or_default();
+    let mut seconds: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .filter_map(|line| line.split(',').nth(1)?.parse().ok())
+        .take(generations as usize)
+        .collect();
+    seconds.resize(generations as usize, f64::NAN);
+    seconds
+}
+
+fn timing_csv(seconds: &[f64]) -> String {
+    let mut s = String::from("generation,seconds\n");
+    for (g, t) in seconds.iter().enumerate() {
+        s.push_str(&format!("{g},{t:.4}\n"));
+    }
+    s
+}
+
+struct State {
+    run: Run,
+    history: Vec<GenerationRow>,
+    seconds: Vec<f64>,
+    last_best: Option<Program>,
+}
+
+fn save(out: &Path, config_toml: &str, state: &State) -> Result<()> {
+    let checkpoint = Checkpoint {
+        format: CHECKPOINT_FORMAT.into(),
+        version: CHECKPOINT_VERSION,
+        config: config_toml.to_string(),
+        generation: state.run.generation(),
+        history: state.history.clone(),
+        last_best: state.last_best.as_ref().map(Program::to_document),
+        population: state
+            .run
+            .population()
+            .iter()
+            .map(Program::to_document)
+            .collect(),
+    };
+    let json = serde_json::to_string(&checkpoint).expect("a checkpoint serialises");
+    // The CSVs first: a checkpoint never claims generations the CSV does not show.
+    io::write_atomic(
+        &out.join("generations.csv"),
+        generations_csv(&state.history).as_bytes(),
+    )?;
+    io::write_atomic(
+        &out.join("timing.csv"),
+        timing_csv(&state.seconds).as_bytes(),
+    )?;
+    io::write_atomic(&checkpoint_path(out), json.as_bytes())
+}
+
+/// Trains one run into `out`. See the module documentation for the files and the promises.
+pub fn train(
+    config: &ExperimentConfig,
+    arena: &Arena,
+    out: &Path,
+    options: &TrainOptions,
+) -> Result<TrainOutcome> {
+    config.validate()?;
+    io::create_dir(out)?;
+    let config_toml = config.to_toml();
+    let gnp_config = config.gnp();
+    let library = wall::library().clone();
+    let existing = load_checkpoint(out, &config_toml)?;
+    let mut state = match existing {
+        Some(_) if !options.resume => {
+            return Err(Error::Invalid(format!(
+                "{} already holds a run; pass --resume to continue it, or choose another --out",
+                out.display()
+            )));
+        }
+        Some(checkpoint) => {
+            let origin = checkpoint_path(out).display().to_string();
+            let population = load_programs(checkpoint.population, &origin)?;
+            let last_best = match checkpoint.last_best {
+                Some(doc) => Some(load_programs(vec![doc], &origin)?.remove(0)),
+                None => None,
+            };
+            State {
+                run: Run::resume(
+                    gnp_config,
+                    library,
+                    config.run.seed,
+                    checkpoint.generation,
+                    population,
+                ),
+                seconds: previous_seconds(out, checkpoint.generation),
+                history: checkpoint.history,
+                last_best,
+            }
+        }
+        None => State {
+            run: Run::new(gnp_config, library, config.run.seed),
+            history: Vec::new(),
+            seconds: Vec::new(),
+            last_best: None,
+        },
+    };
+    io::write_atomic(&out.join("config.toml"), config_toml.as_bytes())?;
+
+    let template = WallTask::new(arena, &config.sim, &config.task);
+    let generations = config.evolution.generations;
+    while !state.run.is_finished() {
+        if options.stop.is_some_and(|s| s.load(Ordering::SeqCst)) {
+            save(out, &config_toml, &state)?;
+            return Err(Error::Interrupted);
+        }
+        let started = Instant::now();
+        let report = state.run.advance(&template);
+        state.seconds.push(started.elapsed().as_secs_f64());
+        let s = report.stats;
+        state.history.push(GenerationRow {
+            generation: report.generation,
+            best: s.best,
+            mean: s.mean,
+            median: s.median,
+            worst: s.worst,
+        });
+        state.last_best = Some(report.best);
+        (options.progress)(&Progress {
+            generation: report.generation,
+            generations,
+            best: s.best,
+            mean: s.mean,
+        });
+        let done = state.run.generation();
+        if done % config.run.checkpoint_every == 0 || done == generations {
+            save(out, &config_toml, &state)?;
+        }
+    }
+    if state.history.is_empty() {
+        return Err(Error::Invalid(
+            "evolution.generations = 0: nothing to train".into(),
+        ));
+    }
+    let best = state
+        .last_best
+        .clone()
+        .expect("a finished run has evaluated a generation");
+    let last = *state.history.last().expect("non-empty history");
+    let summary = TrainSummary {
+        seed: config.run.seed,
+        subnodes: config.program.subnodes,
+        generations,
+        population: config.evolution.population,
+        arena: arena.name().to_string(),
+        final_best: last.best,
+        final_mean: last.mean,
+        best_ever: state
+            .history
+            .iter()
+            .map(|r| r.best)
+            .fold(f64::MIN, f64::max),
+    };
+    io::write_atomic(&out.join("best.json"), best.to_json_string().as_bytes())?;
+    io::write_atomic(
+        &out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)
+            .expect("a summary serialises")
+            .as_bytes(),
+    )?;
+    Ok(TrainOutcome {
+        best,
+        history: state.history,
+        summary,
+    })
+}
+
+/// Loads an individual file (`best.json`) for the wall-following task.
+pub fn load_individual(path: &Path) -> Result<Program> {
+    let text = io::read_text(path)?;
+    Program::from_json_str(&text, wall::library()).map_err(|source| Error::Program {
+        path: path.display().to_string(),
+        source,
+    })
+}

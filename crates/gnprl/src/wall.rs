@@ -1,0 +1,364 @@
+//! The wall-following task (SPEC §4, paper §3.1-3.3): where GNP meets the Khepera simulator.
+//!
+//! * Judgment `J_k` (k = 0..8): branch A (index 0) if sensor `k` reads `>= a`, else B (index 1),
+//!   with `a` in `[0, 1023]`. The program sees the *observed* readings (0 on a faulty sensor).
+//! * Processing `P0` sets the right wheel speed to `a`, `P1` the left, `a` in `[-10, 10]`; the
+//!   other wheel keeps its speed, and a step without processing repeats the previous speeds.
+//! * End of step: the robot moves one control period, then the reward of Eq. 1 is computed with
+//!   the speeds used and `C` from the true readings (or the observed ones, by configuration).
+//! * Faults follow a [`FaultSchedule`]: from a given step on, more sensors read 0.
+
+use crate::config::TaskConfig;
+use gnp::{Library, ParamRange, Task};
+use khepera::{Arena, Pose, SENSOR_COUNT, SensorSet, SimConfig, World};
+use std::fmt;
+use std::str::FromStr;
+use std::sync::LazyLock;
+
+/// Judgment `J_ID` judges sensor `ID`: 8 functions with thresholds in `[0, 1023]`; processing
+/// `P0`/`P1` set the right/left wheel to a speed in `[-10, 10]`; judgments have branches A and B.
+pub fn library() -> &'static Library {
+    static LIBRARY: LazyLock<Library> = LazyLock::new(|| {
+        Library::new(
+            vec![ParamRange::new(0, 1023); SENSOR_COUNT],
+            vec![ParamRange::new(-10, 10); 2],
+            2,
+        )
+        .expect("the wall-following library is valid")
+    });
+    &LIBRARY
+}
+
+/// Processing function IDs.
+pub const SET_RIGHT_WHEEL: usize = 0;
+pub const SET_LEFT_WHEEL: usize = 1;
+
+/// The speed part of Eq. 1: `(vR + vL)/20 × (1 − sqrt(|vR − vL| / 20))`.
+pub fn speed_term(right: i32, left: i32) -> f64 {
+    let sum = f64::from(right + left) / 20.0;
+    let turn = f64::from((right - left).abs()) / 20.0;
+    sum * (1.0 - turn.sqrt())
+}
+
+/// Eq. 1's `C`: 1 if all eight values are `< 1000` and at least one is `> 100`.
+pub fn near_a_wall(readings: &[u16; SENSOR_COUNT]) -> bool {
+    readings.iter().all(|&x| x < 1000) && readings.iter().any(|&x| x > 100)
+}
+
+/// Eq. 1 for one step.
+pub fn reward(right: i32, left: i32, readings: &[u16; SENSOR_COUNT]) -> f64 {
+    if near_a_wall(readings) {
+        speed_term(right, left)
+    } else {
+        0.0
+    }
+}
+
+/// When sensors fail: entry `(s, set)` makes the sensors of `set` faulty from 0-based step `s` on
+/// (the paper's step `s + 1`). Failures accumulate; a sensor never recovers within an episode.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct FaultSchedule {
+    entries: Vec<(u32, SensorSet)>,
+}
+
+/// The order in which the paper's sensors fail (§3.5).
+pub const PAPER_FAULT_ORDER: [usize; 5] = [2, 5, 6, 4, 7];
+
+impl FaultSchedule {
+    pub fn none() -> Self {
+        FaultSchedule::default()
+    }
+
+    /// Entries in any order; equal steps merge.
+    pub fn new(mut entries: Vec<(u32, SensorSet)>) -> Self {
+        entries.sort_by_key(|&(s, _)| s);
+        let mut merged: Vec<(u32, SensorSet)> = Vec::with_capacity(entries.len());
+        for (s, set) in entries {
+            match merged.last_mut() {
+                Some((last, acc)) if *last == s => *acc = acc.union(set),
+                _ => merged.push((s, set)),
+            }
+        }
+        FaultSchedule { entries: merged }
+    }
+
+    /// Simulation I: sensors 2, 5, 6, 4, 7 fail one more every `segment` steps (paper: 1000).
+    pub fn simulation_one(segment: u32) -> Self {
+        FaultSchedule::new(
+            PAPER_FAULT_ORDER
+                .iter()
+                .enumerate()
+                .map(|(i, &s)| (segment * (i as u32 + 1), SensorSet::from_bits(1 << s)))
+                .collect(),
+        )
+    }
+
+    /// Simulation II: the first `k` sensors of the paper's order fail together at step `at`
+    /// (paper: 500, i.e. from the 501st step).
+    pub fn simulation_two(k: usize, at: u32) -> Self {
+        let set = PAPER_FAULT_ORDER[..k.min(PAPER_FAULT_ORDER.len())]
+            .iter()
+            .fold(SensorSet::empty(), |acc, &s| {
+                acc.union(SensorSet::from_bits(1 << s))
+            });
+        FaultSchedule::new(vec![(at, set)])
+    }
+
+    /// The faulty sensors during 0-based step `step`.
+    pub fn faults_at(&self, step: u32) -> SensorSet {
+        self.entries
+            .iter()
+            .take_while(|&&(s, _)| s <= step)
+            .fold(SensorSet::empty(), |acc, &(_, set)| acc.union(set))
+    }
+
+    /// The entries: (first faulty step, sensors added).
+    pub fn entries(&self) -> &[(u32, SensorSet)] {
+        &self.entries
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+}
+
+/// Parses `"1000:2,2000:5"` or `"500:2+5+6"`: after `STEP` steps, the listed sensors fail too.
+impl FromStr for FaultSchedule {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        let text = text.trim();
+        if text.is_empty() || text == "none" {
+            return Ok(FaultSchedule::none());
+        }
+        let mut entries = Vec::new();
+        for entry in text.split(',') {
+            let (step, sensors) = entry.split_once(':').ok_or_else(|| {
+                format!(
+                    "fault entry {entry:?}: expected STEP:SENSORS, e.g. \"1000:2\" or \"500:2+5\""
+                )
+            })?;
+            let step: u32 = step.trim().parse().map_err(|_| {
+                format!("fault entry {entry:?}: step {step:?} is not a whole number")
+            })?;
+            let mut set = SensorSet::empty();
+            for s in sensors.split('+') {
+                let s = s.trim();
+                let index: usize = s
+                    .parse()
+                    .map_err(|_| format!("fault entry {entry:?}: sensor {s:?} is not a number"))?;
+                set = set
+                    .with(index)
+                    .map_err(|e| format!("fault entry {entry:?}: {e}"))?;
+            }
+            entries.push((step, set));
+        }
+        Ok(FaultSchedule::new(entries))
+    }
+}
+
+impl fmt::Display for FaultSchedule {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.entries.is_empty() {
+            return f.write_str("none");
+        }
+        for (i, (step, set)) in self.entries.iter().enumerate() {
+            if i > 0 {
+                f.write_str(",")?;
+            }
+            write!(f, "{step}:")?;
+            for (k, s) in set.iter().enumerate() {
+                if k > 0 {
+                    f.write_str("+")?;
+                }
+                write!(f, "{s}")?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One step of an episode, for traces and pictures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepTrace {
+    /// 0-based step.
+    pub step: u32,
+    /// Pose after the step's move.
+    pub pose: Pose,
+    pub left: i32,
+    pub right: i32,
+    pub reward: f64,
+    /// Faulty sensors during the step.
+    pub faults: SensorSet,
+}
+
+/// The wall-following task for one robot in one arena.
+#[derive(Clone, Debug)]
+pub struct WallTask<'a> {
+    arena: &'a Arena,
+    sim: SimConfig,
+    world: World<'a>,
+    schedule: FaultSchedule,
+    reward_from_true_sensors: bool,
+    left: i32,
+    right: i32,
+    step: u32,
+    trace: Option<Vec<StepTrace>>,
+}
+
+impl<'a> WallTask<'a> {
+    /// `sim` must be validated.
+    pub fn new(arena: &'a Arena, sim: &SimConfig, task: &TaskConfig) -> Self {
+        WallTask {
+            arena,
+            sim: sim.clone(),
+            world: World::new(arena, sim, 0),
+            schedule: FaultSchedule::none(),
+            reward_from_true_sensors: task.reward_from_true_sensors,
+            left: 0,
+            right: 0,
+            step: 0,
+            trace: None,
+        }
+    }
+
+    /// The same task with a fault schedule.
+    pub fn with_faults(mut self, schedule: FaultSchedule) -> Self {
+        self.world.set_faults(schedule.faults_at(0));
+        self.schedule = schedule;
+        self
+    }
+
+    /// Record a [`StepTrace`] per step from now on.
+    pub fn with_trace(mut self) -> Self {
+        self.trace = Some(Vec::new());
+        self
+    }
+
+    pub fn trace(&self) -> &[StepTrace] {
+        self.trace.as_deref().unwrap_or(&[])
+    }
+
+    pub fn world(&self) -> &World<'a> {
+        &self.world
+    }
+
+    pub fn world_mut(&mut self) -> &mut World<'a> {
+        &mut self.world
+    }
+
+    /// `C` of Eq. 1 at the current pose, from the true or the observed readings.
+    fn contact_factor(&mut self) -> bool {
+        if !self.world.any_wall_in_sensor_range() {
+            return false;
+        }
+        let mut any_near = false;
+        for sensor in 0..SENSOR_COUNT {
+            let x = if self.reward_from_true_sensors {
+                self.world.true_reading(sensor)
+            } else {
+                self.world.reading(sensor)
+            };
+            if x >= 1000 {
+                return false;
+            }
+            any_near |= x > 100;
+        }
+        any_near
+    }
+}
+
+impl Task for WallTask<'_> {
+    fn library(&self) -> &Library {
+        library()
+    }
+
+    fn reset(&mut self, seed: u64) {
+        self.world = World::new(self.arena, &self.sim, seed);
+        self.world.set_faults(self.schedule.faults_at(0));
+        self.left = 0;
+        self.right = 0;
+        self.step = 0;
+        if let Some(trace) = &mut self.trace {
+            trace.clear();
+        }
+    }
+
+    #[inline]
+    fn judge(&mut self, _agent: usize, function: usize, param: i32) -> usize {
+        usize::from(i32::from(self.world.reading(function)) < param)
+    }
+
+    #[inline]
+    fn process(&mut self, _agent: usize, function: usize, param: i32) {
+        match function {
+            SET_RIGHT_WHEEL => self.right = param,
+            _ => self.left = param,
+        }
+    }
+
+    fn end_step(&mut self, _agent: usize) -> f64 {
+        self.world.set_wheel_speeds(self.left, self.right);
+        self.world.step();
+        let speed = speed_term(self.right, self.left);
+        // C only matters when the speeds pay something: skip the eight readings otherwise.
+        let reward = if speed != 0.0 && self.contact_factor() {
+            speed
+        } else {
+            0.0
+        };
+        if let Some(trace) = &mut self.trace {
+            trace.push(StepTrace {
+                step: self.step,
+                pose: self.world.pose(),
+                left: self.left,
+                right: self.right,
+                reward,
+                faults: self.world.faults(),
+            });
+        }
+        self.step += 1;
+        if !self.schedule.is_empty() {
+            self.world.set_faults(self.schedule.faults_at(self.step));
+        }
+        reward
+    }
+}
+
+/// The fitness of driving with constant wheel speeds for `steps` steps, never sensing.
+pub fn open_loop_fitness(
+    arena: &Arena,
+    sim: &SimConfig,
+    task: &TaskConfig,
+    (left, right): (i32, i32),
+    steps: u32,
+    seed: u64,
+) -> f64 {
+    let mut wall = WallTask::new(arena, sim, task);
+    wall.reset(seed);
+    wall.left = left;
+    wall.right = right;
+    let total: f64 = (0..steps).map(|_| wall.end_step(0)).sum();
+    wall.fitness(total, steps)
+}
+
+/// The best open-loop controller of all 441 constant speed pairs: `(fitness, (left, right))`.
+/// Ties go to the first pair in (left, right) order.
+pub fn best_open_loop(
+    arena: &Arena,
+    sim: &SimConfig,
+    task: &TaskConfig,
+    steps: u32,
+    seed: u64,
+) -> (f64, (i32, i32)) {
+    let mut best = (f64::NEG_INFINITY, (0, 0));
+    for left in -10..=10 {
+        for right in -10..=10 {
+            let f = open_loop_fitness(arena, sim, task, (left, right), steps, seed);
+            if f > best.0 {
+                best = (f, (left, right));
+            }
+        }
+    }
+    best
+}

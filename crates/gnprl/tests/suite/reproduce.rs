@@ -1,0 +1,229 @@
+//! The whole experiment at a tiny size; claims computed from numbers.
+
+use super::{is_timing, snapshot};
+use gnprl::report::{
+    ConfigSummary, ExperimentSummary, MeanSd, PAPER_TABLE3, PAPER_TABLE4, Verdict, claims,
+    moving_average,
+};
+use gnprl::reproduce::{Plan, Preset, ReproduceOptions, reproduce};
+use std::path::Path;
+
+fn tiny_plan(runs: u32, subnodes: &[u32]) -> Plan {
+    let mut plan = Plan::new(Preset::Tiny);
+    plan.runs = runs;
+    plan.subnodes = subnodes.to_vec();
+    plan
+}
+
+fn run_in_pool(plan: &Plan, out: &Path, threads: usize) {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| reproduce(plan, out, &ReproduceOptions::default()).unwrap());
+}
+
+#[test]
+fn the_tiny_preset_runs_end_to_end_and_writes_every_file() {
+    let plan = Plan::new(Preset::Tiny);
+    let dir = tempfile::tempdir().unwrap();
+    let summary = reproduce(&plan, dir.path(), &ReproduceOptions::default()).unwrap();
+    assert_eq!(summary.configs.len(), 5);
+    for name in [
+        "table3.md",
+        "table4.md",
+        "report.md",
+        "results.json",
+        "config.toml",
+        "timing.json",
+        "fig8.svg",
+        "fig8.png",
+        "fig8.csv",
+        "fig9.svg",
+        "fig9.png",
+        "fig9.csv",
+        "fig10.svg",
+        "fig10.png",
+        "fig10.csv",
+    ] {
+        let path = dir.path().join(name);
+        assert!(
+            path.is_file() && std::fs::metadata(&path).unwrap().len() > 0,
+            "{name}"
+        );
+    }
+    for m in 1..=5 {
+        for r in 0..plan.runs {
+            let run = dir.path().join(format!("runs/m{m}/run{r:02}"));
+            for f in ["result.json", "best.json", "generations.csv", "rewards.csv"] {
+                assert!(run.join(f).is_file(), "{}/{f}", run.display());
+            }
+        }
+    }
+    let png = std::fs::read(dir.path().join("fig9.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let table3 = std::fs::read_to_string(dir.path().join("table3.md")).unwrap();
+    assert!(table3.contains("| No faulty sensor |") && table3.contains("(0.224)"));
+    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(report.contains("## Claims") && report.contains("Open-loop baseline"));
+}
+
+#[test]
+fn a_rerun_skips_finished_runs_and_ends_with_the_same_results() {
+    let plan = tiny_plan(1, &[1, 3]);
+    let dir = tempfile::tempdir().unwrap();
+    reproduce(&plan, dir.path(), &ReproduceOptions::default()).unwrap();
+    let first = snapshot(dir.path(), &is_timing);
+    // A finished run is not retrained: its files keep their modification time.
+    let result = dir.path().join("runs/m3/run00/result.json");
+    let modified = std::fs::metadata(&result).unwrap().modified().unwrap();
+    // A run whose result is lost is redone from its checkpoint.
+    std::fs::remove_file(dir.path().join("runs/m1/run00/result.json")).unwrap();
+    reproduce(&plan, dir.path(), &ReproduceOptions::default()).unwrap();
+    assert_eq!(
+        std::fs::metadata(&result).unwrap().modified().unwrap(),
+        modified
+    );
+    assert_eq!(snapshot(dir.path(), &is_timing), first);
+}
+
+#[test]
+fn one_and_two_threads_write_byte_identical_results() {
+    let plan = tiny_plan(2, &[1, 2]);
+    let one = tempfile::tempdir().unwrap();
+    let two = tempfile::tempdir().unwrap();
+    run_in_pool(&plan, one.path(), 1);
+    run_in_pool(&plan, two.path(), 2);
+    let a = snapshot(one.path(), &is_timing);
+    let b = snapshot(two.path(), &is_timing);
+    assert_eq!(a.len(), b.len());
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{name} differs between 1 and 2 threads");
+    }
+}
+
+/// A summary holding the paper's own numbers (and a training order as §3.4 describes it).
+fn paper_summary() -> ExperimentSummary {
+    let finals = [0.20, 0.25, 0.22, 0.18, 0.15];
+    ExperimentSummary {
+        preset: "synthetic".into(),
+        runs: 10,
+        population: 600,
+        generations: 500,
+        steps: 1000,
+        arena: "default".into(),
+        open_loop: 0.05,
+        open_loop_speeds: (10, 9),
+        configs: (1..=5u32)
+            .map(|m| {
+                let col = m as usize - 1;
+                ConfigSummary {
+                    subnodes: m,
+                    runs: 10,
+                    final_best: MeanSd::exact(finals[col]),
+                    best_per_generation: vec![MeanSd::exact(finals[col])],
+                    sim1: PAPER_TABLE3.iter().map(|r| MeanSd::exact(r[col])).collect(),
+                    sim2: PAPER_TABLE4.iter().map(|r| MeanSd::exact(r[col])).collect(),
+                    sim1_curve: vec![0.1; 6],
+                    sim2_k5_curve: vec![0.1; 2],
+                }
+            })
+            .collect(),
+    }
+}
+
+fn verdict_of(summary: &ExperimentSummary, id: &str) -> Verdict {
+    claims(summary)
+        .into_iter()
+        .find(|c| c.id == id)
+        .unwrap_or_else(|| panic!("no claim {id}"))
+        .verdict
+}
+
+fn set_sim1(s: &mut ExperimentSummary, m: u32, row: usize, v: f64) {
+    s.configs[m as usize - 1].sim1[row].mean = v;
+}
+
+fn set_sim2(s: &mut ExperimentSummary, m: u32, row: usize, v: f64) {
+    s.configs[m as usize - 1].sim2[row].mean = v;
+}
+
+#[test]
+fn the_papers_own_numbers_agree_with_every_claim() {
+    let summary = paper_summary();
+    for claim in claims(&summary) {
+        assert_eq!(
+            claim.verdict,
+            Verdict::Agrees,
+            "{}: {}",
+            claim.id,
+            claim.ours
+        );
+    }
+}
+
+/// Each claim flips to "disagrees" when the numbers say so.
+#[test]
+fn each_claim_flips_when_its_numbers_change() {
+    type Edit = fn(&mut ExperimentSummary);
+    let cases: [(&str, Edit); 10] = [
+        ("sgnp-best-no-fault-sim1", |s| set_sim1(s, 3, 0, 0.3)),
+        ("sgnp-best-no-fault-sim2", |s| set_sim2(s, 2, 0, 0.25)),
+        ("sgnp-falls-steeply", |s| set_sim1(s, 1, 1, 0.220)),
+        ("gnprl-beats-sgnp-sim1", |s| set_sim1(s, 5, 3, 0.050)),
+        ("gnprl-beats-sgnp-sim2", |s| set_sim2(s, 3, 4, 0.060)),
+        ("gnprl-degrades-gracefully", |s| set_sim1(s, 1, 5, 0.200)),
+        ("training-2-3-beat-sgnp", |s| {
+            s.configs[2].final_best.mean = 0.19
+        }),
+        ("training-4-5-below-sgnp", |s| {
+            s.configs[3].final_best.mean = 0.21
+        }),
+        ("four-subnodes-best-5-faults-sim1", |s| {
+            set_sim1(s, 3, 5, 0.2)
+        }),
+        ("four-subnodes-best-5-faults-sim2", |s| {
+            set_sim2(s, 1, 5, 0.2)
+        }),
+    ];
+    for (id, edit) in cases {
+        let mut summary = paper_summary();
+        assert_eq!(
+            verdict_of(&summary, id),
+            Verdict::Agrees,
+            "{id} before the edit"
+        );
+        edit(&mut summary);
+        assert_eq!(
+            verdict_of(&summary, id),
+            Verdict::Disagrees,
+            "{id} after the edit"
+        );
+    }
+}
+
+#[test]
+fn claims_needing_a_missing_configuration_are_not_tested() {
+    let mut summary = paper_summary();
+    summary.configs.retain(|c| c.subnodes != 4);
+    assert_eq!(
+        verdict_of(&summary, "four-subnodes-best-5-faults-sim1"),
+        Verdict::NotTested
+    );
+    assert_eq!(
+        verdict_of(&summary, "gnprl-beats-sgnp-sim1"),
+        Verdict::NotTested
+    );
+    assert_eq!(
+        verdict_of(&summary, "sgnp-best-no-fault-sim1"),
+        Verdict::Agrees
+    );
+}
+
+#[test]
+fn moving_average_is_trailing() {
+    assert_eq!(
+        moving_average(&[1.0, 3.0, 5.0, 7.0], 2),
+        vec![1.0, 2.0, 4.0, 6.0]
+    );
+}

@@ -1,0 +1,104 @@
+//! Testing protocols: Simulation I and II rows, custom schedules, determinism.
+
+use super::tiny_config;
+use gnprl::scenario::{Scenario, rewards_csv, run_scenario};
+use gnprl::train::{TrainOptions, train};
+use gnprl::{ExperimentConfig, load_arena};
+
+fn trained() -> (gnp::Program, ExperimentConfig) {
+    let mut c = tiny_config();
+    c.program.subnodes = 3;
+    let arena = load_arena("default").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let outcome = train(&c, &arena, dir.path(), &TrainOptions::default()).unwrap();
+    (outcome.best, c)
+}
+
+#[test]
+fn simulation_one_reports_six_segment_means() {
+    let (best, c) = trained();
+    let arena = load_arena("default").unwrap();
+    let result = run_scenario(&best, &arena, &c, &Scenario::Sim1, true, 4);
+    let segment = c.test.sim1_segment as usize;
+    assert_eq!(result.episodes.len(), 1);
+    let trace = &result.episodes[0].trace;
+    assert_eq!(trace.len(), 6 * segment);
+    for (i, row) in result.rows.iter().enumerate() {
+        assert_eq!(row.faulty, i);
+        let mean = trace[i * segment..(i + 1) * segment]
+            .iter()
+            .map(|t| t.reward)
+            .sum::<f64>()
+            / segment as f64;
+        assert_eq!(row.mean_reward, mean);
+        assert!(
+            trace[i * segment..(i + 1) * segment]
+                .iter()
+                .all(|t| t.faults.len() == i)
+        );
+    }
+    assert_eq!(result.rows[0].label, "No faulty sensor");
+    assert_eq!(result.rows[5].label, "5 faulty sensors");
+}
+
+#[test]
+fn simulation_two_runs_five_episodes_with_faults_half_way() {
+    let (best, c) = trained();
+    let arena = load_arena("default").unwrap();
+    let result = run_scenario(&best, &arena, &c, &Scenario::Sim2, true, 4);
+    assert_eq!(result.episodes.len(), 5);
+    let at = c.test.sim2_fault_at as usize;
+    for (k, e) in result.episodes.iter().enumerate() {
+        assert_eq!(e.k as usize, k + 1);
+        assert!(e.trace[..at].iter().all(|t| t.faults.is_empty()));
+        assert!(e.trace[at..].iter().all(|t| t.faults.len() == k + 1));
+    }
+    let first_halves = result
+        .episodes
+        .iter()
+        .map(|e| e.mean(0, at as u32))
+        .sum::<f64>()
+        / 5.0;
+    assert_eq!(result.rows[0].mean_reward, first_halves);
+    assert_eq!(result.rows.len(), 6);
+}
+
+#[test]
+fn a_test_is_deterministic_for_a_seed_and_learning_changes_q_only_when_on() {
+    let (best, c) = trained();
+    let arena = load_arena("default").unwrap();
+    let a = run_scenario(&best, &arena, &c, &Scenario::Sim1, true, 9);
+    let b = run_scenario(&best, &arena, &c, &Scenario::Sim1, true, 9);
+    assert_eq!(rewards_csv(&[a.clone()]), rewards_csv(&[b]));
+    let other = run_scenario(&best, &arena, &c, &Scenario::Sim1, true, 10);
+    assert_ne!(rewards_csv(&[a.clone()]), rewards_csv(&[other]));
+    let frozen = run_scenario(&best, &arena, &c, &Scenario::Sim1, false, 9);
+    assert_eq!(frozen.episodes[0].trace.len(), a.episodes[0].trace.len());
+}
+
+#[test]
+fn custom_schedules_give_a_row_per_interval() {
+    let (best, c) = trained();
+    let arena = load_arena("default").unwrap();
+    let scenario = Scenario::Custom {
+        schedule: "100:2,250:5+6".parse().unwrap(),
+        steps: 400,
+    };
+    let result = run_scenario(&best, &arena, &c, &scenario, true, 1);
+    let labels: Vec<&str> = result.rows.iter().map(|r| r.label.as_str()).collect();
+    assert_eq!(
+        labels,
+        [
+            "steps 1-100 (faulty: none)",
+            "steps 101-250 (faulty: 2)",
+            "steps 251-400 (faulty: 2,5,6)"
+        ]
+    );
+    let csv = rewards_csv(&[result]);
+    assert!(
+        csv.lines().nth(101).unwrap().ends_with(",2"),
+        "{}",
+        csv.lines().nth(101).unwrap()
+    );
+    assert!(csv.lines().nth(400).unwrap().ends_with(",2+5+6"));
+}

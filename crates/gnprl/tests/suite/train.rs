@@ -1,0 +1,138 @@
+//! Training: improvement, files, checkpoints and byte-identical resume.
+
+use super::{is_timing, snapshot, tiny_config};
+use gnprl::reproduce::set_population;
+use gnprl::train::{Progress, TrainOptions, load_individual, train};
+use gnprl::{Error, ExperimentConfig, load_arena};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+fn small() -> ExperimentConfig {
+    let mut c = tiny_config();
+    set_population(&mut c, 16);
+    c.evolution.generations = 5;
+    c.run.checkpoint_every = 2;
+    c.run.seed = 11;
+    c
+}
+
+#[test]
+fn a_few_generations_raise_the_best_fitness_above_the_initial_population() {
+    let mut c = tiny_config();
+    set_population(&mut c, 60);
+    c.evolution.generations = 8;
+    c.episode.steps = 300;
+    c.run.seed = 5;
+    let arena = load_arena("default").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let outcome = train(&c, &arena, dir.path(), &TrainOptions::default()).unwrap();
+    let first = outcome.history[0].best;
+    let last = outcome.history.last().unwrap().best;
+    assert!(last > first, "best fitness {first} -> {last}");
+    assert!(outcome.history.last().unwrap().mean > outcome.history[0].mean);
+}
+
+#[test]
+fn training_writes_its_files_and_the_best_individual_loads() {
+    let c = small();
+    let arena = load_arena("default").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let outcome = train(&c, &arena, dir.path(), &TrainOptions::default()).unwrap();
+    for f in [
+        "config.toml",
+        "generations.csv",
+        "timing.csv",
+        "checkpoint.json",
+        "best.json",
+        "summary.json",
+    ] {
+        assert!(dir.path().join(f).is_file(), "{f} missing");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("generations.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 5);
+    assert!(csv.starts_with("generation,best,mean,median,worst\n"));
+    let best = load_individual(&dir.path().join("best.json")).unwrap();
+    assert_eq!(best, outcome.best);
+    assert_eq!(best.subnodes(), c.program.subnodes);
+    let written = std::fs::read_to_string(dir.path().join("config.toml")).unwrap();
+    assert_eq!(
+        ExperimentConfig::from_toml_str(&written, "config.toml").unwrap(),
+        c
+    );
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left behind");
+}
+
+/// Trains `config` into a fresh directory, stopping after each generation in `stops`, resuming
+/// each time; returns the directory.
+fn train_with_stops(config: &ExperimentConfig, stops: &[u32]) -> tempfile::TempDir {
+    let arena = load_arena(&config.task.arena).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    for (i, &stop_after) in stops.iter().enumerate() {
+        let stop = AtomicBool::new(false);
+        let progress = |p: &Progress| {
+            if p.generation + 1 == stop_after {
+                stop.store(true, Ordering::SeqCst);
+            }
+        };
+        let options = TrainOptions {
+            resume: i > 0,
+            progress: &progress,
+            stop: Some(&stop),
+        };
+        let result = train(config, &arena, dir.path(), &options);
+        assert!(
+            matches!(result, Err(Error::Interrupted)),
+            "stop after {stop_after}: {result:?}"
+        );
+    }
+    train(
+        config,
+        &arena,
+        dir.path(),
+        &TrainOptions {
+            resume: !stops.is_empty(),
+            ..TrainOptions::default()
+        },
+    )
+    .unwrap();
+    dir
+}
+
+#[test]
+fn interrupted_and_resumed_training_gives_byte_identical_files() {
+    let c = small();
+    let straight = snapshot(train_with_stops(&c, &[]).path(), &is_timing);
+    // Stops between checkpoints (1, 3) and right on them (2, 4).
+    for stops in [vec![1], vec![2], vec![3, 4], vec![1, 2, 3]] {
+        let resumed = snapshot(train_with_stops(&c, &stops).path(), &is_timing);
+        assert_eq!(
+            straight.iter().map(|(n, _)| n).collect::<Vec<_>>(),
+            resumed.iter().map(|(n, _)| n).collect::<Vec<_>>()
+        );
+        for ((name, a), (_, b)) in straight.iter().zip(&resumed) {
+            assert!(a == b, "{name} differs after stops {stops:?}");
+        }
+    }
+}
+
+#[test]
+fn an_existing_run_is_not_overwritten_without_resume() {
+    let c = small();
+    let arena = load_arena("default").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    train(&c, &arena, dir.path(), &TrainOptions::default()).unwrap();
+    let err = train(&c, &arena, dir.path(), &TrainOptions::default()).unwrap_err();
+    assert!(err.to_string().contains("pass --resume"), "{err}");
+    let mut other = c.clone();
+    other.learning.alpha = 0.5;
+    let options = TrainOptions {
+        resume: true,
+        ..TrainOptions::default()
+    };
+    let err = train(&other, &arena, dir.path(), &options).unwrap_err();
+    assert!(err.to_string().contains("different configuration"), "{err}");
+}

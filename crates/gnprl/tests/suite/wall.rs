@@ -1,0 +1,248 @@
+//! The wall-following task: Eq. 1, C, faults, a scripted wall follower.
+
+use gnp::{ExecParams, NodeId, Program, ProgramConfig, Task, run_episode, seed};
+use gnprl::ExperimentConfig;
+use gnprl::config::TaskConfig;
+use gnprl::wall::{self, FaultSchedule, WallTask, reward, speed_term};
+use khepera::{Arena, Pose, SensorSet, SimConfig};
+
+fn readings(values: &[(usize, u16)]) -> [u16; 8] {
+    let mut r = [0; 8];
+    for &(i, v) in values {
+        r[i] = v;
+    }
+    r
+}
+
+fn check(right: i32, left: i32, sensors: &[(usize, u16)], expected: f64) {
+    let got = reward(right, left, &readings(sensors));
+    assert!(
+        (got - expected).abs() < 1e-12,
+        "reward({right}, {left}, {sensors:?}) = {got}, expected {expected}"
+    );
+}
+
+#[test]
+fn reward_on_hand_computed_cases() {
+    check(10, 10, &[(5, 500)], 1.0); // straight at full speed beside a wall
+    check(10, -10, &[(5, 500)], 0.0); // spinning in place
+    check(-10, -10, &[(5, 500)], -1.0); // backwards
+    check(-4, -6, &[(0, 300)], -0.5 * (1.0 - 0.1f64.sqrt()));
+    // (10 + 6)/20 × (1 − sqrt(4/20))
+    check(10, 6, &[(1, 101)], 0.8 * (1.0 - 0.2f64.sqrt()));
+    check(10, 10, &[(2, 100)], 0.0); // exactly 100 is not "more than 100"
+    check(10, 10, &[(2, 101)], 1.0);
+    check(10, 10, &[(2, 1000), (5, 500)], 0.0); // exactly 1000 is not "less than 1000"
+    check(10, 10, &[(2, 999), (5, 500)], 1.0);
+    check(10, 10, &[], 0.0); // all zero: nothing near
+    assert_eq!(speed_term(0, 0), 0.0);
+}
+
+/// The square room with the robot heading +x, 1 cm from the bottom wall's surface.
+fn beside_wall() -> Arena {
+    let square = Arena::builtin("square").unwrap();
+    let surface = square.walls()[0].thickness / 2.0;
+    let y = surface + khepera::BODY_RADIUS + 0.01;
+    square
+        .with_start(Pose {
+            x: 0.2,
+            y,
+            theta: 0.0,
+        })
+        .expect("a free pose")
+}
+
+fn straight_program() -> Program {
+    // start -> P(right = 10) -> P(left = 10) -> P(right = 10) ...: both wheels at 10 from step 1.
+    let shape = ProgramConfig {
+        judgment_nodes: 0,
+        processing_nodes: 2,
+        subnodes: 1,
+    };
+    let mut p = Program::blank(&shape, wall::library());
+    p.set_subnode(NodeId(1), 0, wall::SET_RIGHT_WHEEL as u32, 10, &[NodeId(2)]);
+    p.set_subnode(NodeId(2), 0, wall::SET_LEFT_WHEEL as u32, 10, &[NodeId(1)]);
+    p.set_start_next(NodeId(1));
+    p.validate(wall::library()).unwrap();
+    p
+}
+
+#[test]
+fn a_scripted_program_driving_along_a_wall_earns_what_the_formula_predicts() {
+    let arena = beside_wall();
+    let config = ExperimentConfig::default();
+    let mut task = WallTask::new(&arena, &config.sim, &config.task).with_trace();
+    task.reset(3);
+    let mut params = ExecParams::from_config(&config.gnp());
+    params.steps = 100; // 100 × 4.8 mm: stays clear of the far wall
+    let mut program = straight_program();
+    let outcome = run_episode(&mut program, &mut task, &params, &mut seed::rng(1), &mut ());
+    // Both wheels at 10 in every step and the right side sensor seeing the wall: 1.0 per step.
+    assert_eq!(outcome.fitness, 1.0);
+    let trace = task.trace();
+    assert_eq!(trace.len(), 100);
+    let travelled = trace[99].pose.x - 0.2;
+    assert!(
+        (travelled - 100.0 * 0.075 * 0.064).abs() < 1e-9,
+        "{travelled}"
+    );
+}
+
+#[test]
+fn wheel_speeds_persist_through_steps_without_processing() {
+    let arena = beside_wall();
+    let config = ExperimentConfig::default();
+    // start -> P(right=10) -> P(left=10) -> J1 -> J1' ... ten judgments per step afterwards.
+    let shape = ProgramConfig {
+        judgment_nodes: 2,
+        processing_nodes: 2,
+        subnodes: 1,
+    };
+    let mut p = Program::blank(&shape, wall::library());
+    p.set_subnode(NodeId(3), 0, 0, 10, &[NodeId(4)]);
+    p.set_subnode(NodeId(4), 0, 1, 10, &[NodeId(1)]);
+    p.set_subnode(NodeId(1), 0, 0, 0, &[NodeId(2), NodeId(2)]);
+    p.set_subnode(NodeId(2), 0, 0, 0, &[NodeId(1), NodeId(1)]);
+    p.set_start_next(NodeId(3));
+    let mut task = WallTask::new(&arena, &config.sim, &config.task).with_trace();
+    task.reset(1);
+    let mut params = ExecParams::from_config(&config.gnp());
+    params.steps = 20;
+    run_episode(&mut p, &mut task, &params, &mut seed::rng(1), &mut ());
+    assert!(task.trace().iter().all(|t| (t.left, t.right) == (10, 10)));
+    assert!(task.trace().iter().all(|t| t.reward == 1.0));
+}
+
+#[test]
+fn faulty_sensors_read_zero_to_the_program_but_the_reward_uses_the_truth() {
+    let arena = beside_wall();
+    let sim = SimConfig {
+        sensor_noise: false,
+        ..SimConfig::default()
+    };
+    // Sensors 4 (−45°) and 5 (−85°) are the ones that see the wall on the right.
+    let faulty = FaultSchedule::new(vec![(0, SensorSet::from_indices(&[4, 5]).unwrap())]);
+    let mut task = WallTask::new(&arena, &sim, &TaskConfig::default()).with_faults(faulty.clone());
+    task.reset(1);
+    let truth = task.world_mut().true_reading(5);
+    assert!(
+        truth > 100 && truth < 1000,
+        "sensor 5 sees the wall: {truth}"
+    );
+    assert_eq!(task.world_mut().reading(5), 0);
+    // J5 with threshold 1: the faulty sensor reads 0 < 1, so branch B (index 1).
+    assert_eq!(task.judge(0, 5, 1), 1);
+    task.process(0, wall::SET_RIGHT_WHEEL, 10);
+    task.process(0, wall::SET_LEFT_WHEEL, 10);
+    assert_eq!(task.end_step(0), 1.0, "C from the true readings");
+
+    let observed = TaskConfig {
+        reward_from_true_sensors: false,
+        ..TaskConfig::default()
+    };
+    let mut task = WallTask::new(&arena, &sim, &observed).with_faults(faulty);
+    task.reset(1);
+    task.process(0, wall::SET_RIGHT_WHEEL, 10);
+    task.process(0, wall::SET_LEFT_WHEEL, 10);
+    assert_eq!(
+        task.end_step(0),
+        0.0,
+        "C from the observed readings sees no wall"
+    );
+}
+
+#[test]
+fn fault_schedules_accumulate_from_their_step() {
+    let s = FaultSchedule::simulation_one(1000);
+    assert_eq!(s.faults_at(999), SensorSet::empty());
+    assert_eq!(s.faults_at(1000), SensorSet::from_indices(&[2]).unwrap());
+    assert_eq!(s.faults_at(2999), SensorSet::from_indices(&[2, 5]).unwrap());
+    assert_eq!(
+        s.faults_at(5000),
+        SensorSet::from_indices(&[2, 5, 6, 4, 7]).unwrap()
+    );
+    let two = FaultSchedule::simulation_two(3, 500);
+    assert_eq!(two.faults_at(499), SensorSet::empty());
+    assert_eq!(
+        two.faults_at(500),
+        SensorSet::from_indices(&[2, 5, 6]).unwrap()
+    );
+    let parsed: FaultSchedule = "2000:5,1000:2+3".parse().unwrap();
+    assert_eq!(parsed.to_string(), "1000:2+3,2000:5");
+    assert_eq!(
+        parsed.faults_at(2000),
+        SensorSet::from_indices(&[2, 3, 5]).unwrap()
+    );
+    for bad in ["1000", "x:2", "1000:9", "1000:a"] {
+        assert!(
+            bad.parse::<FaultSchedule>().is_err(),
+            "{bad} should not parse"
+        );
+    }
+}
+
+#[test]
+fn the_schedule_switches_faults_mid_episode() {
+    let arena = beside_wall();
+    let config = ExperimentConfig::default();
+    let schedule: FaultSchedule = "10:5".parse().unwrap();
+    let mut task = WallTask::new(&arena, &config.sim, &config.task)
+        .with_faults(schedule)
+        .with_trace();
+    task.reset(1);
+    let mut params = ExecParams::from_config(&config.gnp());
+    params.steps = 20;
+    run_episode(
+        &mut straight_program(),
+        &mut task,
+        &params,
+        &mut seed::rng(1),
+        &mut (),
+    );
+    let trace = task.trace();
+    assert!(trace[..10].iter().all(|t| t.faults.is_empty()));
+    assert!(trace[10..].iter().all(|t| t.faults.contains(5)));
+    assert!(
+        trace.iter().all(|t| t.reward == 1.0),
+        "reward from the truth"
+    );
+}
+
+#[test]
+fn ramming_a_wall_earns_nothing() {
+    // SPEC §4b: a robot driving head-on into a wall and stuck there earns 0 per step.
+    let square = Arena::builtin("square").unwrap();
+    let arena = square
+        .with_start(Pose {
+            x: 0.9,
+            y: 0.5,
+            theta: 0.0,
+        })
+        .unwrap();
+    let config = ExperimentConfig::default();
+    let mut task = WallTask::new(&arena, &config.sim, &config.task).with_trace();
+    task.reset(2);
+    let mut params = ExecParams::from_config(&config.gnp());
+    params.steps = 200;
+    run_episode(
+        &mut straight_program(),
+        &mut task,
+        &params,
+        &mut seed::rng(1),
+        &mut (),
+    );
+    let tail = &task.trace()[100..];
+    assert!(
+        tail.iter().all(|t| t.reward == 0.0),
+        "stuck at the wall must earn 0"
+    );
+}
+
+#[test]
+fn the_open_loop_baseline_tries_every_pair() {
+    let arena = beside_wall();
+    let config = ExperimentConfig::default();
+    let (best, speeds) = wall::best_open_loop(&arena, &config.sim, &config.task, 100, 1);
+    // Straight at full speed along the wall pays 1.0 for 100 steps: nothing beats it.
+    assert_eq!((best, speeds), (1.0, (10, 10)));
+}

@@ -1,0 +1,3 @@
+//! The gnprl test suite: one binary, one module per area.
+
+mod suite;

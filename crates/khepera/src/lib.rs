@@ -1,0 +1,60 @@
+//! A fast, deterministic 2D kinematic simulator of a Khepera I robot, in place of WEBOTS.
+//!
+//! # Brief overview
+//! - [`Arena`]: walls (segments with a thickness), round obstacles and a start pose, read from a
+//!   TOML file and validated ([`arena`] documents the format); three are built in
+//!   ([`Arena::builtin_names`]). Immutable, with a uniform grid for culling.
+//! - [`World`]: one robot in one arena. Set wheel speeds, [`World::step`] one control period,
+//!   read the eight IR sensors ([`World::readings`]; faulty sensors read 0, the true readings stay
+//!   available). Cheap to create, `Send`, allocation-free in `step` and the readings.
+//! - [`SimConfig`]: control period, sub-steps, sensor range and noise, with units and defaults.
+//! - [`SensorSet`]: a set of sensor indices, e.g. the faulty ones.
+//!
+//! The numbers are those of WEBOTS' Khepera1 model (SPEC §4b): metres, seconds, radians (degrees
+//! only in files and tables), robot frame x forward, y left.
+//!
+//! # What this crate never does
+//! It knows nothing of controllers, programs or rewards: it moves a disc and casts rays. A run is a
+//! pure function of (arena, config, noise seed, the sequence of wheel speeds and fault sets): there
+//! is no global or thread-local state, and sensor noise is counter-based (a function of the seed, the
+//! step counter and the sensor index), so reading sensors in another order or skipping some does not
+//! change any value.
+//!
+//! # Module map
+//! - `geometry`: vectors, capsules (a wall is a capsule, an obstacle a zero-length one), ray casts.
+//! - `kinematics`: [`Pose`] and the exact arc motion of the differential drive.
+//! - `sensors`: sensor mounts, the response curve, [`SensorSet`].
+//! - `noise`: the counter-based Gaussian.
+//! - `grid`: the culling grid.
+//! - `arena`: the file format, validation and the built-in arenas.
+//! - `config`: [`SimConfig`].
+//! - `world`: [`World`], collisions and lazy sensing.
+
+pub mod arena;
+mod config;
+mod geometry;
+mod grid;
+mod kinematics;
+mod noise;
+mod sensors;
+mod world;
+
+pub use arena::{Arena, ArenaError, Obstacle, Wall};
+pub use config::{SimConfig, SimConfigError};
+pub use grid::GRID_REACH;
+pub use kinematics::{Pose, body_speeds, normalize_angle};
+pub use sensors::{SENSOR_MOUNTS, SensorIndexError, SensorMount, SensorSet, SensorSetParseError};
+pub use world::{SensorRay, World};
+
+/// Number of IR sensors.
+pub const SENSOR_COUNT: usize = 8;
+/// Largest sensor reading (an obstacle at the ray origin).
+pub const MAX_READING: u16 = 1023;
+/// Radius of the robot's body disc, metres.
+pub const BODY_RADIUS: f64 = 0.0285;
+/// Radius of a wheel, metres.
+pub const WHEEL_RADIUS: f64 = 0.0075;
+/// Distance between the wheels, metres.
+pub const AXLE_LENGTH: f64 = 0.052;
+/// Largest wheel speed magnitude, speed units (1 unit = 1 rad/s of wheel rotation = 0.0075 m/s).
+pub const MAX_WHEEL_SPEED: i32 = 10;

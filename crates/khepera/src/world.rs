@@ -1,0 +1,467 @@
+//! [`World`]: one robot in one arena — motion with collisions, lazy culled sensing, faults.
+//!
+//! # Per step
+//! [`World::step`] moves the robot for one control period. If no shape is within reach of the
+//! step's motion (the arc length `|v| dt` is below the clearance to the nearest surface), the whole
+//! period is one exact arc. Otherwise the period is cut into `substeps` exact arcs, and after each the
+//! centre is pushed out of every overlapping shape along the contact normal to exactly the contact
+//! distance (frictionless: the tangential part of the motion survives, so a robot driving into a wall
+//! at an angle slides along it).
+//!
+//! # Sensing
+//! Readings are computed on first request and cached until the pose changes. The first request of a
+//! step collects the *near list*: copies of the shapes whose surface is within
+//! `BODY_RADIUS + max(sensor_range, MIN_MOTION_REACH)` of the centre, taken from the arena's grid
+//! cell. Rays and collisions test only those. The buffer is allocated once per world and reused, so
+//! `step` and the readings never allocate.
+//!
+//! # Invariants
+//! - After `step`, the robot overlaps no shape: centre-to-core distance >= contact distance - 1e-12
+//!   (provided it did not overlap before the step; a pose set inside a shape is pushed out).
+//! - `near` is valid for the pose `near_at`; it holds every shape whose surface is within
+//!   `near_reach` of `near_at` (and possibly a few more).
+//! - Noise is a function of `(noise_seed, steps, sensor)` only, so reading order never matters.
+
+use crate::arena::Arena;
+use crate::config::SimConfig;
+use crate::geometry::{Shape, Vec2};
+use crate::grid::GRID_REACH;
+use crate::kinematics::{Motion, Pose, body_speeds};
+use crate::noise::standard_normal;
+use crate::sensors::{SENSOR_MOUNTS, SensorSet, quantise, response};
+use crate::{BODY_RADIUS, MAX_WHEEL_SPEED, SENSOR_COUNT};
+
+/// The near list always reaches at least this far beyond the body (metres), so that it also covers
+/// every shape the robot can touch within a step or two even when the sensor range is tiny.
+const MIN_MOTION_REACH: f64 = 0.02;
+
+/// Push-out passes per sub-step before giving up on a pocket the body does not fit in (then the
+/// centre stays where the sub-step began).
+const MAX_PUSH_PASSES: usize = 16;
+
+/// Overlap smaller than this (metres) counts as contact. A push lands on the contact distance up to
+/// rounding; without the tolerance the next pass would see that rounding as overlap and push again.
+const CONTACT_TOLERANCE: f64 = 1e-12;
+
+/// Steps between recomputing the heading's cosine and sine from the angle (see
+/// `Motion::advance_turning`); a power of two.
+const RESYNC_PERIOD: u64 = 256;
+
+/// Number of distinct turns per period: `right - left` ranges over `-20..=20`.
+const TURNS: usize = 4 * MAX_WHEEL_SPEED as usize + 1;
+
+/// One sensor's ray in the world frame, for pictures and diagnostics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorRay {
+    /// Start of the ray, on the body edge, metres.
+    pub origin: [f64; 2],
+    /// Unit direction.
+    pub direction: [f64; 2],
+    /// Distance from the origin to the first hit if it is within the sensor range, metres.
+    pub hit: Option<f64>,
+}
+
+/// Simulation parameters a world reads in its hot paths.
+#[derive(Clone, Copy, Debug)]
+struct Params {
+    dt: f64,
+    substeps: u32,
+    noise: bool,
+    range: f64,
+    noise_at_range: f64,
+    near_reach: f64,
+    /// The near list must be taken from all shapes: `near_reach` exceeds the grid's reach.
+    unculled: bool,
+    /// Cosine and sine of the turn over a whole period, by `right - left + 20`.
+    turn_period: [(f64, f64); TURNS],
+    /// The same over one sub-step.
+    turn_substep: [(f64, f64); TURNS],
+}
+
+/// One robot in one arena. Cheap to create (one small allocation), `Send`, borrows the arena.
+#[derive(Clone, Debug)]
+pub struct World<'a> {
+    arena: &'a Arena,
+    params: Params,
+    noise_seed: u64,
+    motion: Motion,
+    left: i32,
+    right: i32,
+    steps: u64,
+    faults: SensorSet,
+    /// Ray origin and direction of each sensor, robot frame.
+    rays: [(Vec2, Vec2); SENSOR_COUNT],
+    near: Vec<Shape>,
+    near_valid: bool,
+    near_at: Vec2,
+    /// Smallest surface distance from `near_at` over all shapes, capped at `near_reach`, metres.
+    nearest_surface: f64,
+    /// Bit i set: `readings[i]` holds the true reading of sensor i at the current pose and step.
+    cached: u8,
+    readings: [u16; SENSOR_COUNT],
+}
+
+impl<'a> World<'a> {
+    /// A robot at `arena.start()`, wheels stopped, no faults, step counter 0. `noise_seed` fixes
+    /// the sensor noise (ignored when noise is off).
+    ///
+    /// # Panics
+    /// If `config` does not pass [`SimConfig::validate`] (validate it where it is read).
+    pub fn new(arena: &'a Arena, config: &SimConfig, noise_seed: u64) -> World<'a> {
+        if let Err(e) = config.validate() {
+            panic!("invalid SimConfig: {e}");
+        }
+        let near_reach = BODY_RADIUS + config.sensor_range.max(MIN_MOTION_REACH);
+        let h = config.control_period / f64::from(config.substeps);
+        let turn_table = |dt: f64| -> [(f64, f64); TURNS] {
+            std::array::from_fn(|k| {
+                let (_, omega) = body_speeds(0, k as i32 - 2 * MAX_WHEEL_SPEED);
+                let (s, c) = (omega * dt).sin_cos();
+                (c, s)
+            })
+        };
+        let params = Params {
+            dt: config.control_period,
+            substeps: config.substeps,
+            noise: config.sensor_noise && config.noise_at_range > 0.0,
+            range: config.sensor_range,
+            noise_at_range: config.noise_at_range,
+            near_reach,
+            unculled: near_reach > GRID_REACH,
+            turn_period: turn_table(config.control_period),
+            turn_substep: turn_table(h),
+        };
+        let rays = SENSOR_MOUNTS.map(|m| {
+            (
+                Vec2::from_array(m.ray_origin()),
+                Vec2::from_array(m.direction()),
+            )
+        });
+        World {
+            arena,
+            params,
+            noise_seed,
+            motion: Motion::new(arena.start()),
+            left: 0,
+            right: 0,
+            steps: 0,
+            faults: SensorSet::empty(),
+            rays,
+            near: Vec::with_capacity(arena.shapes().len()),
+            near_valid: false,
+            near_at: Vec2::default(),
+            nearest_surface: 0.0,
+            cached: 0,
+            readings: [0; SENSOR_COUNT],
+        }
+    }
+
+    /// The arena.
+    pub fn arena(&self) -> &'a Arena {
+        self.arena
+    }
+
+    /// The current pose; the heading is normalised to `(-pi, pi]`.
+    pub fn pose(&self) -> Pose {
+        self.motion.pose()
+    }
+
+    /// Puts the robot at `pose` (heading normalised). Does not check for overlap: a pose inside a
+    /// shape is pushed out by the next [`World::step`] that moves into contact.
+    pub fn set_pose(&mut self, pose: Pose) {
+        self.motion = Motion::new(pose);
+        self.invalidate();
+    }
+
+    /// Sets the wheel speeds in speed units (rad/s of wheel rotation), each clamped to `[-10, 10]`.
+    pub fn set_wheel_speeds(&mut self, left: i32, right: i32) {
+        self.left = left.clamp(-MAX_WHEEL_SPEED, MAX_WHEEL_SPEED);
+        self.right = right.clamp(-MAX_WHEEL_SPEED, MAX_WHEEL_SPEED);
+    }
+
+    /// `(left, right)` wheel speeds, speed units.
+    pub fn wheel_speeds(&self) -> (i32, i32) {
+        (self.left, self.right)
+    }
+
+    /// Number of [`World::step`] calls so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Makes exactly these sensors faulty: they read 0 from now on (their true readings go on).
+    pub fn set_faults(&mut self, faults: SensorSet) {
+        self.faults = faults;
+    }
+
+    /// The faulty sensors.
+    pub fn faults(&self) -> SensorSet {
+        self.faults
+    }
+
+    /// Moves the robot for one control period at the current wheel speeds, resolves collisions and
+    /// advances the step counter (which also draws fresh noise).
+    pub fn step(&mut self) {
+        let (v, omega) = body_speeds(self.left, self.right);
+        let dt = self.params.dt;
+        let reach = v.abs() * dt;
+        let k = (self.right - self.left + 2 * MAX_WHEEL_SPEED) as usize;
+        if reach > 0.0 || omega != 0.0 {
+            self.ensure_near();
+            // Strictly below the clearance: the body cannot reach any surface during this step.
+            if reach < self.nearest_surface - BODY_RADIUS {
+                self.motion
+                    .advance_turning(v, omega, dt, self.params.turn_period[k]);
+            } else {
+                let n = self.params.substeps;
+                let h = dt / f64::from(n);
+                for _ in 0..n {
+                    let before = Vec2::new(self.motion.x, self.motion.y);
+                    self.motion
+                        .advance_turning(v, omega, h, self.params.turn_substep[k]);
+                    self.resolve_contacts(before);
+                }
+            }
+        }
+        self.steps += 1;
+        if self.steps % RESYNC_PERIOD == 0 {
+            self.motion.resync();
+        }
+        self.invalidate();
+    }
+
+    /// What sensor `sensor` reads if it works: the response to the nearest hit with noise (if on),
+    /// `0..=1023`. Computed on first request per step and pose, then cached.
+    ///
+    /// # Panics
+    /// If `sensor >= 8`.
+    #[inline]
+    pub fn true_reading(&mut self, sensor: usize) -> u16 {
+        assert!(
+            sensor < SENSOR_COUNT,
+            "sensor index {sensor} out of range 0..8"
+        );
+        if self.cached & (1 << sensor) == 0 {
+            self.ensure_near();
+            self.readings[sensor] = self.compute_reading(sensor, &self.near);
+            self.cached |= 1 << sensor;
+        }
+        self.readings[sensor]
+    }
+
+    /// What sensor `sensor` reports: 0 if it is faulty, else [`World::true_reading`].
+    ///
+    /// # Panics
+    /// If `sensor >= 8`.
+    #[inline]
+    pub fn reading(&mut self, sensor: usize) -> u16 {
+        if self.faults.contains(sensor) {
+            0
+        } else {
+            self.true_reading(sensor)
+        }
+    }
+
+    /// All eight true readings.
+    pub fn true_readings(&mut self) -> [u16; SENSOR_COUNT] {
+        std::array::from_fn(|i| self.true_reading(i))
+    }
+
+    /// All eight observed readings (faulty sensors read 0).
+    pub fn readings(&mut self) -> [u16; SENSOR_COUNT] {
+        std::array::from_fn(|i| self.reading(i))
+    }
+
+    /// Whether any shape's surface is within sensor range of some ray. Cheap (no ray is cast);
+    /// `false` guarantees that every true reading is 0.
+    pub fn any_wall_in_sensor_range(&mut self) -> bool {
+        self.ensure_near();
+        self.nearest_surface < BODY_RADIUS + self.params.range
+    }
+
+    /// The eight true readings computed against every shape of the arena, without the grid: the
+    /// reference the culling is tested against. Same noise as [`World::true_readings`]. Slow.
+    pub fn true_readings_unculled(&self) -> [u16; SENSOR_COUNT] {
+        let all = self.arena.shapes();
+        std::array::from_fn(|i| self.compute_reading(i, all))
+    }
+
+    /// Sensor `sensor`'s ray in the world frame with its hit (for pictures).
+    ///
+    /// # Panics
+    /// If `sensor >= 8`.
+    pub fn sensor_ray(&mut self, sensor: usize) -> SensorRay {
+        assert!(
+            sensor < SENSOR_COUNT,
+            "sensor index {sensor} out of range 0..8"
+        );
+        self.ensure_near();
+        let (o, u) = self.ray_world(sensor);
+        let t = nearest_hit(&self.near, o, u, self.params.range);
+        SensorRay {
+            origin: [o.x, o.y],
+            direction: [u.x, u.y],
+            hit: (t < self.params.range).then_some(t),
+        }
+    }
+
+    /// Distance from the robot's centre to the nearest surface of any shape, metres, or `None` if
+    /// none is within `BODY_RADIUS + sensor range` (used by tests; 0 means touching).
+    pub fn clearance(&mut self) -> Option<f64> {
+        self.ensure_near();
+        let d = self.nearest_surface;
+        (d < self.params.near_reach).then_some(d - BODY_RADIUS)
+    }
+
+    fn invalidate(&mut self) {
+        self.near_valid = false;
+        self.cached = 0;
+    }
+
+    fn centre(&self) -> Vec2 {
+        Vec2::new(self.motion.x, self.motion.y)
+    }
+
+    /// Makes `near` valid for the current centre.
+    #[inline]
+    fn ensure_near(&mut self) {
+        let p = self.centre();
+        if !self.near_valid || self.near_at != p {
+            self.collect_near(p);
+        }
+    }
+
+    /// Makes `near` hold every shape the body at `p` could overlap. A shape left out of `near` has
+    /// its surface at least `near_reach` from `near_at`, hence at least `near_reach - |p - near_at|`
+    /// from `p`; that is >= the body radius while `|p - near_at| <= near_reach - BODY_RADIUS`.
+    #[inline]
+    fn ensure_near_covers_contacts(&mut self, p: Vec2) {
+        let slack = self.params.near_reach - BODY_RADIUS;
+        if !self.near_valid || (p - self.near_at).norm_sq() > slack * slack {
+            self.collect_near(p);
+        }
+    }
+
+    fn collect_near(&mut self, p: Vec2) {
+        let shapes = self.arena.shapes();
+        let reach = self.params.near_reach;
+        self.near.clear();
+        let mut nearest = reach;
+        let mut consider = |s: &Shape, near: &mut Vec<Shape>| {
+            let q = s.closest_core_point(p);
+            let d2 = (p - q).norm_sq();
+            let limit = reach + s.radius;
+            // Squared test first: most listed shapes are out of reach and need no square root.
+            if d2 < limit * limit {
+                // Capacity is the arena's shape count: this push never allocates.
+                near.push(*s);
+                nearest = nearest.min(d2.sqrt() - s.radius);
+            }
+        };
+        if self.params.unculled {
+            for s in shapes {
+                consider(s, &mut self.near);
+            }
+        } else {
+            for &k in self.arena.grid().near(p) {
+                consider(&shapes[k as usize], &mut self.near);
+            }
+        }
+        self.nearest_surface = nearest;
+        self.near_at = p;
+        self.near_valid = true;
+    }
+
+    /// Pushes the centre out of every overlapping shape until none overlaps; `before` is the centre
+    /// at the start of the sub-step (free of overlap), used for the direction of a push from a centre
+    /// exactly on a core, and as the fallback if the pushes do not settle.
+    fn resolve_contacts(&mut self, before: Vec2) {
+        for _ in 0..MAX_PUSH_PASSES {
+            // Each pass starts from a near list that covers the current centre, so a pass without a
+            // push proves that no shape of the arena overlaps.
+            let mut p = self.centre();
+            self.ensure_near_covers_contacts(p);
+            let mut pushed = false;
+            for s in &self.near {
+                let q = s.closest_core_point(p);
+                let contact = BODY_RADIUS + s.radius;
+                let d = p - q;
+                let d2 = d.norm_sq();
+                let inner = contact - CONTACT_TOLERANCE;
+                if d2 < inner * inner {
+                    let dist = d2.sqrt();
+                    let normal = if dist > 0.0 {
+                        d * (1.0 / dist)
+                    } else {
+                        let back = before - q;
+                        if back.norm_sq() > 0.0 {
+                            back * (1.0 / back.norm())
+                        } else if s.len > 0.0 {
+                            s.n
+                        } else {
+                            Vec2::new(1.0, 0.0)
+                        }
+                    };
+                    p = q + normal * contact;
+                    pushed = true;
+                }
+            }
+            if !pushed {
+                return;
+            }
+            self.motion.x = p.x;
+            self.motion.y = p.y;
+        }
+        // The body does not fit where the motion leads (a pocket narrower than the robot): stay.
+        self.motion.x = before.x;
+        self.motion.y = before.y;
+    }
+
+    /// Ray origin and direction of `sensor` in the world frame.
+    #[inline]
+    fn ray_world(&self, sensor: usize) -> (Vec2, Vec2) {
+        let (o, u) = self.rays[sensor];
+        let (c, s) = (self.motion.cos, self.motion.sin);
+        (self.centre() + o.rotated(c, s), u.rotated(c, s))
+    }
+
+    /// The true reading of `sensor` against `shapes` (noise included if on).
+    #[inline]
+    fn compute_reading(&self, sensor: usize, shapes: &[Shape]) -> u16 {
+        let range = self.params.range;
+        let (o, u) = self.ray_world(sensor);
+        let d = nearest_hit(shapes, o, u, range);
+        // Most rays miss: skip the response, the noise and the rounding.
+        if d >= range {
+            return 0;
+        }
+        let mut value = response(d, range);
+        if value > 0.0 && self.params.noise {
+            let std = self.params.noise_at_range * (d / range) * value;
+            value += std * standard_normal(self.noise_seed, self.steps, sensor);
+        }
+        quantise(value)
+    }
+}
+
+/// Distance along the ray `o + t u` to the nearest of `shapes`, or infinity beyond `range`.
+#[inline]
+fn nearest_hit(shapes: &[Shape], o: Vec2, u: Vec2, range: f64) -> f64 {
+    let mut best = f64::INFINITY;
+    for s in shapes {
+        best = best.min(s.ray_hit(o, u, range));
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn assert_send<T: Send>() {}
+
+    #[test]
+    fn world_is_send() {
+        assert_send::<World<'static>>();
+    }
+}

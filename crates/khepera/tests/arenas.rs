@@ -1,0 +1,194 @@
+//! Arena files: malformed ones each give their own clear error; the built-in arenas load,
+//! validate and round-trip through TOML.
+
+use khepera::{Arena, Pose, World};
+
+use crate::config;
+
+const START: &str = "[start]\nx = 0.5\ny = 0.5\ntheta_deg = 0.0\n";
+const WALL: &str = "[[walls]]\na = [0.0, 0.0]\nb = [1.0, 0.0]\nthickness = 0.01\n";
+
+/// `text` must fail to load with a message containing `expected`.
+fn check(text: &str, expected: &str) {
+    match Arena::from_toml_str(text) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(
+                msg.contains(expected),
+                "message {msg:?} lacks {expected:?} for:\n{text}"
+            );
+        }
+    }
+}
+
+#[test]
+fn malformed_arena_files_give_their_own_clear_errors() {
+    // TOML syntax, with the line.
+    check("name = \"x\"\n[start\nx = 1", "line 2");
+    // Unknown keys, at the top and in an entry.
+    check(
+        &format!("name = \"x\"\ncolour = \"red\"\n{START}{WALL}"),
+        "unknown field `colour`",
+    );
+    check(
+        &format!("name = \"x\"\n{START}[[walls]]\na = [0.0, 0.0]\nb = [1.0, 0.0]\nthick = 0.01\n"),
+        "unknown field `thick`",
+    );
+    // Missing keys and wrong types.
+    check(&format!("name = \"x\"\n{WALL}"), "missing field `start`");
+    check(
+        &format!("name = \"x\"\n{START}[[walls]]\na = [0.0, 0.0]\nb = [1.0, 0.0]\n"),
+        "missing field `thickness`",
+    );
+    check(
+        &format!("name = \"x\"\n{START}[[walls]]\na = [0.0]\nb = [1.0, 0.0]\nthickness = 0.01\n"),
+        "line 7",
+    );
+    check(
+        &format!("name = \"x\"\n{START}[[obstacles]]\ncenter = [0.1, 0.1]\nradius = \"big\"\n"),
+        "line 8",
+    );
+    // Semantic errors name the entry and the value.
+    check(
+        &format!(
+            "name = \"x\"\n{START}{WALL}[[walls]]\na = [0.2, 0.5]\nb = [0.2, 0.5]\nthickness = 0.01\n"
+        ),
+        "wall 1: zero length (a = b = [0.2, 0.5])",
+    );
+    check(
+        &format!(
+            "name = \"x\"\n{START}[[walls]]\na = [0.0, nan]\nb = [1.0, 0.0]\nthickness = 0.01\n"
+        ),
+        "wall 0: a[1] is not finite (NaN)",
+    );
+    check(
+        &format!(
+            "name = \"x\"\n{START}[[walls]]\na = [0.0, 0.0]\nb = [inf, 0.0]\nthickness = 0.01\n"
+        ),
+        "wall 0: b[0] is not finite (inf)",
+    );
+    check(
+        &format!(
+            "name = \"x\"\n{START}[[walls]]\na = [0.0, 0.0]\nb = [1.0, 0.0]\nthickness = 0.0\n"
+        ),
+        "wall 0: thickness must be > 0, got 0",
+    );
+    check(
+        &format!(
+            "name = \"x\"\n{START}[[obstacles]]\ncenter = [0.1, 0.1]\nradius = 0.02\n[[obstacles]]\ncenter = [0.9, 0.9]\nradius = -0.1\n"
+        ),
+        "obstacle 1: radius must be > 0, got -0.1",
+    );
+    check(
+        &format!("name = \"x\"\n{START}"),
+        "arena has no walls or obstacles",
+    );
+    check(
+        &format!("name = \"  \"\n{START}{WALL}"),
+        "arena name must not be empty",
+    );
+    check(
+        &format!("name = \"x\"\n[start]\nx = 0.5\ny = nan\ntheta_deg = 0.0\n{WALL}"),
+        "start: y is not finite (NaN)",
+    );
+    check(
+        &format!(
+            "name = \"x\"\n[start]\nx = 0.5\ny = 0.51\ntheta_deg = 0.0\n{WALL}{WALL}[[walls]]\na = [0.0, 0.5]\nb = [1.0, 0.5]\nthickness = 0.01\n"
+        ),
+        "start pose overlaps wall 2 (distance 0.010 m < 0.0285 m + half thickness 0.005 m)",
+    );
+    check(
+        &format!("name = \"x\"\n{START}{WALL}[[obstacles]]\ncenter = [0.55, 0.5]\nradius = 0.03\n"),
+        "start pose overlaps obstacle 0 (distance 0.050 m < 0.0285 m + radius 0.03 m)",
+    );
+}
+
+#[test]
+fn touching_at_the_start_is_allowed() {
+    let text = format!("name = \"x\"\n[start]\nx = 0.5\ny = 0.0335\ntheta_deg = 0.0\n{WALL}");
+    assert!(Arena::from_toml_str(&text).is_ok());
+}
+
+#[test]
+fn the_built_in_arenas_load_validate_and_round_trip() {
+    assert_eq!(Arena::builtin_names(), &["default", "square", "maze"]);
+    for name in Arena::builtin_names() {
+        let arena = Arena::builtin(name).unwrap();
+        assert_eq!(arena.name(), *name);
+        assert!(!arena.description().is_empty(), "{name} has no description");
+        let text = arena.to_toml_string();
+        let again = Arena::from_toml_str(&text)
+            .unwrap_or_else(|e| panic!("{name} does not round-trip: {e}\n{text}"));
+        assert_eq!(again, arena);
+        assert_eq!(again.walls(), arena.walls());
+        assert_eq!(again.obstacles(), arena.obstacles());
+        assert_eq!(again.start(), arena.start());
+        // Everything lies inside the bounds.
+        let (lo, hi) = arena.bounds();
+        for w in arena.walls() {
+            for p in [w.a, w.b] {
+                assert!(p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1]);
+            }
+        }
+        // A world starts at the start pose.
+        let world = World::new(&arena, &config(true), 1);
+        assert_eq!(world.pose().x, arena.start().x);
+        assert!(Arena::by_name_or_path(name).is_ok());
+    }
+    assert!(Arena::builtin("nope").is_none());
+}
+
+#[test]
+fn the_default_arena_is_a_one_metre_room_with_inner_walls_and_obstacles() {
+    let arena = Arena::builtin("default").unwrap();
+    let (lo, hi) = arena.bounds();
+    assert!(
+        (hi[0] - lo[0] - 1.01).abs() < 1e-9 && (hi[1] - lo[1] - 1.01).abs() < 1e-9,
+        "{lo:?} {hi:?}"
+    );
+    assert!(arena.walls().len() > 4, "no inner walls");
+    assert!((2..=4).contains(&arena.obstacles().len()));
+}
+
+#[test]
+fn with_start_validates_the_new_pose() {
+    let arena = Arena::builtin("square").unwrap();
+    let moved = arena
+        .with_start(Pose::from_degrees(0.5, 0.5, 90.0))
+        .unwrap();
+    assert_eq!(moved.start(), Pose::from_degrees(0.5, 0.5, 90.0));
+    assert_eq!(moved.walls(), arena.walls());
+    let e = arena
+        .with_start(Pose::from_degrees(0.01, 0.5, 0.0))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("start pose overlaps wall 3"), "{e}");
+    let e = arena
+        .with_start(Pose {
+            x: f64::INFINITY,
+            y: 0.5,
+            theta: 0.0,
+        })
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("start: x is not finite (inf)"), "{e}");
+}
+
+#[test]
+fn loading_by_path_reports_a_missing_file() {
+    let e = Arena::by_name_or_path("/nonexistent/arena.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("cannot read arena file /nonexistent/arena.toml"),
+        "{e}"
+    );
+    let dir = std::env::temp_dir().join(format!("khepera-arena-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("square.toml");
+    std::fs::write(&path, Arena::builtin("square").unwrap().to_toml_string()).unwrap();
+    let loaded = Arena::by_name_or_path(path.to_str().unwrap()).unwrap();
+    assert_eq!(loaded, Arena::builtin("square").unwrap());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,0 +1,46 @@
+//! The pictures of gnprl: line charts, grids of line charts and arena pictures, written as SVG or PNG.
+//!
+//! # Brief overview
+//! * [`LineChart`] with its [`Series`]: curves over a common x axis (fitness per generation), with
+//!   optional shaded spread bands and labelled vertical markers (sensor-failure times). Drawn alone by
+//!   [`line_chart`] or as a grid of panels under one title by [`panels`].
+//! * [`ArenaPicture`]: a [`khepera::Arena`] to scale (walls as capsules of their thickness, obstacles
+//!   as discs, the start pose as an arrow) with a trajectory, labelled markers, the robot and its
+//!   sensor rays laid over it. Drawn by [`arena`].
+//!
+//! # Invariants
+//! * This crate only draws: it never runs a simulation or an evolution, and it reads no files.
+//! * The file's extension picks the format (`.svg` or `.png`, case-insensitive); anything else is
+//!   [`PlotError::UnsupportedExtension`]. Every file is written atomically: the picture is rendered in
+//!   memory, written to `<path>.tmp` beside the target and renamed over it, so an interrupted run never
+//!   leaves half a picture (and never a `.tmp` file after an error it could report).
+//!   Missing parent directories are created.
+//! * Series `i` of a chart always gets colour [`PALETTE`]`[i % 8]` (Okabe-Ito, colour-blind
+//!   friendly): pass configurations in the same order everywhere and they keep their colour.
+//! * Text uses the DejaVu Sans font embedded in this crate (family `"sans-serif"`); no system font
+//!   library is needed or consulted.
+//! * Non-finite coordinates (NaN, ±inf) are skipped, never drawn and never allowed to break the axes.
+//! * The only process-wide state is plotters' font table, into which the embedded font is registered
+//!   once (idempotent; plotters requires it).
+//!
+//! # Module map
+//! - `chart`: [`LineChart`], [`line_chart`], [`panels`]; clipping, bands, legend placement.
+//! - `arena`: [`ArenaPicture`], [`arena`]; capsules, discs, the equal-aspect frame.
+//! - `style`: [`PALETTE`], text sizes that scale with the picture, tick labels.
+//! - `output`: extension to format, in-memory rendering, the atomic write, font registration.
+//! - `crisp`: a bitmap backend wrapper drawing evenly spaced PNG text.
+//! - `error`: [`PlotError`].
+
+#![warn(missing_docs)]
+
+mod arena;
+mod chart;
+mod crisp;
+mod error;
+mod output;
+mod style;
+
+pub use arena::{ArenaPicture, arena};
+pub use chart::{LineChart, Series, line_chart, panels};
+pub use error::PlotError;
+pub use style::{PALETTE, palette_color};
