@@ -162,10 +162,10 @@ struct TrajectoryArgs {
 
 #[derive(Args)]
 struct ReproduceArgs {
-    /// Size: quick (minutes, the default), paper (N = 600, 500 generations, 10 runs), tiny (seconds)
+    /// Size: quick (N = 200, 150 generations, 5 runs: minutes; the default), paper (N = 600, 500 generations, 10 runs), tiny (seconds)
     #[arg(long, default_value = "quick", value_parser = ["tiny", "quick", "paper"])]
     preset: String,
-    /// Runs per configuration [quick: 3, paper: 10]
+    /// Runs per configuration [quick: 5, tiny: 2, paper: 10]
     #[arg(long, value_name = "R")]
     runs: Option<u32>,
     /// Configurations to run, as subnode counts [default: 1,2,3,4,5]
@@ -513,8 +513,7 @@ fn trajectory_command(args: TrajectoryArgs) -> anyhow::Result<()> {
         .ok_or_else(|| anyhow!("the scenario ran no episode"))?;
     let mean = episode.rewards().sum::<f64>() / episode.trace.len().max(1) as f64;
     let title = format!(
-        "{} — {} subnodes, {} ({} steps, mean reward {mean:.3})",
-        args.individual.display(),
+        "{} subnodes, {} ({} steps, mean reward {mean:.3})",
         program.subnodes(),
         match &scenario {
             Scenario::Sim1 => "Simulation I".to_string(),

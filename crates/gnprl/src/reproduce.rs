@@ -63,7 +63,7 @@ impl Preset {
     pub fn runs(self) -> u32 {
         match self {
             Preset::Tiny => 2,
-            Preset::Quick => 3,
+            Preset::Quick => 5,
             Preset::Paper => 10,
         }
     }
@@ -82,8 +82,8 @@ impl Preset {
                 c.test.sim2_fault_at = 100;
             }
             Preset::Quick => {
-                set_population(&mut c, 150);
-                c.evolution.generations = 100;
+                set_population(&mut c, 200);
+                c.evolution.generations = 150;
             }
             Preset::Paper => {}
         }
