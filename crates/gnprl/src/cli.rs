@@ -49,6 +49,17 @@ enum Command {
     Arena(ArenaCommand),
     /// Print the eight IR readings of a robot at a pose, as one line of integers
     Sense(SenseArgs),
+    /// Measure speed: simulator and episode steps/s on one core, seconds per generation, scaling
+    Bench(BenchArgs),
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Short measurements and no scaling series (about 15 s instead of a few minutes)
+    #[arg(long)]
+    quick: bool,
+    #[arg(long, value_name = "NAME|PATH", default_value = "default")]
+    arena: String,
 }
 
 /// Flags that override configuration keys.
@@ -259,6 +270,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Reproduce(args) => reproduce_command(args),
         Command::Arena(cmd) => arena_command(cmd),
         Command::Sense(args) => sense_command(args),
+        Command::Bench(args) => {
+            let arena = load_arena(&args.arena)?;
+            gnprl::bench::all(&arena, args.quick, &mut |f| println!("{f}"));
+            Ok(())
+        }
     }
 }
 
@@ -281,6 +297,11 @@ fn layered(base: &ExperimentConfig, file: Option<&Path>) -> Result<ExperimentCon
     };
     let text = io::read_text(path)?;
     let shown = path.display().to_string();
+    // Read the file on its own first, so that syntax errors and unknown keys point at its lines.
+    let _: ExperimentConfig = toml::from_str(&text).map_err(|e| Error::Toml {
+        path: shown.clone(),
+        message: e.to_string(),
+    })?;
     let overlay: toml::Table = toml::from_str(&text).map_err(|e| Error::Toml {
         path: shown.clone(),
         message: e.to_string(),

@@ -16,6 +16,7 @@
 //! * Every file is written atomically ([`io::write_atomic`]).
 //! * Errors name the file, key or value at fault ([`Error`]).
 
+pub mod bench;
 pub mod config;
 pub mod error;
 pub mod figures;

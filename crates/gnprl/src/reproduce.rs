@@ -285,6 +285,7 @@ pub fn reproduce(plan: &Plan, out: &Path, options: &ReproduceOptions) -> Result<
     plan.validate()?;
     let arena = crate::load_arena(&plan.config.task.arena)?;
     io::create_dir(out)?;
+    io::remove_stale_temps(out)?;
     let started = Instant::now();
     io::write_atomic(&out.join("config.toml"), plan.config.to_toml().as_bytes())?;
 

@@ -241,6 +241,7 @@ pub fn train(
 ) -> Result<TrainOutcome> {
     config.validate()?;
     io::create_dir(out)?;
+    io::remove_stale_temps(out)?;
     let config_toml = config.to_toml();
     let gnp_config = config.gnp();
     let library = wall::library().clone();
