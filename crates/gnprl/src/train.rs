@@ -118,36 +118,44 @@ fn load_checkpoint(out: &Path, config_toml: &str) -> Result<Option<Checkpoint>> 
     }
     let text = io::read_text(&path)?;
     let shown = path.display().to_string();
-    let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| Error::InFile {
-        path: shown.clone(),
-        message: format!("not a valid checkpoint: {e}"),
-    })?;
-    if checkpoint.format != CHECKPOINT_FORMAT || checkpoint.version != CHECKPOINT_VERSION {
-        return Err(Error::InFile {
-            path: shown,
-            message: format!(
-                "format {:?} version {} is not a {CHECKPOINT_FORMAT:?} version {CHECKPOINT_VERSION} checkpoint",
-                checkpoint.format, checkpoint.version
-            ),
-        });
-    }
+    let checkpoint = Checkpoint::parse(&text, &shown)?;
     if checkpoint.config != config_toml {
         return Err(Error::InFile {
             path: shown,
             message: "the checkpoint was made with a different configuration; resume with the same settings or choose another output directory".into(),
         });
     }
-    if checkpoint.history.len() != checkpoint.generation as usize {
-        return Err(Error::InFile {
-            path: shown,
-            message: format!(
+    Ok(Some(checkpoint))
+}
+
+impl Checkpoint {
+    /// Parses a checkpoint and checks its format, version and consistency (`origin` names the
+    /// file in errors). The individuals are validated when the run resumes.
+    pub fn parse(text: &str, origin: &str) -> Result<Checkpoint> {
+        let invalid = |message: String| Error::InFile {
+            path: origin.to_string(),
+            message,
+        };
+        let checkpoint: Checkpoint = serde_json::from_str(text)
+            .map_err(|e| invalid(format!("not a valid checkpoint: {e}")))?;
+        if checkpoint.format != CHECKPOINT_FORMAT || checkpoint.version != CHECKPOINT_VERSION {
+            return Err(invalid(format!(
+                "format {:?} version {} is not a {CHECKPOINT_FORMAT:?} version {CHECKPOINT_VERSION} checkpoint",
+                checkpoint.format, checkpoint.version
+            )));
+        }
+        if checkpoint.history.len() != checkpoint.generation as usize {
+            return Err(invalid(format!(
                 "inconsistent checkpoint: generation {} with {} history rows",
                 checkpoint.generation,
                 checkpoint.history.len()
-            ),
-        });
+            )));
+        }
+        if checkpoint.population.is_empty() {
+            return Err(invalid("the checkpoint holds no individuals".into()));
+        }
+        Ok(checkpoint)
     }
-    Ok(Some(checkpoint))
 }
 
 fn load_programs(docs: Vec<ProgramDocument>, origin: &str) -> Result<Vec<Program>> {
@@ -256,6 +264,19 @@ pub fn train(
         Some(checkpoint) => {
             let origin = checkpoint_path(out).display().to_string();
             let population = load_programs(checkpoint.population, &origin)?;
+            let p = &config.program;
+            if let Some(i) = population.iter().position(|x| {
+                (x.judgment_nodes(), x.processing_nodes(), x.subnodes())
+                    != (p.judgment_nodes, p.processing_nodes, p.subnodes)
+            }) {
+                return Err(Error::InFile {
+                    path: origin,
+                    message: format!(
+                        "individual {i} does not have the configured shape ({} judgment, {} processing nodes, {} subnodes)",
+                        p.judgment_nodes, p.processing_nodes, p.subnodes
+                    ),
+                });
+            }
             let last_best = match checkpoint.last_best {
                 Some(doc) => Some(load_programs(vec![doc], &origin)?.remove(0)),
                 None => None,

@@ -1,6 +1,8 @@
 //! Shared helpers.
 
 mod cli;
+mod interrupt;
+mod loaders;
 mod reproduce;
 mod scenario;
 mod train;
