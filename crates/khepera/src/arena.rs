@@ -100,7 +100,7 @@ pub enum ArenaError {
     NotFinite {
         /// "wall 0", "obstacle 2" or "start".
         entry: String,
-        /// "a[1]", "thickness", "theta_deg", ...
+        /// `a[1]`, `thickness`, `theta_deg`, ...
         field: String,
         /// The value.
         value: f64,
@@ -160,9 +160,9 @@ pub struct Arena {
 }
 
 impl PartialEq for Arena {
-    /// Equal when the data are (the grid follows from them).
+    /// Equal when the data are (the start pose, the shapes and the grid follow from them).
     fn eq(&self, other: &Arena) -> bool {
-        self.file == other.file && self.start == other.start
+        self.file == other.file
     }
 }
 
@@ -177,16 +177,11 @@ const BUILTIN_NAMES: [&str; 3] = [BUILTINS[0].0, BUILTINS[1].0, BUILTINS[2].0];
 impl Arena {
     /// Parses and validates an arena file (format in the module doc).
     pub fn from_toml_str(text: &str) -> Result<Arena, ArenaError> {
-        let file: ArenaFile = toml::from_str(text)?;
-        let start = Pose {
-            x: file.start.x,
-            y: file.start.y,
-            theta: file.start.theta_deg.to_radians(),
-        };
-        Arena::build(file, start)
+        Arena::build(toml::from_str(text)?)
     }
 
-    /// An arena from its parts, validated like a file's.
+    /// An arena from its parts, validated like a file's. The start heading is kept in degrees, as
+    /// in a file, so [`Arena::start`] may differ from `start.theta` by a rounding error.
     pub fn new(
         name: &str,
         description: &str,
@@ -205,7 +200,7 @@ impl Arena {
             walls: walls.to_vec(),
             obstacles: obstacles.to_vec(),
         };
-        Arena::build(file, start)
+        Arena::build(file)
     }
 
     /// Reads and validates an arena file.
@@ -276,7 +271,8 @@ impl Arena {
     }
 
     /// The same arena with another start pose, validated like a file's (used to place the robot
-    /// anywhere, e.g. to print the readings at a pose).
+    /// anywhere, e.g. to print the readings at a pose). The heading is kept in degrees, as in
+    /// [`Arena::new`].
     pub fn with_start(&self, pose: Pose) -> Result<Arena, ArenaError> {
         let mut file = self.file.clone();
         file.start = StartFile {
@@ -284,7 +280,7 @@ impl Arena {
             y: pose.y,
             theta_deg: pose.theta.to_degrees(),
         };
-        Arena::build(file, pose)
+        Arena::build(file)
     }
 
     /// The shapes, walls first then obstacles.
@@ -296,8 +292,14 @@ impl Arena {
         &self.grid
     }
 
-    /// Validates `file` (see the module invariants) and builds the shapes and the grid.
-    fn build(file: ArenaFile, start: Pose) -> Result<Arena, ArenaError> {
+    /// Validates `file` (see the module invariants) and builds the shapes and the grid. The start
+    /// pose is derived from the file's fields alone, so that TOML round trips are exact.
+    fn build(file: ArenaFile) -> Result<Arena, ArenaError> {
+        let start = Pose {
+            x: file.start.x,
+            y: file.start.y,
+            theta: file.start.theta_deg.to_radians(),
+        };
         if file.name.trim().is_empty() {
             return Err(ArenaError::EmptyName);
         }

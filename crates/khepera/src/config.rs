@@ -17,7 +17,8 @@ pub struct SimConfig {
     /// Kinematic sub-steps per control period used when the robot may touch a shape during the step:
     /// the motion within a sub-step is an exact arc, and collisions are resolved after each. More
     /// sub-steps follow corners more closely. When no shape is within reach of this step's motion,
-    /// the whole period is one exact arc whatever this value. Default 4; at least 1.
+    /// the whole period is one exact arc whatever this value; when a sub-step would move the centre
+    /// more than 1 cm (long periods), more are used. Default 4; at least 1.
     pub substeps: u32,
     /// Whether sensor readings carry Gaussian noise. Default true.
     pub sensor_noise: bool,

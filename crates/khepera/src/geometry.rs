@@ -127,14 +127,9 @@ impl Shape {
         (p - self.closest_core_point(p)).norm()
     }
 
-    /// Signed distance from `p` to the surface, m (negative inside).
-    pub fn surface_distance(&self, p: Vec2) -> f64 {
-        self.core_distance(p) - self.radius
-    }
-
-    /// Distance from the point `p` to the axis-aligned box `[lo, hi]` minus the radius, i.e. a lower
-    /// bound of the distance from any point of the box to the surface (exact for boxes that do not
-    /// straddle the core). Used to fill the grid; may only under-estimate.
+    /// The distance between the core and the axis-aligned box `[lo, hi]`, minus the radius: a lower
+    /// bound of the surface distance of every point of the box (used to fill the grid, where an
+    /// under-estimate only lengthens a list).
     pub fn surface_distance_to_box(&self, lo: Vec2, hi: Vec2) -> f64 {
         segment_box_distance(self.a, self.b, lo, hi) - self.radius
     }
@@ -151,8 +146,7 @@ impl Shape {
         let h0 = d.dot(self.n);
         let s0 = d.dot(self.w);
         // `s_band`: the position along the core where the ray is once inside the band |h| <= r.
-        let s_band;
-        if h0.abs() > r {
+        let s_band = if h0.abs() > r {
             let hu = u.dot(self.n);
             // Outside the band and not heading into it: the capsule lies entirely within the band.
             if h0 * hu >= 0.0 {
@@ -169,13 +163,13 @@ impl Shape {
             if (0.0..=self.len).contains(&s) {
                 return t;
             }
-            s_band = s;
+            s
         } else {
             if (0.0..=self.len).contains(&s0) {
                 return 0.0;
             }
-            s_band = s0;
-        }
+            s0
+        };
         // The ray is in the band beyond one end; it can only meet that end's disc first: to reach the
         // other end it would have to cross the flat part, whose end edge lies inside this end's disc.
         if s_band < 0.0 {

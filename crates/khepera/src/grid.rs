@@ -9,8 +9,9 @@
 use crate::geometry::{Shape, Vec2};
 
 /// How far from a cell (metres, centre of the robot to a shape's surface) the cell's list reaches.
-/// Must cover the body radius plus the sensor range: 0.1 m allows sensor ranges up to 0.0715 m; a
-/// world with a longer range falls back to testing every shape.
+/// A world needs the body radius plus the sensor range plus its near-list slack (1.5 cm): 0.1 m
+/// culls for sensor ranges up to 0.0565 m (the default is 0.05); a world with a longer range falls
+/// back to testing every shape (same results, slower).
 pub const GRID_REACH: f64 = 0.1;
 
 /// Edge of a cell, metres (grown for huge arenas so that the grid stays at most `MAX_CELLS_PER_AXIS`

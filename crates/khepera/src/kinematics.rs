@@ -3,10 +3,10 @@
 //! With ground speeds `vl`, `vr` of the wheels (m/s), the body moves at `v = (vl + vr) / 2` along its
 //! heading and turns at `omega = (vr - vl) / AXLE_LENGTH` (rad/s). Over a time `dt` with constant
 //! speeds the centre follows a circular arc (a straight line when `omega == 0`, a turn on the spot
-//! when `v == 0`), which [`Motion::advance`] computes in closed form, so the step length does not
+//! when `v == 0`), which [`Motion::advance_turning`] computes in closed form, so the step length does not
 //! change the path.
 //!
-//! Invariant: headings handed out by [`Motion::advance`] are normalised to `(-pi, pi]`, and the
+//! Invariant: headings handed out by [`Motion::advance_turning`] are normalised to `(-pi, pi]`, and the
 //! cached `cos`, `sin` are those of the heading up to rounding (below 1e-13 between resyncs).
 
 use std::f64::consts::{PI, TAU};
@@ -83,16 +83,11 @@ impl Motion {
         }
     }
 
-    /// Moves for `dt` seconds at `v` m/s and `omega` rad/s along the exact arc.
-    pub fn advance(&mut self, v: f64, omega: f64, dt: f64) {
-        let (s, c) = (omega * dt).sin_cos();
-        self.advance_turning(v, omega, dt, (c, s));
-    }
-
-    /// [`Motion::advance`] with the cosine and sine of the turn `omega * dt` given (the world keeps
-    /// a table of them: wheel speeds are integers, so a period has only 41 possible turns). The new
-    /// heading's cosine and sine are the old ones rotated by the turn, which saves a `sin_cos`
-    /// per step; [`Motion::resync`] bounds the rounding drift this accumulates.
+    /// Moves for `dt` seconds at `v` m/s and `omega` rad/s along the exact arc, given the cosine
+    /// and sine of the turn `omega * dt` (the world keeps a table of them: wheel speeds are
+    /// integers, so a period has only 41 possible turns). The new heading's cosine and sine are the
+    /// old ones rotated by the turn, which saves a `sin_cos` per step; [`Motion::resync`] bounds the
+    /// rounding drift this accumulates.
     #[inline]
     pub fn advance_turning(&mut self, v: f64, omega: f64, dt: f64, turn: (f64, f64)) {
         if omega == 0.0 {
@@ -149,7 +144,8 @@ mod tests {
         let (v, omega) = body_speeds(4, 9);
         let period = TAU / omega;
         for _ in 0..1000 {
-            m.advance(v, omega, period / 1000.0);
+            let (s, c) = (omega * period / 1000.0).sin_cos();
+            m.advance_turning(v, omega, period / 1000.0, (c, s));
         }
         assert!(
             (m.x - 0.3).abs() < 1e-12 && (m.y - 0.2).abs() < 1e-12,

@@ -24,11 +24,16 @@
 //! - `geometry`: vectors, capsules (a wall is a capsule, an obstacle a zero-length one), ray casts.
 //! - `kinematics`: [`Pose`] and the exact arc motion of the differential drive.
 //! - `sensors`: sensor mounts, the response curve, [`SensorSet`].
-//! - `noise`: the counter-based Gaussian.
+//! - `noise`: the counter-based Gaussian; `ziggurat` holds its tables.
 //! - `grid`: the culling grid.
 //! - `arena`: the file format, validation and the built-in arenas.
 //! - `config`: [`SimConfig`].
 //! - `world`: [`World`], collisions and lazy sensing.
+//!
+//! Beside the library: `arenas/*.toml` (the built-in arenas), `tests/sim.rs` (one test binary),
+//! `benches/sim.rs` (steps per second, `cargo bench -p khepera`) and `examples/open_loop.rs` (the
+//! best constant-speed controller of an arena against a reactive wall follower, the check that an
+//! arena needs sensing: `cargo run --release -p khepera --example open_loop -- default`).
 
 pub mod arena;
 mod config;
@@ -38,6 +43,7 @@ mod kinematics;
 mod noise;
 mod sensors;
 mod world;
+mod ziggurat;
 
 pub use arena::{Arena, ArenaError, Obstacle, Wall};
 pub use config::{SimConfig, SimConfigError};

@@ -2,24 +2,28 @@
 //!
 //! # Per step
 //! [`World::step`] moves the robot for one control period. If no shape is within reach of the
-//! step's motion (the arc length `|v| dt` is below the clearance to the nearest surface), the whole
-//! period is one exact arc. Otherwise the period is cut into `substeps` exact arcs, and after each the
+//! step's motion (the arc length `|v| dt` is below a lower bound of the clearance to the nearest
+//! surface), the whole period is one exact arc. Otherwise the period is cut into `substeps` exact
+//! arcs (more if one would move the centre over 1 cm), and after each the
 //! centre is pushed out of every overlapping shape along the contact normal to exactly the contact
 //! distance (frictionless: the tangential part of the motion survives, so a robot driving into a wall
 //! at an angle slides along it).
 //!
 //! # Sensing
-//! Readings are computed on first request and cached until the pose changes. The first request of a
-//! step collects the *near list*: copies of the shapes whose surface is within
-//! `BODY_RADIUS + max(sensor_range, MIN_MOTION_REACH)` of the centre, taken from the arena's grid
-//! cell. Rays and collisions test only those. The buffer is allocated once per world and reused, so
-//! `step` and the readings never allocate.
+//! Readings are computed on first request and cached until the next step or pose change. Rays and
+//! collisions test only the shapes of the *near list*: copies of the shapes whose surface is within
+//! `near_reach + NEAR_SLACK` of the point `near_at` where the list was collected (from the arena's
+//! grid cell), where `near_reach = BODY_RADIUS + max(sensor_range, MIN_MOTION_REACH)` is what a
+//! robot needs around its centre. The list therefore stays valid while the centre is within
+//! `NEAR_SLACK` of `near_at`, i.e. for a few steps; it is collected again, into the same buffer, on
+//! first use after the robot has moved farther. The buffer is allocated once per world, so `step`
+//! and the readings never allocate.
 //!
 //! # Invariants
 //! - After `step`, the robot overlaps no shape: centre-to-core distance >= contact distance - 1e-12
 //!   (provided it did not overlap before the step; a pose set inside a shape is pushed out).
-//! - `near` is valid for the pose `near_at`; it holds every shape whose surface is within
-//!   `near_reach` of `near_at` (and possibly a few more).
+//! - While `near_valid`, `near` holds every shape whose surface is within `near_reach + NEAR_SLACK`
+//!   of `near_at`, and `nearest_surface` is the smallest surface distance from `near_at` (capped).
 //! - Noise is a function of `(noise_seed, steps, sensor)` only, so reading order never matters.
 
 use crate::arena::Arena;
@@ -27,13 +31,22 @@ use crate::config::SimConfig;
 use crate::geometry::{Shape, Vec2};
 use crate::grid::GRID_REACH;
 use crate::kinematics::{Motion, Pose, body_speeds};
-use crate::noise::standard_normal;
+use crate::noise::{standard_normal, step_key};
 use crate::sensors::{SENSOR_MOUNTS, SensorSet, quantise, response};
 use crate::{BODY_RADIUS, MAX_WHEEL_SPEED, SENSOR_COUNT};
 
 /// The near list always reaches at least this far beyond the body (metres), so that it also covers
 /// every shape the robot can touch within a step or two even when the sensor range is tiny.
 const MIN_MOTION_REACH: f64 = 0.02;
+
+/// How far (metres) the centre may move from where the near list was collected before the list is
+/// collected again. `near_reach + NEAR_SLACK` must stay within the grid's reach for the default
+/// sensor range (0.0285 + 0.05 + 0.015 <= 0.1); a longer range falls back to all shapes.
+const NEAR_SLACK: f64 = 0.015;
+
+/// Longest move of the centre in one sub-step, metres: far below the body's diameter, so that no
+/// sub-step can carry the body across a shape (long control periods get more sub-steps).
+const MAX_SUBSTEP_MOVE: f64 = 0.01;
 
 /// Push-out passes per sub-step before giving up on a pocket the body does not fit in (then the
 /// centre stays where the sub-step began).
@@ -70,8 +83,11 @@ struct Params {
     range: f64,
     noise_at_range: f64,
     near_reach: f64,
-    /// The near list must be taken from all shapes: `near_reach` exceeds the grid's reach.
+    /// The near list must be taken from all shapes: `near_reach + NEAR_SLACK` exceeds the grid's
+    /// reach.
     unculled: bool,
+    /// Longest move per period (m) for which `substeps` sub-steps stay within `MAX_SUBSTEP_MOVE`.
+    substeps_reach: f64,
     /// Cosine and sine of the turn over a whole period, by `right - left + 20`.
     turn_period: [(f64, f64); TURNS],
     /// The same over one sub-step.
@@ -94,8 +110,11 @@ pub struct World<'a> {
     near: Vec<Shape>,
     near_valid: bool,
     near_at: Vec2,
-    /// Smallest surface distance from `near_at` over all shapes, capped at `near_reach`, metres.
+    /// Smallest surface distance from `near_at` over all shapes, capped at
+    /// `near_reach + NEAR_SLACK`, metres.
     nearest_surface: f64,
+    /// `step_key(noise_seed, steps)`, updated by `step`.
+    noise_key: u64,
     /// Bit i set: `readings[i]` holds the true reading of sensor i at the current pose and step.
     cached: u8,
     readings: [u16; SENSOR_COUNT],
@@ -114,11 +133,16 @@ impl<'a> World<'a> {
         let near_reach = BODY_RADIUS + config.sensor_range.max(MIN_MOTION_REACH);
         let h = config.control_period / f64::from(config.substeps);
         let turn_table = |dt: f64| -> [(f64, f64); TURNS] {
-            std::array::from_fn(|k| {
-                let (_, omega) = body_speeds(0, k as i32 - 2 * MAX_WHEEL_SPEED);
+            let mut table = [(1.0, 0.0); TURNS];
+            let mid = 2 * MAX_WHEEL_SPEED as usize;
+            for k in 1..=mid {
+                let (_, omega) = body_speeds(0, k as i32);
                 let (s, c) = (omega * dt).sin_cos();
-                (c, s)
-            })
+                // A turn and its mirror image: cos is even, sin odd.
+                table[mid + k] = (c, s);
+                table[mid - k] = (c, -s);
+            }
+            table
         };
         let params = Params {
             dt: config.control_period,
@@ -127,7 +151,8 @@ impl<'a> World<'a> {
             range: config.sensor_range,
             noise_at_range: config.noise_at_range,
             near_reach,
-            unculled: near_reach > GRID_REACH,
+            unculled: near_reach + NEAR_SLACK > GRID_REACH,
+            substeps_reach: MAX_SUBSTEP_MOVE * f64::from(config.substeps),
             turn_period: turn_table(config.control_period),
             turn_substep: turn_table(h),
         };
@@ -151,6 +176,7 @@ impl<'a> World<'a> {
             near_valid: false,
             near_at: Vec2::default(),
             nearest_surface: 0.0,
+            noise_key: step_key(noise_seed, 0),
             cached: 0,
             readings: [0; SENSOR_COUNT],
         }
@@ -207,12 +233,13 @@ impl<'a> World<'a> {
         let reach = v.abs() * dt;
         let k = (self.right - self.left + 2 * MAX_WHEEL_SPEED) as usize;
         if reach > 0.0 || omega != 0.0 {
-            self.ensure_near();
-            // Strictly below the clearance: the body cannot reach any surface during this step.
-            if reach < self.nearest_surface - BODY_RADIUS {
+            let moved = self.ensure_near();
+            // Strictly below a lower bound of the clearance (the nearest surface is at least
+            // `nearest_surface - moved` away): the body cannot reach any surface this step.
+            if reach < self.nearest_surface - moved - BODY_RADIUS {
                 self.motion
                     .advance_turning(v, omega, dt, self.params.turn_period[k]);
-            } else {
+            } else if reach <= self.params.substeps_reach {
                 let n = self.params.substeps;
                 let h = dt / f64::from(n);
                 for _ in 0..n {
@@ -221,9 +248,22 @@ impl<'a> World<'a> {
                         .advance_turning(v, omega, h, self.params.turn_substep[k]);
                     self.resolve_contacts(before);
                 }
+            } else {
+                // A long period: more sub-steps so that none moves farther than
+                // MAX_SUBSTEP_MOVE, which no shape can be tunnelled through. Rare, so the turn is
+                // computed here instead of taken from the table.
+                let n = (reach / MAX_SUBSTEP_MOVE).ceil();
+                let h = dt / n;
+                let (s, c) = (omega * h).sin_cos();
+                for _ in 0..n as u64 {
+                    let before = Vec2::new(self.motion.x, self.motion.y);
+                    self.motion.advance_turning(v, omega, h, (c, s));
+                    self.resolve_contacts(before);
+                }
             }
         }
         self.steps += 1;
+        self.noise_key = step_key(self.noise_seed, self.steps);
         if self.steps % RESYNC_PERIOD == 0 {
             self.motion.resync();
         }
@@ -264,19 +304,52 @@ impl<'a> World<'a> {
 
     /// All eight true readings.
     pub fn true_readings(&mut self) -> [u16; SENSOR_COUNT] {
-        std::array::from_fn(|i| self.true_reading(i))
+        self.fill_cache(u8::MAX);
+        self.readings
     }
 
     /// All eight observed readings (faulty sensors read 0).
     pub fn readings(&mut self) -> [u16; SENSOR_COUNT] {
-        std::array::from_fn(|i| self.reading(i))
+        let faults = self.faults.bits();
+        self.fill_cache(!faults);
+        std::array::from_fn(|i| {
+            if faults & (1 << i) != 0 {
+                0
+            } else {
+                self.readings[i]
+            }
+        })
+    }
+
+    /// Computes the true readings of the sensors in `wanted` that are not cached yet.
+    #[inline]
+    fn fill_cache(&mut self, wanted: u8) {
+        let missing = wanted & !self.cached;
+        if missing == 0 {
+            return;
+        }
+        self.ensure_near();
+        for i in 0..SENSOR_COUNT {
+            if missing & (1 << i) != 0 {
+                self.readings[i] = self.compute_reading(i, &self.near);
+            }
+        }
+        self.cached |= missing;
     }
 
     /// Whether any shape's surface is within sensor range of some ray. Cheap (no ray is cast);
     /// `false` guarantees that every true reading is 0.
     pub fn any_wall_in_sensor_range(&mut self) -> bool {
-        self.ensure_near();
-        self.nearest_surface < BODY_RADIUS + self.params.range
+        let moved = self.ensure_near();
+        let limit = BODY_RADIUS + self.params.range;
+        // Decide from the bounds `nearest_surface -+ moved` when they agree.
+        if self.nearest_surface - moved >= limit {
+            false
+        } else if self.nearest_surface + moved < limit {
+            true
+        } else {
+            self.nearest_surface_here() < limit
+        }
     }
 
     /// The eight true readings computed against every shape of the arena, without the grid: the
@@ -309,42 +382,44 @@ impl<'a> World<'a> {
     /// none is within `BODY_RADIUS + sensor range` (used by tests; 0 means touching).
     pub fn clearance(&mut self) -> Option<f64> {
         self.ensure_near();
-        let d = self.nearest_surface;
-        (d < self.params.near_reach).then_some(d - BODY_RADIUS)
+        let d = self.nearest_surface_here();
+        (d < BODY_RADIUS + self.params.range).then_some(d - BODY_RADIUS)
     }
 
+    /// Forgets the cached readings (the near list stays: its validity is geometric).
     fn invalidate(&mut self) {
-        self.near_valid = false;
         self.cached = 0;
+    }
+
+    /// Smallest surface distance from the current centre over the near list (valid near list).
+    fn nearest_surface_here(&self) -> f64 {
+        let p = self.centre();
+        self.near
+            .iter()
+            .map(|s| (p - s.closest_core_point(p)).norm() - s.radius)
+            .fold(f64::INFINITY, f64::min)
     }
 
     fn centre(&self) -> Vec2 {
         Vec2::new(self.motion.x, self.motion.y)
     }
 
-    /// Makes `near` valid for the current centre.
+    /// Makes `near` valid for the current centre (see the module doc) and returns how far the
+    /// centre is from `near_at`, metres (<= `NEAR_SLACK`).
     #[inline]
-    fn ensure_near(&mut self) {
+    fn ensure_near(&mut self) -> f64 {
         let p = self.centre();
-        if !self.near_valid || self.near_at != p {
+        let d2 = (p - self.near_at).norm_sq();
+        if !self.near_valid || d2 > NEAR_SLACK * NEAR_SLACK {
             self.collect_near(p);
+            return 0.0;
         }
-    }
-
-    /// Makes `near` hold every shape the body at `p` could overlap. A shape left out of `near` has
-    /// its surface at least `near_reach` from `near_at`, hence at least `near_reach - |p - near_at|`
-    /// from `p`; that is >= the body radius while `|p - near_at| <= near_reach - BODY_RADIUS`.
-    #[inline]
-    fn ensure_near_covers_contacts(&mut self, p: Vec2) {
-        let slack = self.params.near_reach - BODY_RADIUS;
-        if !self.near_valid || (p - self.near_at).norm_sq() > slack * slack {
-            self.collect_near(p);
-        }
+        if d2 == 0.0 { 0.0 } else { d2.sqrt() }
     }
 
     fn collect_near(&mut self, p: Vec2) {
         let shapes = self.arena.shapes();
-        let reach = self.params.near_reach;
+        let reach = self.params.near_reach + NEAR_SLACK;
         self.near.clear();
         let mut nearest = reach;
         let mut consider = |s: &Shape, near: &mut Vec<Shape>| {
@@ -377,10 +452,10 @@ impl<'a> World<'a> {
     /// exactly on a core, and as the fallback if the pushes do not settle.
     fn resolve_contacts(&mut self, before: Vec2) {
         for _ in 0..MAX_PUSH_PASSES {
-            // Each pass starts from a near list that covers the current centre, so a pass without a
+            // Each pass starts from a near list valid at the current centre, so a pass without a
             // push proves that no shape of the arena overlaps.
+            self.ensure_near();
             let mut p = self.centre();
-            self.ensure_near_covers_contacts(p);
             let mut pushed = false;
             for s in &self.near {
                 let q = s.closest_core_point(p);
@@ -426,7 +501,7 @@ impl<'a> World<'a> {
     }
 
     /// The true reading of `sensor` against `shapes` (noise included if on).
-    #[inline]
+    #[inline(always)]
     fn compute_reading(&self, sensor: usize, shapes: &[Shape]) -> u16 {
         let range = self.params.range;
         let (o, u) = self.ray_world(sensor);
@@ -436,9 +511,9 @@ impl<'a> World<'a> {
             return 0;
         }
         let mut value = response(d, range);
-        if value > 0.0 && self.params.noise {
+        if self.params.noise {
             let std = self.params.noise_at_range * (d / range) * value;
-            value += std * standard_normal(self.noise_seed, self.steps, sensor);
+            value += std * standard_normal(self.noise_key, sensor);
         }
         quantise(value)
     }

@@ -188,3 +188,26 @@ fn random_driving_in_the_built_in_arenas_never_overlaps() {
         }
     }
 }
+
+#[test]
+fn a_long_control_period_does_not_tunnel_through_a_wall() {
+    // 2 s at full speed moves 0.15 m per step, more than the body and the wall together.
+    let config = khepera::SimConfig {
+        control_period: 2.0,
+        substeps: 1,
+        ..config(false)
+    };
+    let arena = arena(
+        Pose::from_degrees(0.0, 0.0, 0.0),
+        &[wall([0.1, -1.0], [0.1, 1.0])],
+        &[],
+    );
+    let mut world = World::new(&arena, &config, 1);
+    world.set_wheel_speeds(10, 10);
+    for _ in 0..5 {
+        world.step();
+        let p = world.pose();
+        assert!(min_gap(&arena, [p.x, p.y]) >= -1e-9 && p.x < 0.1, "{p:?}");
+    }
+    assert!((world.pose().x - (0.1 - 0.005 - BODY_RADIUS)).abs() < 1e-9);
+}

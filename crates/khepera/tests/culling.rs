@@ -1,8 +1,18 @@
 //! The culling grid changes nothing: grid-culled readings equal readings against every shape, at
 //! many random poses of the built-in arenas and with a sensor range beyond the grid's reach.
 
+use std::sync::LazyLock;
+
 use khepera::{Arena, BODY_RADIUS, Pose, SimConfig, World};
 use proptest::prelude::*;
+
+/// The built-in arenas, parsed once for all cases.
+static ARENAS: LazyLock<Vec<Arena>> = LazyLock::new(|| {
+    Arena::builtin_names()
+        .iter()
+        .map(|n| Arena::builtin(n).unwrap())
+        .collect()
+});
 
 use crate::min_gap;
 
@@ -32,10 +42,10 @@ proptest! {
         theta in -std::f64::consts::PI..std::f64::consts::PI,
         seed in any::<u64>(),
     ) {
-        let arena = Arena::builtin(Arena::builtin_names()[arena_index]).unwrap();
+        let arena = &ARENAS[arena_index];
         let (lo, hi) = arena.bounds();
         let pose = Pose { x: lo[0] + fx * (hi[0] - lo[0]), y: lo[1] + fy * (hi[1] - lo[1]), theta };
-        agree(&arena, &SimConfig::default(), pose, seed)?;
+        agree(arena, &SimConfig::default(), pose, seed)?;
     }
 }
 
@@ -69,16 +79,24 @@ fn poses_hugging_walls_agree_too() {
 }
 
 #[test]
-fn a_sensor_range_beyond_the_grid_reach_falls_back_to_all_shapes() {
-    let config = SimConfig {
-        sensor_range: 0.09,
-        ..SimConfig::default()
-    };
-    let arena = Arena::builtin("default").unwrap();
-    let mut world = World::new(&arena, &config, 3);
-    world.set_wheel_speeds(10, 8);
-    for _ in 0..500 {
-        world.step();
-        assert_eq!(world.true_readings(), world.true_readings_unculled());
+fn sensor_ranges_up_to_and_beyond_the_grid_reach_agree() {
+    // 0.056 m is the longest range the grid still culls for; 0.09 m falls back to all shapes.
+    for range in [0.02, 0.056, 0.09] {
+        let config = SimConfig {
+            sensor_range: range,
+            ..SimConfig::default()
+        };
+        for arena in ARENAS.iter() {
+            let mut world = World::new(arena, &config, 3);
+            world.set_wheel_speeds(10, 8);
+            for _ in 0..500 {
+                world.step();
+                assert_eq!(
+                    world.true_readings(),
+                    world.true_readings_unculled(),
+                    "range {range}"
+                );
+            }
+        }
     }
 }

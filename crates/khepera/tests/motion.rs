@@ -146,12 +146,6 @@ fn stopped_wheels_do_not_move_the_robot() {
     for _ in 0..10 {
         w.step();
     }
-    assert_eq!(
-        w.pose(),
-        Pose {
-            theta: khepera::normalize_angle(start.theta),
-            ..start
-        }
-    );
+    assert_eq!(w.pose(), arena.start());
     assert_eq!(w.steps(), 10);
 }

@@ -69,9 +69,9 @@ fn a_test_is_deterministic_for_a_seed_and_learning_changes_q_only_when_on() {
     let arena = load_arena("default").unwrap();
     let a = run_scenario(&best, &arena, &c, &Scenario::Sim1, true, 9);
     let b = run_scenario(&best, &arena, &c, &Scenario::Sim1, true, 9);
-    assert_eq!(rewards_csv(&[a.clone()]), rewards_csv(&[b]));
+    assert_eq!(rewards_csv(std::slice::from_ref(&a)), rewards_csv(&[b]));
     let other = run_scenario(&best, &arena, &c, &Scenario::Sim1, true, 10);
-    assert_ne!(rewards_csv(&[a.clone()]), rewards_csv(&[other]));
+    assert_ne!(rewards_csv(std::slice::from_ref(&a)), rewards_csv(&[other]));
     let frozen = run_scenario(&best, &arena, &c, &Scenario::Sim1, false, 9);
     assert_eq!(frozen.episodes[0].trace.len(), a.episodes[0].trace.len());
 }
