@@ -154,17 +154,23 @@ impl Default for EvolutionConfig {
     }
 }
 
-/// One evaluation episode.
+/// The episodes of one evaluation.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EpisodeConfig {
     /// Steps per episode T. Paper: 1000.
     pub steps: u32,
+    /// Episodes per evaluation; the fitness is their mean and Q values carry over from one to the
+    /// next. Paper: 1. (Tasks with several training worlds use one episode per world.)
+    pub episodes: u32,
 }
 
 impl Default for EpisodeConfig {
     fn default() -> Self {
-        EpisodeConfig { steps: 1000 }
+        EpisodeConfig {
+            steps: 1000,
+            episodes: 1,
+        }
     }
 }
 
@@ -271,6 +277,13 @@ impl GnpConfig {
         }
         unit_interval("evolution.crossover_rate", e.crossover_rate)?;
         unit_interval("evolution.mutation_rate", e.mutation_rate)?;
+        if self.episode.episodes == 0 {
+            return Err(ConfigError::new(
+                "episode.episodes",
+                0,
+                "expected at least 1",
+            ));
+        }
         if self.episode.steps == 0 {
             return Err(ConfigError::new("episode.steps", 0, "expected at least 1"));
         }

@@ -46,7 +46,9 @@ pub fn evaluation_seed(run_seed: u64, generation: u32, index: usize) -> u64 {
     )
 }
 
-/// Evaluates one individual for one episode on a fresh copy of `template` (its Q values learn).
+/// Evaluates one individual on fresh copies of `template` for `config.episode.episodes` episodes
+/// (its Q values learn and carry over); the fitness is the episodes' mean. Episode 0 uses
+/// `task_seed` itself, episode `e > 0` a seed derived from it.
 pub fn evaluate<T: Task + Clone>(
     program: &mut Program,
     template: &T,
@@ -57,16 +59,31 @@ pub fn evaluate<T: Task + Clone>(
     if config.learning.reset_q_before_evaluation {
         program.reset_q();
     }
-    let mut task = template.clone();
-    task.reset(task_seed);
+    let params = ExecParams::from_config(config);
     let mut rng = seed::rng(evaluation_seed);
-    run_episode(
-        program,
-        &mut task,
-        &ExecParams::from_config(config),
-        &mut rng,
-        &mut (),
-    )
+    let episodes = config.episode.episodes.max(1);
+    let mut total = EpisodeOutcome {
+        fitness: 0.0,
+        total_reward: 0.0,
+        steps: 0,
+        transitions: 0,
+    };
+    for episode in 0..episodes {
+        let mut task = template.clone();
+        let seed = if episode == 0 {
+            task_seed
+        } else {
+            derive(task_seed, &[u64::from(episode)])
+        };
+        task.reset_episode(seed, episode);
+        let outcome = run_episode(program, &mut task, &params, &mut rng, &mut ());
+        total.fitness += outcome.fitness;
+        total.total_reward += outcome.total_reward;
+        total.steps += outcome.steps;
+        total.transitions += outcome.transitions;
+    }
+    total.fitness /= f64::from(episodes);
+    total
 }
 
 /// Evaluates the whole population in parallel (rayon); `outcomes[i]` belongs to `population[i]`.

@@ -132,6 +132,14 @@ pub trait Task {
     /// (sensor noise, random layouts), derived by the caller so that results do not depend on threads.
     fn reset(&mut self, seed: u64);
 
+    /// Prepares episode `episode` (0-based) of an evaluation of several episodes
+    /// (`episode.episodes` in the configuration), e.g. to cycle through training worlds. The
+    /// default ignores the index.
+    fn reset_episode(&mut self, seed: u64, episode: u32) {
+        let _ = episode;
+        self.reset(seed);
+    }
+
     /// Executes judgment `function` with parameter `param` for `agent`; returns the branch taken,
     /// which must be `< library().branches()`.
     fn judge(&mut self, agent: usize, function: usize, param: i32) -> usize;

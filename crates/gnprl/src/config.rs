@@ -151,6 +151,13 @@ impl ExperimentConfig {
         Self::from_toml_str(&text, &path.display().to_string())
     }
 
+    /// Whether `text` (a `config.toml` written by this or an earlier version) describes this same
+    /// configuration. Compared as values, not as text, so that a key added later with its
+    /// default does not make an old run look different.
+    pub fn same_as_toml(&self, text: &str) -> bool {
+        toml::from_str::<ExperimentConfig>(text).is_ok_and(|other| &other == self)
+    }
+
     /// The fully resolved configuration as TOML (what `config.toml` holds).
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("an experiment configuration always serialises")

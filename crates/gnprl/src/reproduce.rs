@@ -216,7 +216,7 @@ fn one_run(
             message: format!("not a valid run result: {e}"),
         })?;
         let config_path = dir.join("config.toml");
-        if io::read_text(&config_path)? != config.to_toml() {
+        if !config.same_as_toml(&io::read_text(&config_path)?) {
             return Err(Error::InFile {
                 path: config_path.display().to_string(),
                 message: "this run was made with a different configuration; rerun with the same arguments or choose another --out".into(),

@@ -111,7 +111,7 @@ fn checkpoint_path(out: &Path) -> std::path::PathBuf {
 }
 
 /// Loads `checkpoint.json` of `out` if it exists, checking it belongs to `config`.
-fn load_checkpoint(out: &Path, config_toml: &str) -> Result<Option<Checkpoint>> {
+fn load_checkpoint(out: &Path, config: &ExperimentConfig) -> Result<Option<Checkpoint>> {
     let path = checkpoint_path(out);
     if !path.exists() {
         return Ok(None);
@@ -119,7 +119,7 @@ fn load_checkpoint(out: &Path, config_toml: &str) -> Result<Option<Checkpoint>> 
     let text = io::read_text(&path)?;
     let shown = path.display().to_string();
     let checkpoint = Checkpoint::parse(&text, &shown)?;
-    if checkpoint.config != config_toml {
+    if !config.same_as_toml(&checkpoint.config) {
         return Err(Error::InFile {
             path: shown,
             message: "the checkpoint was made with a different configuration; resume with the same settings or choose another output directory".into(),
@@ -253,7 +253,7 @@ pub fn train(
     let config_toml = config.to_toml();
     let gnp_config = config.gnp();
     let library = wall::library().clone();
-    let existing = load_checkpoint(out, &config_toml)?;
+    let existing = load_checkpoint(out, config)?;
     let mut state = match existing {
         Some(_) if !options.resume => {
             return Err(Error::Invalid(format!(
