@@ -21,7 +21,6 @@ use crate::train::{GenerationRow, TrainOptions, train};
 use crate::wall;
 use gnp::seed::derive;
 use khepera::Arena;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -289,10 +288,12 @@ pub fn reproduce(plan: &Plan, out: &Path, options: &ReproduceOptions) -> Result<
     let started = Instant::now();
     io::write_atomic(&out.join("config.toml"), plan.config.to_toml().as_bytes())?;
 
-    let jobs: Vec<(u32, u32)> = plan
-        .subnodes
-        .iter()
-        .flat_map(|&m| (0..plan.runs).map(move |r| (m, r)))
+    // Run-major order (every configuration's run 0, then every run 1, ...), one run at a time
+    // with the parallelism inside each generation: whenever the experiment stops, the finished
+    // runs are the first k of every configuration (plus one partial round), so `--runs k` can
+    // report them at once.
+    let jobs: Vec<(u32, u32)> = (0..plan.runs)
+        .flat_map(|r| plan.subnodes.iter().map(move |&m| (m, r)))
         .collect();
     let generations = u64::from(plan.config.evolution.generations);
     let total = ExperimentProgress {
@@ -314,23 +315,18 @@ pub fn reproduce(plan: &Plan, out: &Path, options: &ReproduceOptions) -> Result<
         generations_done.fetch_add(1, Ordering::Relaxed);
         report_progress();
     };
-    let results: Vec<Result<RunResult>> = jobs
-        .par_iter()
-        .map(|&(m, r)| {
-            let (result, skipped) = one_run(plan, &arena, out, m, r, options, &on_generation)?;
-            if skipped {
-                generations_done.fetch_add(generations, Ordering::Relaxed);
-            }
-            runs_done.fetch_add(1, Ordering::Relaxed);
-            report_progress();
-            Ok(result)
-        })
-        .collect();
-    // An interruption wins over other errors so that the caller can say how to resume.
-    if results.iter().any(|r| matches!(r, Err(Error::Interrupted))) {
-        return Err(Error::Interrupted);
+    let mut results: Vec<RunResult> = Vec::with_capacity(jobs.len());
+    for &(m, r) in &jobs {
+        let (result, skipped) = one_run(plan, &arena, out, m, r, options, &on_generation)?;
+        if skipped {
+            generations_done.fetch_add(generations, Ordering::Relaxed);
+        }
+        runs_done.fetch_add(1, Ordering::Relaxed);
+        report_progress();
+        results.push(result);
     }
-    let results: Vec<RunResult> = results.into_iter().collect::<Result<_>>()?;
+    // Back in configuration order for the summary.
+    results.sort_by_key(|r| (r.subnodes, r.run));
 
     let (open_loop, open_loop_speeds) = wall::best_open_loop(
         &arena,
