@@ -36,6 +36,7 @@ pub struct GnpConfig {
     pub learning: LearningConfig,
     pub evolution: EvolutionConfig,
     pub episode: EpisodeConfig,
+    pub adaptive: crate::AdaptiveConfig,
 }
 
 /// Shape of an individual (paper Table 2).
@@ -277,6 +278,7 @@ impl GnpConfig {
         }
         unit_interval("evolution.crossover_rate", e.crossover_rate)?;
         unit_interval("evolution.mutation_rate", e.mutation_rate)?;
+        self.adaptive.validate(p.subnodes)?;
         if self.episode.episodes == 0 {
             return Err(ConfigError::new(
                 "episode.episodes",

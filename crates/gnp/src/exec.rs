@@ -12,6 +12,7 @@
 //!
 //! Invariant: the hot loop allocates nothing (one small `Vec` of agent pointers per episode).
 
+use crate::adaptive::{AdaptiveConfig, Signal, TroubleDetector};
 use crate::config::{GnpConfig, LearningConfig, TimingConfig};
 use crate::program::Program;
 use crate::seed::GnpRng;
@@ -25,6 +26,8 @@ pub struct ExecParams {
     pub learning: LearningConfig,
     /// Steps in the episode.
     pub steps: u32,
+    /// The automatic choice of the number of subnodes (off: the paper's fixed number).
+    pub adaptive: AdaptiveConfig,
 }
 
 impl ExecParams {
@@ -33,6 +36,7 @@ impl ExecParams {
             timing: config.timing,
             learning: config.learning,
             steps: config.episode.steps,
+            adaptive: config.adaptive,
         }
     }
 }
@@ -110,10 +114,16 @@ impl Exploration {
     }
 }
 
-/// Chooses a subnode of `node` ε-greedy and returns its flat index.
+/// Chooses one of the first `m` (the selectable) subnodes of `node` ε-greedy and returns its
+/// flat index.
 #[inline]
-fn choose(program: &Program, node: u32, exploration: Exploration, rng: &mut GnpRng) -> usize {
-    let m = program.subnodes as usize;
+fn choose(
+    program: &Program,
+    node: u32,
+    m: usize,
+    exploration: Exploration,
+    rng: &mut GnpRng,
+) -> usize {
     let base = program.flat(node, 0);
     if m == 1 {
         return base;
@@ -160,17 +170,30 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
     let stride = program.branches as usize;
     let agents = task.agents().max(1);
 
+    let base_exploration = exploration;
+    let mut exploration = exploration;
+    let adaptive = params.adaptive;
+    let mut detector = adaptive.enabled.then(|| TroubleDetector::new(adaptive));
+    let all = program.subnodes as usize;
+    let mut active = if adaptive.enabled {
+        (adaptive.base_subnodes as usize).clamp(1, all)
+    } else {
+        all
+    };
+    let mut boost_left = 0u32;
+
     let start = program.start_next;
     let mut pointers: Vec<Pointer> = (0..agents)
         .map(|_| Pointer {
             node: start,
-            sub: choose(program, start, exploration, rng),
+            sub: choose(program, start, active, exploration, rng),
         })
         .collect();
 
     let mut total_reward = 0.0;
     let mut transitions = 0u64;
     for step in 0..params.steps {
+        let mut step_reward = 0.0;
         for (agent, pointer) in pointers.iter_mut().enumerate() {
             let mut time = if step == 0 { timing.start_delay } else { 0 };
             let mut step_transitions = 0u32;
@@ -190,7 +213,7 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
                 };
                 let ended = time >= timing.step_threshold;
                 let reward = if ended { task.end_step(agent) } else { 0.0 };
-                let next_sub = choose(program, next, exploration, rng);
+                let next_sub = choose(program, next, active, exploration, rng);
                 if learning {
                     let target = reward + gamma * program.q[next_sub];
                     let q = &mut program.q[sub];
@@ -203,6 +226,7 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
                 step_transitions += 1;
                 if ended {
                     total_reward += reward;
+                    step_reward += reward;
                     transitions += u64::from(step_transitions);
                     observer.on_step(&StepRecord {
                         step,
@@ -211,6 +235,34 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
                         transitions: step_transitions,
                     });
                     break;
+                }
+            }
+        }
+        if let Some(detector) = detector.as_mut() {
+            if boost_left > 0 {
+                boost_left -= 1;
+                if boost_left == 0 {
+                    exploration = base_exploration;
+                }
+            }
+            match detector.observe(step_reward) {
+                Signal::Steady => {}
+                Signal::Trouble => {
+                    program.make_alternatives_selectable(active as u32);
+                    active = all;
+                    boost_left = adaptive.boost_steps;
+                    if boost_left > 0 {
+                        exploration = Exploration::new(adaptive.epsilon_boost);
+                    }
+                }
+                Signal::Recovered => {
+                    let moved = program.order_subnodes_by_q();
+                    for pointer in &mut pointers {
+                        pointer.sub = moved[pointer.sub];
+                    }
+                    active = adaptive.base_subnodes as usize;
+                    boost_left = 0;
+                    exploration = base_exploration;
                 }
             }
         }

@@ -27,6 +27,7 @@
 //!   1 thread and N threads give bit-identical results.
 //! * A [`Program`] that passed [`Program::validate`] stays valid under every operator of this crate.
 
+pub mod adaptive;
 pub mod config;
 pub mod evolution;
 mod exec;
@@ -35,6 +36,7 @@ pub mod seed;
 mod serial;
 mod task;
 
+pub use adaptive::{AdaptiveConfig, Signal, TroubleDetector};
 pub use config::{
     ConfigError, EpisodeConfig, EvolutionConfig, GnpConfig, LearningConfig, ProgramConfig,
     TimingConfig,

@@ -257,6 +257,55 @@ impl Program {
         self.q.fill(0.0);
     }
 
+    // ----- the adaptive number of subnodes (crate::adaptive) -----
+
+    /// Gives every subnode from index `active` on an optimistic Q — at least the best Q among
+    /// the node's first `active` subnodes — so that greedy choice tries the new alternatives.
+    pub(crate) fn make_alternatives_selectable(&mut self, active: u32) {
+        let m = self.subnodes as usize;
+        let active = (active as usize).min(m);
+        for node in 1..self.node_count() {
+            let base = self.flat(node, 0);
+            let qs = &mut self.q[base..base + m];
+            let best = qs[..active]
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max);
+            for q in &mut qs[active..] {
+                *q = q.max(best);
+            }
+        }
+    }
+
+    /// Orders each node's subnodes by Q, highest first (stable among equals), so that the first
+    /// `base_subnodes` — the selectable ones — are the most valuable. Returns where every flat
+    /// subnode index went.
+    pub(crate) fn order_subnodes_by_q(&mut self) -> Vec<usize> {
+        let m = self.subnodes as usize;
+        let stride = self.branches as usize;
+        let mut moved: Vec<usize> = (0..self.q.len()).collect();
+        for node in 1..self.node_count() {
+            let base = self.flat(node, 0);
+            let mut order: Vec<usize> = (0..m).collect();
+            order.sort_by(|&a, &b| self.q[base + b].total_cmp(&self.q[base + a]));
+            let functions: Vec<u16> = order.iter().map(|&p| self.functions[base + p]).collect();
+            let params: Vec<i32> = order.iter().map(|&p| self.params[base + p]).collect();
+            let q: Vec<f64> = order.iter().map(|&p| self.q[base + p]).collect();
+            let next: Vec<u32> = order
+                .iter()
+                .flat_map(|&p| self.next[(base + p) * stride..(base + p + 1) * stride].to_vec())
+                .collect();
+            self.functions[base..base + m].copy_from_slice(&functions);
+            self.params[base..base + m].copy_from_slice(&params);
+            self.q[base..base + m].copy_from_slice(&q);
+            self.next[base * stride..(base + m) * stride].copy_from_slice(&next);
+            for (new, &old) in order.iter().enumerate() {
+                moved[base + old] = base + new;
+            }
+        }
+        moved
+    }
+
     // ----- invariants -----
 
     /// Checks every invariant of the module documentation against `library`.

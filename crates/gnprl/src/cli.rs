@@ -42,7 +42,7 @@ enum Command {
     Test(TestArgs),
     /// Draw the path of an individual over a test episode, with sensor failures marked
     Trajectory(TrajectoryArgs),
-    /// The paper's whole experiment: train and test SGNP and GNP-RL 2..5 subnodes, write tables, figures and a report
+    /// The paper's whole experiment: train and test SGNP, GNP-RL 2..5 subnodes and GNP-RL adaptive; write tables, figures and a report
     Reproduce(ReproduceArgs),
     /// Arena files: render, check, list
     #[command(subcommand)]
@@ -87,8 +87,8 @@ struct Overrides {
 
 #[derive(Args)]
 struct TrainArgs {
-    /// Subnodes per node: 1 is standard GNP (SGNP) [default: 2]
-    #[arg(long, short = 'm', value_name = "M")]
+    /// Subnodes per node: 1 is standard GNP (SGNP), or "adaptive" (4 subnodes, 2 selectable until trouble; docs/ADAPTIVE.md) [default: 2]
+    #[arg(long, short = 'm', value_name = "M|adaptive", value_parser = reproduce::parse_subnodes)]
     subnodes: Option<u32>,
     #[command(flatten)]
     overrides: Overrides,
@@ -179,8 +179,8 @@ struct ReproduceArgs {
     /// Runs per configuration [quick: 5, tiny: 2, paper: 10]
     #[arg(long, value_name = "R")]
     runs: Option<u32>,
-    /// Configurations to run, as subnode counts [default: 1,2,3,4,5]
-    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    /// Configurations to run: subnode counts and/or "adaptive", e.g. 1,2,4 [default: 1,2,3,4,5,adaptive]
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = reproduce::parse_subnodes)]
     subnodes: Option<Vec<u32>>,
     #[command(flatten)]
     overrides: Overrides,
@@ -347,7 +347,7 @@ fn train_command(args: TrainArgs) -> anyhow::Result<()> {
     )?;
     apply(&mut config, &args.overrides);
     if let Some(m) = args.subnodes {
-        config.program.subnodes = m;
+        reproduce::set_subnodes(&mut config, m);
     }
     if let Some(k) = args.checkpoint_every {
         config.run.checkpoint_every = k;
@@ -620,7 +620,10 @@ fn reproduce_command(args: ReproduceArgs) -> anyhow::Result<()> {
         }
         Err(e) => Err(e.into()),
         Ok(summary) => {
-            let claims = gnprl::report::claims(&summary);
+            let claims: Vec<_> = gnprl::report::claims(&summary)
+                .into_iter()
+                .filter(|c| !c.beyond_paper)
+                .collect();
             let agree = claims
                 .iter()
                 .filter(|c| c.verdict == gnprl::report::Verdict::Agrees)

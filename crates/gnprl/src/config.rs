@@ -1,7 +1,7 @@
 //! The experiment configuration: every parameter of a run in one TOML file.
 //!
 //! Sections `[program] [timing] [learning] [evolution] [episode]` are the algorithm's
-//! ([`gnp::GnpConfig`]), `[task]` the wall-following task's, `[sim]` the simulator's
+//! ([`gnp::GnpConfig`]) and `[adaptive]` the automatic number of subnodes (docs/ADAPTIVE.md), `[task]` the wall-following task's, `[sim]` the simulator's
 //! ([`khepera::SimConfig`]) and `[run]` the run's own (seed, checkpoints). Missing keys take the
 //! paper's defaults; unknown keys are errors. Invariant: an [`ExperimentConfig`] handed to a run has
 //! passed [`ExperimentConfig::validate`], and [`ExperimentConfig::to_toml`] writes it back exactly.
@@ -25,6 +25,7 @@ pub struct ExperimentConfig {
     pub episode: EpisodeConfig,
     pub sim: SimConfig,
     pub test: TestConfig,
+    pub adaptive: gnp::AdaptiveConfig,
 }
 
 /// The testing protocols of SPEC §5 (paper §3.5).
@@ -97,6 +98,7 @@ impl ExperimentConfig {
             learning: self.learning,
             evolution: self.evolution.clone(),
             episode: self.episode,
+            adaptive: self.adaptive,
         }
     }
 

@@ -102,7 +102,9 @@ impl ExperimentSummary {
 
 /// The column name of a configuration.
 pub fn config_name(subnodes: u32) -> String {
-    if subnodes == 1 {
+    if subnodes == crate::reproduce::ADAPTIVE {
+        "GNP-RL adaptive".to_string()
+    } else if subnodes == 1 {
         "GNP".to_string()
     } else {
         format!("GNP-RL {subnodes}sub")
@@ -149,6 +151,9 @@ pub struct Claim {
     pub ours: String,
     pub paper: String,
     pub verdict: Verdict,
+    /// A goal of our own (issue: the adaptive number of subnodes), not a claim of the paper.
+    #[serde(default)]
+    pub beyond_paper: bool,
 }
 
 fn list(values: &[(u32, f64)]) -> String {
@@ -159,11 +164,12 @@ fn list(values: &[(u32, f64)]) -> String {
         .join(", ")
 }
 
-/// Row `row` of a table for the configurations present: `(subnodes, mean)`.
+/// Row `row` of a table for the paper's configurations present: `(subnodes, mean)`.
 fn column_means(summary: &ExperimentSummary, sim: Sim, row: usize) -> Vec<(u32, f64)> {
     summary
         .configs
         .iter()
+        .filter(|c| (1..=5).contains(&c.subnodes))
         .filter_map(|c| sim.rows(c).get(row).map(|v| (c.subnodes, v.mean)))
         .collect()
 }
@@ -220,6 +226,7 @@ fn best_with_no_fault(summary: &ExperimentSummary, sim: Sim) -> Claim {
         ours: list(&ours),
         paper: list(&paper_column(sim.table(), 0)),
         verdict: verdict(is_max(&ours, 1)),
+        beyond_paper: false,
     }
 }
 
@@ -260,6 +267,7 @@ fn steep_first_fall(summary: &ExperimentSummary) -> Claim {
         ours: pct(&ours),
         paper: pct(&paper),
         verdict: verdict(is_max(&ours, 1)),
+        beyond_paper: false,
     }
 }
 
@@ -323,6 +331,7 @@ fn beats_sgnp_with_faults(summary: &ExperimentSummary, sim: Sim, subnodes: &[u32
         } else {
             Verdict::from_bool(wins == cells && cells > 0)
         },
+        beyond_paper: false,
     }
 }
 
@@ -351,6 +360,7 @@ fn degrades_gracefully(summary: &ExperimentSummary) -> Claim {
             .join(", ")
     };
     let sgnp = ours.iter().find(|(m, _)| *m == 1).map(|&(_, v)| v);
+    // (`ours` holds the paper's configurations only: column_means filters them.)
     let holds = sgnp.map(|s| ours.iter().filter(|(m, _)| *m != 1).all(|&(_, v)| v > s));
     Claim {
         id: "gnprl-degrades-gracefully".into(),
@@ -358,6 +368,7 @@ fn degrades_gracefully(summary: &ExperimentSummary) -> Claim {
         ours: pct(&ours),
         paper: pct(&paper),
         verdict: if ours.len() < 2 { Verdict::NotTested } else { verdict(holds) },
+        beyond_paper: false,
     }
 }
 
@@ -365,6 +376,7 @@ fn training_order(summary: &ExperimentSummary, subnodes: &[u32], above: bool) ->
     let finals: Vec<(u32, f64)> = summary
         .configs
         .iter()
+        .filter(|c| (1..=5).contains(&c.subnodes))
         .map(|c| (c.subnodes, c.final_best.mean))
         .collect();
     let sgnp = summary.config(1).map(|c| c.final_best.mean);
@@ -394,6 +406,7 @@ fn training_order(summary: &ExperimentSummary, subnodes: &[u32], above: bool) ->
         ours: format!("final best fitness: {}", list(&finals)),
         paper: "stated in §3.4; Fig. 8's values are not in the available text".into(),
         verdict: verdict(holds),
+        beyond_paper: false,
     }
 }
 
@@ -408,11 +421,67 @@ fn four_holds_up_best(summary: &ExperimentSummary, sim: Sim) -> Claim {
         ours: list(&ours),
         paper: list(&paper_column(sim.table(), 5)),
         verdict: verdict(is_max(&ours, 4)),
+        beyond_paper: false,
     }
 }
 
 /// Every claim of SPEC §6, in the order of the report.
+/// The adaptive configuration against the best fixed number of subnodes in one table row:
+/// with faults it must be at least as good, with none within `tolerance` of it.
+fn adaptive_goal(summary: &ExperimentSummary, sim: Sim, row: usize, tolerance: f64) -> Claim {
+    let fixed = column_means(summary, sim, row);
+    let own = summary
+        .config(crate::reproduce::ADAPTIVE)
+        .and_then(|c| sim.rows(c).get(row))
+        .map(|v| (v.mean, v.sd));
+    let best = fixed.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
+    let (ours, verdict) = match (own, best) {
+        (Some((mean, sd)), Some((m, b))) => (
+            format!(
+                "adaptive {mean:.3} ± {sd:.3}; best fixed {} {b:.3}",
+                config_name(m)
+            ),
+            Verdict::from_bool(mean >= (1.0 - tolerance) * b),
+        ),
+        _ => ("–".to_string(), Verdict::NotTested),
+    };
+    let situation = faulty_label(row).to_lowercase();
+    Claim {
+        id: format!("adaptive-{}-{row}-faults", sim_id(sim)),
+        statement: if tolerance > 0.0 {
+            format!(
+                "GNP-RL adaptive is within {:.0}% of the best fixed number of subnodes with {situation} ({})",
+                tolerance * 100.0,
+                sim.name()
+            )
+        } else {
+            format!(
+                "GNP-RL adaptive is at least as good as the best fixed number of subnodes with {situation} ({})",
+                sim.name()
+            )
+        },
+        ours,
+        paper: "goal beyond the paper".into(),
+        verdict,
+        beyond_paper: true,
+    }
+}
+
+/// Every claim of SPEC §6, in the order of the report, then the adaptive configuration's goals
+/// when it was run.
 pub fn claims(summary: &ExperimentSummary) -> Vec<Claim> {
+    let mut claims = paper_claims(summary);
+    if summary.config(crate::reproduce::ADAPTIVE).is_some() {
+        for sim in [Sim::One, Sim::Two] {
+            claims.push(adaptive_goal(summary, sim, 0, 0.10));
+            claims.push(adaptive_goal(summary, sim, 4, 0.0));
+            claims.push(adaptive_goal(summary, sim, 5, 0.0));
+        }
+    }
+    claims
+}
+
+fn paper_claims(summary: &ExperimentSummary) -> Vec<Claim> {
     vec![
         best_with_no_fault(summary, Sim::One),
         best_with_no_fault(summary, Sim::Two),
@@ -496,11 +565,12 @@ pub fn report_markdown(summary: &ExperimentSummary, claims: &[Claim], command: &
         summary.steps,
         summary.arena
     );
-    let agree = claims
+    let paper: Vec<&Claim> = claims.iter().filter(|c| !c.beyond_paper).collect();
+    let agree = paper
         .iter()
         .filter(|c| c.verdict == Verdict::Agrees)
         .count();
-    let tested = claims
+    let tested = paper
         .iter()
         .filter(|c| c.verdict != Verdict::NotTested)
         .count();
@@ -530,7 +600,7 @@ pub fn report_markdown(summary: &ExperimentSummary, claims: &[Claim], command: &
     s.push_str("\n![Fig. 9](fig9.png)\n\n");
     s.push_str(&table4(summary).replacen("# ", "## ", 1));
     s.push_str("\n![Fig. 10](fig10.png)\n\n## Claims\n\n| Claim | Ours | Paper | Verdict |\n|---|---|---|---|\n");
-    for c in claims {
+    for c in &paper {
         let _ = writeln!(
             s,
             "| {} | {} | {} | **{}** |",
@@ -539,6 +609,26 @@ pub fn report_markdown(summary: &ExperimentSummary, claims: &[Claim], command: &
             c.paper,
             c.verdict.word()
         );
+    }
+    let beyond: Vec<&Claim> = claims.iter().filter(|c| c.beyond_paper).collect();
+    if !beyond.is_empty() {
+        let held = beyond
+            .iter()
+            .filter(|c| c.verdict == Verdict::Agrees)
+            .count();
+        let _ = writeln!(
+            s,
+            "\n## Beyond the paper: the adaptive number of subnodes (docs/ADAPTIVE.md)\n\n{held} of {} goals held.\n\n| Goal | Ours | Verdict |\n|---|---|---|",
+            beyond.len()
+        );
+        for c in beyond {
+            let word = match c.verdict {
+                Verdict::Agrees => "held",
+                Verdict::Disagrees => "did not hold",
+                Verdict::NotTested => "not tested",
+            };
+            let _ = writeln!(s, "| {} | {} | **{word}** |", c.statement, c.ours);
+        }
     }
     s.push_str("\nVerdicts compare means over runs; the tables give the spread. A claim is \"not tested\" when a configuration it needs was not run.\n");
     s

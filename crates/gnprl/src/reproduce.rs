@@ -29,6 +29,38 @@ use std::time::Instant;
 /// The configurations of the paper: SGNP (1 subnode) and GNP-RL with 2, 3, 4, 5 subnodes.
 pub const PAPER_SUBNODES: [u32; 5] = [1, 2, 3, 4, 5];
 
+/// The configuration list's code for GNP-RL with the adaptive number of subnodes (beyond the
+/// paper): nodes carry [`ADAPTIVE_MAX_SUBNODES`] subnodes, of which 2 are selectable until the
+/// trouble detector makes the rest selectable (docs/ADAPTIVE.md).
+pub const ADAPTIVE: u32 = 0;
+
+/// Subnodes per node of the adaptive configuration (the paper's best with five faults).
+pub const ADAPTIVE_MAX_SUBNODES: u32 = 4;
+
+/// Applies a configuration code (1..=5 subnodes, or [`ADAPTIVE`]) to a configuration.
+pub fn set_subnodes(config: &mut ExperimentConfig, code: u32) {
+    if code == ADAPTIVE {
+        config.program.subnodes = ADAPTIVE_MAX_SUBNODES.max(config.adaptive.base_subnodes + 1);
+        config.adaptive.enabled = true;
+    } else {
+        config.program.subnodes = code;
+        config.adaptive.enabled = false;
+    }
+}
+
+/// Parses a configuration code: a number of subnodes or `adaptive`.
+pub fn parse_subnodes(text: &str) -> Result<u32, String> {
+    match text.trim() {
+        "adaptive" => Ok(ADAPTIVE),
+        t => match t.parse::<u32>() {
+            Ok(0) | Err(_) => Err(format!(
+                "{t:?} is not a number of subnodes (1, 2, ...) or \"adaptive\""
+            )),
+            Ok(m) => Ok(m),
+        },
+    }
+}
+
 /// A named size of the experiment.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Preset {
@@ -109,6 +141,7 @@ pub fn set_population(config: &mut ExperimentConfig, population: u32) {
 pub struct Plan {
     pub preset: Preset,
     /// The base configuration; `program.subnodes` is replaced by each configuration's.
+    /// (The default list: the paper's five and the adaptive one.)
     pub config: ExperimentConfig,
     pub runs: u32,
     pub subnodes: Vec<u32>,
@@ -120,14 +153,14 @@ impl Plan {
             preset,
             config: preset.config(),
             runs: preset.runs(),
-            subnodes: PAPER_SUBNODES.to_vec(),
+            subnodes: PAPER_SUBNODES.iter().copied().chain([ADAPTIVE]).collect(),
         }
     }
 
     /// The configuration of run `run` of the configuration with `subnodes` subnodes.
     pub fn run_config(&self, subnodes: u32, run: u32) -> ExperimentConfig {
         let mut c = self.config.clone();
-        c.program.subnodes = subnodes;
+        set_subnodes(&mut c, subnodes);
         c.run.seed = derive(self.config.run.seed, &[u64::from(subnodes), u64::from(run)]);
         c
     }
@@ -146,9 +179,12 @@ impl Plan {
     }
 
     fn run_dir(&self, out: &Path, subnodes: u32, run: u32) -> PathBuf {
-        out.join("runs")
-            .join(format!("m{subnodes}"))
-            .join(format!("run{run:02}"))
+        let config = if subnodes == ADAPTIVE {
+            "adaptive".to_string()
+        } else {
+            format!("m{subnodes}")
+        };
+        out.join("runs").join(config).join(format!("run{run:02}"))
     }
 
     fn total_runs(&self) -> u64 {

@@ -1,5 +1,6 @@
 //! Shared helpers: a scripted toy task whose every call is logged.
 
+mod adaptive;
 mod config;
 mod evolution;
 mod exec;

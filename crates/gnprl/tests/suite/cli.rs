@@ -204,6 +204,14 @@ fn bad_input_exits_with_code_2_and_a_clear_message() {
         ),
         (
             vec!["train".into(), "-m".into(), "0".into()],
+            "\"0\" is not a number of subnodes",
+        ),
+        (
+            vec![
+                "train".into(),
+                "--config".into(),
+                config("sub.toml", "[program]\nsubnodes = 0\n"),
+            ],
             "program.subnodes = 0",
         ),
         (
@@ -325,11 +333,11 @@ fn bad_input_exits_with_code_2_and_a_clear_message() {
             vec![
                 "reproduce".into(),
                 "--subnodes".into(),
-                "0".into(),
+                "2,zero".into(),
                 "--out".into(),
                 out.into(),
             ],
-            "program.subnodes = 0",
+            "\"zero\" is not a number of subnodes",
         ),
     ];
     assert!(cases.len() >= 20);

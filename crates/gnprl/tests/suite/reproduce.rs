@@ -28,7 +28,11 @@ fn the_tiny_preset_runs_end_to_end_and_writes_every_file() {
     let plan = Plan::new(Preset::Tiny);
     let dir = tempfile::tempdir().unwrap();
     let summary = reproduce(&plan, dir.path(), &ReproduceOptions::default()).unwrap();
-    assert_eq!(summary.configs.len(), 5);
+    assert_eq!(
+        summary.configs.len(),
+        6,
+        "the paper's five and the adaptive one"
+    );
     for name in [
         "table3.md",
         "table4.md",
@@ -52,9 +56,9 @@ fn the_tiny_preset_runs_end_to_end_and_writes_every_file() {
             "{name}"
         );
     }
-    for m in 1..=5 {
+    for m in ["m1", "m2", "m3", "m4", "m5", "adaptive"] {
         for r in 0..plan.runs {
-            let run = dir.path().join(format!("runs/m{m}/run{r:02}"));
+            let run = dir.path().join(format!("runs/{m}/run{r:02}"));
             for f in ["result.json", "best.json", "generations.csv", "rewards.csv"] {
                 assert!(run.join(f).is_file(), "{}/{f}", run.display());
             }
@@ -66,6 +70,7 @@ fn the_tiny_preset_runs_end_to_end_and_writes_every_file() {
     assert!(table3.contains("| No faulty sensor |") && table3.contains("(0.224)"));
     let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     assert!(report.contains("## Claims") && report.contains("Open-loop baseline"));
+    assert!(report.contains("## Beyond the paper") && table3.contains("GNP-RL adaptive"));
 }
 
 #[test]
@@ -225,5 +230,39 @@ fn moving_average_is_trailing() {
     assert_eq!(
         moving_average(&[1.0, 3.0, 5.0, 7.0], 2),
         vec![1.0, 2.0, 4.0, 6.0]
+    );
+}
+
+/// Synthetic adaptive results: the goals hold or not as the numbers say.
+#[test]
+fn the_adaptive_goals_follow_the_numbers() {
+    let mut summary = paper_summary();
+    let mut adaptive = summary.configs[3].clone(); // the 4-subnode column: best with 5 faults
+    adaptive.subnodes = gnprl::reproduce::ADAPTIVE;
+    adaptive.sim1[0].mean = 0.9 * 0.224 + 0.001; // within 10% of SGNP's 0.224
+    summary.configs.push(adaptive);
+    let goals: Vec<_> = claims(&summary)
+        .into_iter()
+        .filter(|c| c.beyond_paper)
+        .collect();
+    assert_eq!(goals.len(), 6);
+    let held = |id: &str| goals.iter().find(|c| c.id == id).unwrap().verdict;
+    assert_eq!(held("adaptive-sim1-0-faults"), Verdict::Agrees);
+    assert_eq!(held("adaptive-sim1-5-faults"), Verdict::Agrees);
+    assert_eq!(held("adaptive-sim2-0-faults"), Verdict::Disagrees); // 0.137 vs 0.212
+    summary.configs[5].sim1[5].mean = 0.111;
+    let goals = claims(&summary);
+    let v = goals
+        .iter()
+        .find(|c| c.id == "adaptive-sim1-5-faults")
+        .unwrap()
+        .verdict;
+    assert_eq!(v, Verdict::Disagrees);
+    // The paper's claims ignore the adaptive column.
+    assert!(
+        goals
+            .iter()
+            .filter(|c| !c.beyond_paper)
+            .all(|c| c.verdict == Verdict::Agrees)
     );
 }
