@@ -8,7 +8,7 @@ use anyhow::{Context, anyhow};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use gnprl::config::ExperimentConfig;
 use gnprl::reproduce::{self, Plan, Preset, ReproduceOptions};
-use gnprl::scenario::{Scenario, rewards_csv, run_scenario};
+use gnprl::scenario::{Scenario, ScenarioResult, rewards_csv, run_scenario};
 use gnprl::train::{self, TrainOptions};
 use gnprl::wall::FaultSchedule;
 use gnprl::{Error, io, load_arena};
@@ -109,12 +109,13 @@ enum ScenarioName {
     Sim2,
 }
 
+/// What `test` and `trajectory` run: an individual, a protocol and its settings.
 #[derive(Args)]
-struct TestArgs {
-    /// The individual to test (best.json of a training run)
+struct EpisodeArgs {
+    /// The individual (best.json of a training run)
     #[arg(long, value_name = "FILE")]
     individual: PathBuf,
-    /// The protocol: sim1 (one more fault every 1000 steps) or sim2 (k faults at step 501, k = 1..5)
+    /// The protocol: sim1 (one more fault every 1000 steps) or sim2 (k faults at step 501, k = 1..5; trajectory draws k = 5)
     #[arg(long, value_enum, default_value = "sim1", conflicts_with = "faults")]
     scenario: ScenarioName,
     /// A custom fault schedule instead, e.g. "1000:2,2000:5" or "500:2+5+6" (after STEP steps, SENSORS fail too)
@@ -132,9 +133,38 @@ struct TestArgs {
     /// Arena (overrides the configuration's)
     #[arg(long, value_name = "NAME|PATH")]
     arena: Option<String>,
-    /// Seed of the test episodes [default: 1]
+    /// Seed of the test episodes
     #[arg(long, value_name = "S", default_value_t = 1)]
     seed: u64,
+}
+
+impl EpisodeArgs {
+    /// Loads the individual and its configuration and runs the scenario.
+    fn run(&self) -> anyhow::Result<(gnp::Program, khepera::Arena, ScenarioResult)> {
+        let program = train::load_individual(&self.individual)?;
+        let config = test_config(
+            &self.individual,
+            self.config.as_deref(),
+            self.arena.as_ref(),
+        )?;
+        let arena = load_arena(&config.task.arena)?;
+        let scenario = scenario_of(self.scenario, self.faults.as_deref(), self.length)?;
+        let result = run_scenario(
+            &program,
+            &arena,
+            &config,
+            &scenario,
+            !self.no_learning,
+            self.seed,
+        );
+        Ok((program, arena, result))
+    }
+}
+
+#[derive(Args)]
+struct TestArgs {
+    #[command(flatten)]
+    episode: EpisodeArgs,
     /// Output directory for rewards.csv and rows.json
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
@@ -142,33 +172,11 @@ struct TestArgs {
 
 #[derive(Args)]
 struct TrajectoryArgs {
-    /// The individual (best.json of a training run)
-    #[arg(long, value_name = "FILE")]
-    individual: PathBuf,
+    #[command(flatten)]
+    episode: EpisodeArgs,
     /// Output picture: .svg or .png
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
-    /// The protocol whose episode is drawn (sim2: the episode with five faults)
-    #[arg(long, value_enum, default_value = "sim1", conflicts_with = "faults")]
-    scenario: ScenarioName,
-    /// A custom fault schedule instead, e.g. "300:2+5"
-    #[arg(long, value_name = "SCHEDULE")]
-    faults: Option<String>,
-    /// Episode length of a custom schedule [default: 1000 after the last fault]
-    #[arg(long, value_name = "N", requires = "faults")]
-    length: Option<u32>,
-    /// Freeze the Q values
-    #[arg(long)]
-    no_learning: bool,
-    /// Configuration [default: config.toml beside the individual, if any]
-    #[arg(long, value_name = "FILE")]
-    config: Option<PathBuf>,
-    /// Arena (overrides the configuration's)
-    #[arg(long, value_name = "NAME|PATH")]
-    arena: Option<String>,
-    /// Seed of the episode
-    #[arg(long, value_name = "S", default_value_t = 1)]
-    seed: u64,
 }
 
 #[derive(Args)]
@@ -462,16 +470,7 @@ fn scenario_of(
 }
 
 fn test_command(args: TestArgs) -> anyhow::Result<()> {
-    let program = train::load_individual(&args.individual)?;
-    let config = test_config(
-        &args.individual,
-        args.config.as_deref(),
-        args.arena.as_ref(),
-    )?;
-    let arena = load_arena(&config.task.arena)?;
-    let scenario = scenario_of(args.scenario, args.faults.as_deref(), args.length)?;
-    let learning = !args.no_learning;
-    let result = run_scenario(&program, &arena, &config, &scenario, learning, args.seed);
+    let (program, arena, result) = args.episode.run()?;
     io::write_atomic(
         &args.out.join("rewards.csv"),
         rewards_csv(std::slice::from_ref(&result)).as_bytes(),
@@ -482,21 +481,22 @@ fn test_command(args: TestArgs) -> anyhow::Result<()> {
             .context("serialising the rows")?
             .as_bytes(),
     )?;
-    let title = match scenario {
+    let title = match &result.scenario {
         Scenario::Sim1 => "Simulation I (Table 3 row)".to_string(),
         Scenario::Sim2 => "Simulation II (Table 4 row)".to_string(),
-        Scenario::Custom {
-            ref schedule,
-            steps,
-        } => {
+        Scenario::Custom { schedule, steps } => {
             format!("custom schedule {schedule} over {steps} steps")
         }
     };
     println!(
         "{title} — {} with {} subnodes, Sarsa {}, arena {}",
-        args.individual.display(),
+        args.episode.individual.display(),
         program.subnodes(),
-        if learning { "on" } else { "off" },
+        if args.episode.no_learning {
+            "off"
+        } else {
+            "on"
+        },
         arena.name()
     );
     let width = result.rows.iter().map(|r| r.label.len()).max().unwrap_or(0);
@@ -511,22 +511,7 @@ fn test_command(args: TestArgs) -> anyhow::Result<()> {
 }
 
 fn trajectory_command(args: TrajectoryArgs) -> anyhow::Result<()> {
-    let program = train::load_individual(&args.individual)?;
-    let config = test_config(
-        &args.individual,
-        args.config.as_deref(),
-        args.arena.as_ref(),
-    )?;
-    let arena = load_arena(&config.task.arena)?;
-    let scenario = scenario_of(args.scenario, args.faults.as_deref(), args.length)?;
-    let result = run_scenario(
-        &program,
-        &arena,
-        &config,
-        &scenario,
-        !args.no_learning,
-        args.seed,
-    );
+    let (program, arena, result) = args.episode.run()?;
     let episode = result
         .episodes
         .iter()
@@ -536,7 +521,7 @@ fn trajectory_command(args: TrajectoryArgs) -> anyhow::Result<()> {
     let title = format!(
         "{} subnodes, {} ({} steps, mean reward {mean:.3})",
         program.subnodes(),
-        match &scenario {
+        match &result.scenario {
             Scenario::Sim1 => "Simulation I".to_string(),
             Scenario::Sim2 => "Simulation II, 5 faults".to_string(),
             Scenario::Custom { schedule, .. } => format!("faults {schedule}"),
