@@ -1,0 +1,71 @@
+//! # tileworld — the classic GNP benchmark as a task for the `gnp` crate
+//!
+//! Tileworld (Mabu, Hirasawa, Hu, *Evolutionary Computation* 15(3), 2007): on a grid with walls
+//! and obstacles, three agents controlled by **one shared program** (each with its own node
+//! pointer) push tiles into holes within 60 steps.
+//!
+//! ## Brief overview
+//!
+//! * [`Layout`] — a starting world, read from a TOML data file (`layouts/*.toml`, three fixed
+//!   12 × 12 worlds in [`Layout::fixed`]), drawn from an ASCII map ([`Layout::from_map`]) or
+//!   generated from a seed ([`Layout::random`]); always validated.
+//! * [`Grid`] — the world during an episode and its rules: pushing, dropping, turning, and the
+//!   senses (what is next to an agent, where the nearest tile/hole lies).
+//! * [`TileTask`] — the [`gnp::Task`]: 8 five-branch judgments, 4 processings, the reward and the
+//!   fitness `100·dropped + 20·(D₀ − D_T) + steps left`.
+//! * [`experiment()`] — the committed experiment: SGNP (m = 1) against GNP-RL (m = 2), trained on
+//!   the fixed layouts and tested on unseen random ones; writes a table, a plot, JSON and CSV.
+//!
+//! ## Invariants
+//!
+//! * The algorithm is `gnp`'s, untouched: this crate only implements [`gnp::Task`] and calls
+//!   `gnp::evolution::Run` and `gnp::run_episode`, the same code path as the Khepera task.
+//! * A run is a pure function of (size, master seed): no clock, no thread-dependent randomness;
+//!   the only IO is in [`experiment()`], and every file is written atomically.
+//!
+//! ## Decisions (where the sources are unclear)
+//!
+//! Documented where they apply: the relative-direction rule and tie-breaks in [`grid`], the
+//! fitness terms in [`task`], the layout format and random generator in [`layout`], the
+//! experiment's sizes and parameters in [`experiment`].
+
+pub mod experiment;
+pub mod grid;
+pub mod layout;
+pub mod task;
+
+pub use experiment::{
+    ConfigurationSummary, ExperimentSize, ExperimentSummary, MeanSd, RunResult, experiment,
+};
+pub use grid::{Agent, Cell, Grid, Heading, Move, Relative, manhattan};
+pub use layout::{AgentStart, Layout, LayoutError};
+pub use task::{EPISODE_STEPS, TileTask};
+
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// Everything that can go wrong in this crate; each message names the file or entry at fault.
+#[derive(Debug, Error)]
+pub enum Error {
+    #[error("{0}")]
+    Layout(#[from] LayoutError),
+    #[error("a tileworld task needs at least one layout")]
+    NoLayouts,
+    #[error(
+        "layout {layout}: {agents} agents, but the first layout has {expected} (all layouts of a task need the same number)"
+    )]
+    AgentCount {
+        layout: String,
+        agents: usize,
+        expected: usize,
+    },
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{0}")]
+    Config(#[from] gnp::ConfigError),
+    #[error("{0}")]
+    Plot(#[from] gnprl_plot::PlotError),
+}
