@@ -51,6 +51,18 @@ enum Command {
     Sense(SenseArgs),
     /// Measure speed: simulator and episode steps/s on one core, seconds per generation, scaling
     Bench(BenchArgs),
+    /// The second task: Tileworld, SGNP vs GNP-RL (2 subnodes), trained on fixed layouts, tested on unseen random ones
+    Tileworld(TileworldArgs),
+}
+
+#[derive(Args)]
+struct TileworldArgs {
+    /// Size: tiny (a second), quick (about a minute), full (several minutes)
+    #[arg(long, default_value = "quick", value_parser = ["tiny", "quick", "full"])]
+    size: String,
+    /// Output directory [default: out/tileworld-<size>]
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -278,6 +290,18 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Reproduce(args) => reproduce_command(args),
         Command::Arena(cmd) => arena_command(cmd),
         Command::Sense(args) => sense_command(args),
+        Command::Tileworld(args) => {
+            let size: tileworld::ExperimentSize =
+                args.size.parse().map_err(|e: String| Error::Invalid(e))?;
+            let out = args
+                .out
+                .unwrap_or_else(|| PathBuf::from("out").join(format!("tileworld-{}", args.size)));
+            let summary = tileworld::experiment(&out, size, &|line| eprintln!("{line}"))
+                .map_err(|e| anyhow!("{e}"))?;
+            println!("{summary}");
+            println!("results in {}", out.display());
+            Ok(())
+        }
         Command::Bench(args) => {
             let arena = load_arena(&args.arena)?;
             gnprl::bench::all(&arena, args.quick, &mut |f| println!("{f}"));

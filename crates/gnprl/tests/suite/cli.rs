@@ -428,3 +428,30 @@ fn train_then_test_then_trajectory_from_the_command_line() {
     let svg = std::fs::read_to_string(&picture).unwrap();
     assert!(svg.contains("<svg") && svg.contains("sensor 2+5 fails"));
 }
+
+#[test]
+fn the_tileworld_command_runs_its_tiny_experiment() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tw");
+    let (code, stdout, err) = gnprl(&[
+        "tileworld",
+        "--size",
+        "tiny",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        stdout.contains("| SGNP (m=1) |") && stdout.contains("| GNP-RL (m=2) |"),
+        "{stdout}"
+    );
+    for f in [
+        "table.md",
+        "fitness.svg",
+        "fitness.png",
+        "results.json",
+        "generations.csv",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+}
