@@ -455,3 +455,40 @@ fn the_tileworld_command_runs_its_tiny_experiment() {
         assert!(out.join(f).is_file(), "{f}");
     }
 }
+
+#[test]
+fn reproduce_with_one_and_two_rayon_threads_writes_identical_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut snapshots = Vec::new();
+    for threads in ["1", "2"] {
+        let out = dir.path().join(format!("t{threads}"));
+        let status = Command::new(env!("CARGO_BIN_EXE_gnprl"))
+            .args([
+                "reproduce",
+                "--preset",
+                "tiny",
+                "--subnodes",
+                "1,3,adaptive",
+                "--out",
+            ])
+            .arg(&out)
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .unwrap();
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        let timing = std::fs::read_to_string(out.join("timing.json")).unwrap();
+        assert!(
+            timing.contains(&format!("\"threads\": {threads}")),
+            "{timing}"
+        );
+        snapshots.push(super::snapshot(&out, &super::is_timing));
+    }
+    assert_eq!(snapshots[0].len(), snapshots[1].len());
+    for ((name, a), (_, b)) in snapshots[0].iter().zip(&snapshots[1]) {
+        assert!(a == b, "{name} differs between RAYON_NUM_THREADS=1 and 2");
+    }
+}
