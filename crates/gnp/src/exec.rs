@@ -260,7 +260,7 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
                     for pointer in &mut pointers {
                         pointer.sub = moved[pointer.sub];
                     }
-                    active = adaptive.base_subnodes as usize;
+                    active = (adaptive.base_subnodes as usize).clamp(1, all);
                     boost_left = 0;
                     exploration = base_exploration;
                 }

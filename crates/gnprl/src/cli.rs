@@ -159,6 +159,15 @@ impl EpisodeArgs {
             self.config.as_deref(),
             self.arena.as_ref(),
         )?;
+        if config.adaptive.enabled && program.subnodes() <= config.adaptive.base_subnodes {
+            return Err(Error::Invalid(format!(
+                "{}: the individual has {} subnodes per node, but the adaptive configuration keeps {} selectable (adaptive.base_subnodes); test it with the config.toml of its own run",
+                self.individual.display(),
+                program.subnodes(),
+                config.adaptive.base_subnodes
+            ))
+            .into());
+        }
         let arena = load_arena(&config.task.arena)?;
         let scenario = scenario_of(self.scenario, self.faults.as_deref(), self.length)?;
         let result = run_scenario(
@@ -480,7 +489,7 @@ fn scenario_of(
                 .parse()
                 .map_err(|e: String| Error::Invalid(format!("--faults {text:?}: {e}")))?;
             let last = schedule.entries().last().map_or(0, |&(s, _)| s);
-            let steps = length.unwrap_or(last + 1000);
+            let steps = length.unwrap_or(last.saturating_add(1000));
             if steps == 0 {
                 return Err(Error::Invalid("--length 0: expected at least 1".into()));
             }

@@ -113,10 +113,12 @@ impl ExperimentConfig {
                 "evolution.generations = 0: expected at least 1".into(),
             ));
         }
-        if self.test.sim1_segment == 0 {
-            return Err(Error::Invalid(
-                "test.sim1_segment = 0: expected at least 1".into(),
-            ));
+        if self.test.sim1_segment == 0 || self.test.sim1_segment > u32::MAX / 6 {
+            return Err(Error::Invalid(format!(
+                "test.sim1_segment = {}: expected 1..={}",
+                self.test.sim1_segment,
+                u32::MAX / 6
+            )));
         }
         if self.test.sim2_fault_at == 0 || self.test.sim2_fault_at >= self.test.sim2_steps {
             return Err(Error::Invalid(format!(

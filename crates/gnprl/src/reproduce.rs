@@ -172,6 +172,13 @@ impl Plan {
         if self.subnodes.is_empty() {
             return Err(Error::Invalid("no configurations to run".into()));
         }
+        let mut seen = std::collections::HashSet::new();
+        if let Some(&dup) = self.subnodes.iter().find(|&&m| !seen.insert(m)) {
+            return Err(Error::Invalid(format!(
+                "--subnodes lists {} twice: each configuration may appear once",
+                crate::report::config_name(dup)
+            )));
+        }
         for &m in &self.subnodes {
             self.run_config(m, 0).validate()?;
         }

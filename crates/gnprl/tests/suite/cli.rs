@@ -105,7 +105,7 @@ fn bad_input_exits_with_code_2_and_a_clear_message() {
     )
     .unwrap();
     let ok = s(&d.join("ok.json"));
-    let cases: Vec<(Vec<String>, &str)> = vec![
+    let mut cases: Vec<(Vec<String>, &str)> = vec![
         (
             vec![
                 "train".into(),
@@ -340,6 +340,30 @@ fn bad_input_exits_with_code_2_and_a_clear_message() {
             "\"zero\" is not a number of subnodes",
         ),
     ];
+    cases.push((
+        vec![
+            "reproduce".into(),
+            "--subnodes".into(),
+            "2,2".into(),
+            "--out".into(),
+            out.into(),
+        ],
+        "lists GNP-RL 2sub twice",
+    ));
+    let adaptive = config(
+        "adaptive.toml",
+        "[program]\nsubnodes = 4\n[adaptive]\nenabled = true\n",
+    );
+    cases.push((
+        vec![
+            "test".into(),
+            "--individual".into(),
+            ok.clone(),
+            "--config".into(),
+            adaptive,
+        ],
+        "keeps 2 selectable",
+    ));
     assert!(cases.len() >= 20);
     for (mut args, expected) in cases {
         let needs_out =
