@@ -424,31 +424,22 @@ fn train_command(args: TrainArgs) -> anyhow::Result<()> {
             stop: Some(&STOP),
         },
     );
-    if let Some(bar) = &bar {
-        bar.finish_and_clear();
-    }
-    match result {
-        Err(Error::Interrupted) => {
-            eprintln!(
-                "stopped: checkpoint saved in {}. Resume with: gnprl train --out {} --resume (and the same settings)",
-                args.out.display(),
-                args.out.display()
-            );
-            Err(Error::Interrupted.into())
-        }
-        Err(e) => Err(e.into()),
-        Ok(outcome) => {
-            println!(
-                "trained {} generations in {:.1} s: final best fitness {:.4}, mean {:.4}; best individual in {}",
-                generations,
-                started.elapsed().as_secs_f64(),
-                outcome.summary.final_best,
-                outcome.summary.final_mean,
-                args.out.join("best.json").display()
-            );
-            Ok(())
-        }
-    }
+    let outcome = finished(bar, result, || {
+        format!(
+            "stopped: checkpoint saved in {}. Resume with: gnprl train --out {} --resume (and the same settings)",
+            args.out.display(),
+            args.out.display()
+        )
+    })?;
+    println!(
+        "trained {} generations in {:.1} s: final best fitness {:.4}, mean {:.4}; best individual in {}",
+        generations,
+        started.elapsed().as_secs_f64(),
+        outcome.summary.final_best,
+        outcome.summary.final_mean,
+        args.out.join("best.json").display()
+    );
+    Ok(())
 }
 
 fn progress_bar(len: u64, template: &str) -> Option<ProgressBar> {
@@ -625,35 +616,44 @@ fn reproduce_command(args: ReproduceArgs) -> anyhow::Result<()> {
             stop: Some(&STOP),
         },
     );
-    if let Some(bar) = &bar {
+    let summary = finished(bar, result, || {
+        format!(
+            "stopped: finished runs and checkpoints are saved in {}. Run the same command again to continue.",
+            out.display()
+        )
+    })?;
+    let claims: Vec<_> = gnprl::report::claims(&summary)
+        .into_iter()
+        .filter(|c| !c.beyond_paper)
+        .collect();
+    let agree = claims
+        .iter()
+        .filter(|c| c.verdict == gnprl::report::Verdict::Agrees)
+        .count();
+    println!(
+        "done in {:.1} s: {agree} of {} claims agree with the paper; see {}",
+        started.elapsed().as_secs_f64(),
+        claims.len(),
+        out.join("report.md").display()
+    );
+    Ok(())
+}
+
+/// Clears the progress bar and, when the run was interrupted, says how to continue.
+fn finished<T>(
+    bar: Option<ProgressBar>,
+    result: Result<T, Error>,
+    how_to_resume: impl FnOnce() -> String,
+) -> anyhow::Result<T> {
+    if let Some(bar) = bar {
         bar.finish_and_clear();
     }
     match result {
         Err(Error::Interrupted) => {
-            eprintln!(
-                "stopped: finished runs and checkpoints are saved in {}. Run the same command again to continue.",
-                out.display()
-            );
+            eprintln!("{}", how_to_resume());
             Err(Error::Interrupted.into())
         }
-        Err(e) => Err(e.into()),
-        Ok(summary) => {
-            let claims: Vec<_> = gnprl::report::claims(&summary)
-                .into_iter()
-                .filter(|c| !c.beyond_paper)
-                .collect();
-            let agree = claims
-                .iter()
-                .filter(|c| c.verdict == gnprl::report::Verdict::Agrees)
-                .count();
-            println!(
-                "done in {:.1} s: {agree} of {} claims agree with the paper; see {}",
-                started.elapsed().as_secs_f64(),
-                claims.len(),
-                out.join("report.md").display()
-            );
-            Ok(())
-        }
+        other => Ok(other?),
     }
 }
 
