@@ -67,19 +67,37 @@ fn straight_program() -> Program {
     p
 }
 
+/// Runs `program` for `steps` steps in `arena` with `schedule`; returns the outcome and the trace.
+fn drive(
+    arena: &Arena,
+    program: &mut Program,
+    schedule: FaultSchedule,
+    steps: u32,
+    noise_seed: u64,
+) -> (gnp::EpisodeOutcome, Vec<wall::StepTrace>) {
+    let config = ExperimentConfig::default();
+    let mut task = WallTask::new(arena, &config.sim, &config.task)
+        .with_faults(schedule)
+        .with_trace();
+    task.reset(noise_seed);
+    let mut params = ExecParams::from_config(&config.gnp());
+    params.steps = steps;
+    let outcome = run_episode(program, &mut task, &params, &mut seed::rng(1), &mut ());
+    (outcome, task.trace().to_vec())
+}
+
 #[test]
 fn a_scripted_program_driving_along_a_wall_earns_what_the_formula_predicts() {
-    let arena = beside_wall();
-    let config = ExperimentConfig::default();
-    let mut task = WallTask::new(&arena, &config.sim, &config.task).with_trace();
-    task.reset(3);
-    let mut params = ExecParams::from_config(&config.gnp());
-    params.steps = 100; // 100 × 4.8 mm: stays clear of the far wall
-    let mut program = straight_program();
-    let outcome = run_episode(&mut program, &mut task, &params, &mut seed::rng(1), &mut ());
+    // 100 × 4.8 mm: stays clear of the far wall.
+    let (outcome, trace) = drive(
+        &beside_wall(),
+        &mut straight_program(),
+        FaultSchedule::none(),
+        100,
+        3,
+    );
     // Both wheels at 10 in every step and the right side sensor seeing the wall: 1.0 per step.
     assert_eq!(outcome.fitness, 1.0);
-    let trace = task.trace();
     assert_eq!(trace.len(), 100);
     let travelled = trace[99].pose.x - 0.2;
     assert!(
@@ -90,8 +108,6 @@ fn a_scripted_program_driving_along_a_wall_earns_what_the_formula_predicts() {
 
 #[test]
 fn wheel_speeds_persist_through_steps_without_processing() {
-    let arena = beside_wall();
-    let config = ExperimentConfig::default();
     // start -> P(right=10) -> P(left=10) -> J1 -> J1' ... ten judgments per step afterwards.
     let shape = ProgramConfig {
         judgment_nodes: 2,
@@ -104,13 +120,9 @@ fn wheel_speeds_persist_through_steps_without_processing() {
     p.set_subnode(NodeId(1), 0, 0, 0, &[NodeId(2), NodeId(2)]);
     p.set_subnode(NodeId(2), 0, 0, 0, &[NodeId(1), NodeId(1)]);
     p.set_start_next(NodeId(3));
-    let mut task = WallTask::new(&arena, &config.sim, &config.task).with_trace();
-    task.reset(1);
-    let mut params = ExecParams::from_config(&config.gnp());
-    params.steps = 20;
-    run_episode(&mut p, &mut task, &params, &mut seed::rng(1), &mut ());
-    assert!(task.trace().iter().all(|t| (t.left, t.right) == (10, 10)));
-    assert!(task.trace().iter().all(|t| t.reward == 1.0));
+    let (_, trace) = drive(&beside_wall(), &mut p, FaultSchedule::none(), 20, 1);
+    assert!(trace.iter().all(|t| (t.left, t.right) == (10, 10)));
+    assert!(trace.iter().all(|t| t.reward == 1.0));
 }
 
 #[test]
@@ -183,23 +195,8 @@ fn fault_schedules_accumulate_from_their_step() {
 
 #[test]
 fn the_schedule_switches_faults_mid_episode() {
-    let arena = beside_wall();
-    let config = ExperimentConfig::default();
     let schedule: FaultSchedule = "10:5".parse().unwrap();
-    let mut task = WallTask::new(&arena, &config.sim, &config.task)
-        .with_faults(schedule)
-        .with_trace();
-    task.reset(1);
-    let mut params = ExecParams::from_config(&config.gnp());
-    params.steps = 20;
-    run_episode(
-        &mut straight_program(),
-        &mut task,
-        &params,
-        &mut seed::rng(1),
-        &mut (),
-    );
-    let trace = task.trace();
+    let (_, trace) = drive(&beside_wall(), &mut straight_program(), schedule, 20, 1);
     assert!(trace[..10].iter().all(|t| t.faults.is_empty()));
     assert!(trace[10..].iter().all(|t| t.faults.contains(5)));
     assert!(
@@ -219,19 +216,14 @@ fn ramming_a_wall_earns_nothing() {
             theta: 0.0,
         })
         .unwrap();
-    let config = ExperimentConfig::default();
-    let mut task = WallTask::new(&arena, &config.sim, &config.task).with_trace();
-    task.reset(2);
-    let mut params = ExecParams::from_config(&config.gnp());
-    params.steps = 200;
-    run_episode(
+    let (_, trace) = drive(
+        &arena,
         &mut straight_program(),
-        &mut task,
-        &params,
-        &mut seed::rng(1),
-        &mut (),
+        FaultSchedule::none(),
+        200,
+        2,
     );
-    let tail = &task.trace()[100..];
+    let tail = &trace[100..];
     assert!(
         tail.iter().all(|t| t.reward == 0.0),
         "stuck at the wall must earn 0"
