@@ -459,12 +459,14 @@ impl Program {
         rng: &mut crate::GnpRng,
     ) -> u32 {
         let n = self.node_count();
-        // Valid targets are 1..n without `node` (and `avoid`): draw an index into that list and
+        // Valid targets are 1..n without `node` (the start node 0 is never a target, so it has
+        // nothing of its own to exclude) and without `avoid`: draw an index into that list and
         // step over the excluded values in ascending order.
-        let other = avoid.filter(|&a| a != node && (1..n).contains(&a));
-        let mut excluded = [node, other.unwrap_or(u32::MAX)];
+        let own = (node >= 1).then_some(node);
+        let other = avoid.filter(|&a| Some(a) != own && (1..n).contains(&a));
+        let mut excluded = [own.unwrap_or(u32::MAX), other.unwrap_or(u32::MAX)];
         excluded.sort_unstable();
-        let candidates = (n - 1) - 1 - u32::from(other.is_some());
+        let candidates = (n - 1) - u32::from(own.is_some()) - u32::from(other.is_some());
         if candidates == 0 {
             // Only one other node exists and it is the current target: nothing to change to.
             return avoid.unwrap_or(node % (n - 1) + 1);
@@ -476,5 +478,42 @@ impl Program {
             }
         }
         t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    fn targets_drawn(program: &Program, node: u32, avoid: Option<u32>) -> Vec<u32> {
+        let mut rng = crate::GnpRng::seed_from_u64(7);
+        let mut seen = vec![0u32; program.node_count() as usize];
+        for _ in 0..2000 {
+            seen[program.random_target(node, avoid, &mut rng) as usize] += 1;
+        }
+        (0..program.node_count())
+            .filter(|&t| seen[t as usize] > 0)
+            .collect()
+    }
+
+    #[test]
+    fn random_target_reaches_every_valid_node_and_nothing_else() {
+        let config = crate::ProgramConfig {
+            judgment_nodes: 2,
+            processing_nodes: 2,
+            subnodes: 2,
+        };
+        let range = crate::ParamRange { min: 0, max: 3 };
+        let library = Library::new(vec![range], vec![range], 2).unwrap();
+        let mut rng = crate::GnpRng::seed_from_u64(1);
+        let program = Program::random(&config, &library, &mut rng);
+        // The start node may move to any of 1..=4 but its current target.
+        assert_eq!(targets_drawn(&program, 0, Some(2)), vec![1, 3, 4]);
+        assert_eq!(targets_drawn(&program, 0, Some(1)), vec![2, 3, 4]);
+        assert_eq!(targets_drawn(&program, 0, None), vec![1, 2, 3, 4]);
+        // An ordinary node never targets itself, the start node, or its current target.
+        assert_eq!(targets_drawn(&program, 3, Some(1)), vec![2, 4]);
+        assert_eq!(targets_drawn(&program, 1, None), vec![2, 3, 4]);
     }
 }
