@@ -20,6 +20,8 @@ use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
+mod sweep;
+
 static STOP: AtomicBool = AtomicBool::new(false);
 
 #[derive(Parser)]
@@ -51,6 +53,9 @@ enum Command {
     Sense(SenseArgs),
     /// Measure speed: simulator and episode steps/s on one core, seconds per generation, scaling
     Bench(BenchArgs),
+    /// Parameter studies: plan a grid of configuration keys × runs, run it here or as a Slurm array / Kubernetes Indexed Job, merge, status
+    #[command(subcommand)]
+    Sweep(sweep::SweepCommand),
     /// The second task: Tileworld, SGNP vs GNP-RL (2 subnodes), trained on fixed layouts, tested on unseen random ones
     Tileworld(TileworldArgs),
 }
@@ -279,11 +284,11 @@ pub fn main() -> ExitCode {
             match bad_input {
                 Some((_, true)) => ExitCode::from(130),
                 Some((true, _)) => {
-                    eprintln!("error: {e:#}");
+                    eprintln!("error: {}", one_line(&e));
                     ExitCode::from(2)
                 }
                 _ => {
-                    eprintln!("error: {e:#}");
+                    eprintln!("error: {}", one_line(&e));
                     ExitCode::from(1)
                 }
             }
@@ -291,13 +296,28 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// The error's contexts and message. The library's errors already say their causes, so the chain
+/// stops there (printing it whole would repeat them).
+fn one_line(e: &anyhow::Error) -> String {
+    let mut parts = Vec::new();
+    for cause in e.chain() {
+        parts.push(cause.to_string());
+        if cause.downcast_ref::<Error>().is_some() {
+            break;
+        }
+    }
+    parts.join(": ")
+}
+
 fn run(cli: Cli) -> anyhow::Result<()> {
+    use_scheduler_threads()?;
     match cli.command {
         Command::Train(args) => train_command(args),
         Command::Test(args) => test_command(args),
         Command::Trajectory(args) => trajectory_command(args),
         Command::Reproduce(args) => reproduce_command(args),
         Command::Arena(cmd) => arena_command(cmd),
+        Command::Sweep(cmd) => sweep::command(cmd),
         Command::Sense(args) => sense_command(args),
         Command::Tileworld(args) => {
             let size: tileworld::ExperimentSize =
@@ -319,41 +339,33 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
-/// Merges `overlay` into `base`, table by table.
-fn merge(base: &mut toml::Table, overlay: toml::Table) {
-    for (key, value) in overlay {
-        match (base.get_mut(&key), value) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
-            (_, value) => {
-                base.insert(key, value);
-            }
-        }
+/// A Slurm task gets the cores it asked for (`--cpus-per-task`), not every core of its node:
+/// rayon takes `SLURM_CPUS_PER_TASK` threads unless `RAYON_NUM_THREADS` says otherwise.
+fn use_scheduler_threads() -> anyhow::Result<()> {
+    if std::env::var_os("RAYON_NUM_THREADS").is_some() {
+        return Ok(());
     }
+    let Ok(text) = std::env::var("SLURM_CPUS_PER_TASK") else {
+        return Ok(());
+    };
+    let threads: usize = text.trim().parse().ok().filter(|&n| n > 0).ok_or_else(|| {
+        Error::Invalid(format!(
+            "environment variable SLURM_CPUS_PER_TASK={text:?}: expected a number of cores"
+        ))
+    })?;
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build_global()
+        .context("setting up the thread pool")?;
+    Ok(())
 }
 
 /// `base`, then the keys of `file`, validated.
 fn layered(base: &ExperimentConfig, file: Option<&Path>) -> Result<ExperimentConfig, Error> {
-    let Some(path) = file else {
-        return Ok(base.clone());
-    };
-    let text = io::read_text(path)?;
-    let shown = path.display().to_string();
-    // Read the file on its own first, so that syntax errors and unknown keys point at its lines.
-    let _: ExperimentConfig = toml::from_str(&text).map_err(|e| Error::Toml {
-        path: shown.clone(),
-        message: e.to_string(),
-    })?;
-    let overlay: toml::Table = toml::from_str(&text).map_err(|e| Error::Toml {
-        path: shown.clone(),
-        message: e.to_string(),
-    })?;
-    let mut table: toml::Table =
-        toml::from_str(&base.to_toml()).expect("a configuration reads back");
-    merge(&mut table, overlay);
-    ExperimentConfig::from_toml_str(
-        &toml::to_string(&table).expect("a table serialises"),
-        &shown,
-    )
+    match file {
+        Some(path) => base.overlaid_with_file(path),
+        None => Ok(base.clone()),
+    }
 }
 
 fn apply(config: &mut ExperimentConfig, o: &Overrides) {
@@ -442,7 +454,7 @@ fn train_command(args: TrainArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn progress_bar(len: u64, template: &str) -> Option<ProgressBar> {
+pub(crate) fn progress_bar(len: u64, template: &str) -> Option<ProgressBar> {
     if !std::io::stderr().is_terminal() {
         return None;
     }
@@ -589,24 +601,7 @@ fn reproduce_command(args: ReproduceArgs) -> anyhow::Result<()> {
         total,
         "{bar:30} {percent}% {msg} [{elapsed_precise}, ETA {eta}]",
     );
-    let last_logged = std::sync::Mutex::new((0u64, 0u64));
-    let progress = |p: &reproduce::ExperimentProgress| match &bar {
-        Some(bar) => {
-            bar.set_position(p.generations_done);
-            bar.set_message(format!("runs {}/{}", p.runs_done, p.runs_total));
-        }
-        None => {
-            let mut last = last_logged.lock().unwrap_or_else(|e| e.into_inner());
-            let tenth = p.generations_done * 20 / p.generations_total.max(1);
-            if p.runs_done != last.0 || tenth != last.1 {
-                *last = (p.runs_done, tenth);
-                eprintln!(
-                    "progress: runs {}/{}, generations {}/{}",
-                    p.runs_done, p.runs_total, p.generations_done, p.generations_total
-                );
-            }
-        }
-    };
+    let progress = experiment_reporter(bar.clone());
     let started = Instant::now();
     let result = reproduce::reproduce(
         &plan,
@@ -639,8 +634,33 @@ fn reproduce_command(args: ReproduceArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Progress of many runs: the bar, or (without a terminal, as in a Slurm log) a line per run and
+/// per twentieth of the generations.
+pub(crate) fn experiment_reporter(
+    bar: Option<ProgressBar>,
+) -> impl Fn(&reproduce::ExperimentProgress) + Sync {
+    let last_logged = std::sync::Mutex::new((0u64, 0u64));
+    move |p: &reproduce::ExperimentProgress| match &bar {
+        Some(bar) => {
+            bar.set_position(p.generations_done);
+            bar.set_message(format!("runs {}/{}", p.runs_done, p.runs_total));
+        }
+        None => {
+            let mut last = last_logged.lock().unwrap_or_else(|e| e.into_inner());
+            let twentieth = p.generations_done * 20 / p.generations_total.max(1);
+            if p.runs_done != last.0 || twentieth != last.1 {
+                *last = (p.runs_done, twentieth);
+                eprintln!(
+                    "progress: runs {}/{}, generations {}/{}",
+                    p.runs_done, p.runs_total, p.generations_done, p.generations_total
+                );
+            }
+        }
+    }
+}
+
 /// Clears the progress bar and, when the run was interrupted, says how to continue.
-fn finished<T>(
+pub(crate) fn finished<T>(
     bar: Option<ProgressBar>,
     result: Result<T, Error>,
     how_to_resume: impl FnOnce() -> String,

@@ -155,6 +155,35 @@ impl ExperimentConfig {
         Self::from_toml_str(&text, &path.display().to_string())
     }
 
+    /// This configuration with the keys of `overlay` (a partial configuration, table by table)
+    /// in place of its own, validated; `origin` names the overlay in errors.
+    pub fn overlaid(&self, overlay: toml::Table, origin: &str) -> Result<Self, Error> {
+        let mut table: toml::Table =
+            toml::from_str(&self.to_toml()).expect("a configuration reads back");
+        merge_tables(&mut table, overlay);
+        Self::from_toml_str(
+            &toml::to_string(&table).expect("a table serialises"),
+            origin,
+        )
+    }
+
+    /// This configuration with the keys of the TOML file at `path` in place of its own.
+    pub fn overlaid_with_file(&self, path: &Path) -> Result<Self, Error> {
+        let text = crate::io::read_text(path)?;
+        let shown = path.display().to_string();
+        // Read the file on its own first, so that syntax errors and unknown keys point at its
+        // lines rather than at the merged text.
+        let _: ExperimentConfig = toml::from_str(&text).map_err(|e| Error::Toml {
+            path: shown.clone(),
+            message: e.to_string(),
+        })?;
+        let overlay: toml::Table = toml::from_str(&text).map_err(|e| Error::Toml {
+            path: shown.clone(),
+            message: e.to_string(),
+        })?;
+        self.overlaid(overlay, &shown)
+    }
+
     /// Whether `text` (a `config.toml` written by this or an earlier version) describes this same
     /// configuration. Compared as values, not as text, so that a key added later with its
     /// default does not make an old run look different.
@@ -165,5 +194,17 @@ impl ExperimentConfig {
     /// The fully resolved configuration as TOML (what `config.toml` holds).
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("an experiment configuration always serialises")
+    }
+}
+
+/// Merges `overlay` into `base`, table by table.
+fn merge_tables(base: &mut toml::Table, overlay: toml::Table) {
+    for (key, value) in overlay {
+        match (base.get_mut(&key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge_tables(b, o),
+            (_, value) => {
+                base.insert(key, value);
+            }
+        }
     }
 }

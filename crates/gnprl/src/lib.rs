@@ -9,6 +9,8 @@
 //! * [`train`] — one training run with checkpoints and byte-identical resume.
 //! * [`scenario`] — Simulation I and II and custom fault schedules on a trained individual.
 //! * [`reproduce`] — the whole experiment: five configurations × R runs, tables, figures, report.
+//! * [`sweep`] — parameter grids × runs as independent runs a scheduler can spread; `reproduce`
+//!   is one predefined sweep.
 //! * [`config`] — every parameter in one TOML file.
 //!
 //! ## Invariants
@@ -24,6 +26,7 @@ pub mod io;
 pub mod report;
 pub mod reproduce;
 pub mod scenario;
+pub mod sweep;
 pub mod train;
 pub mod wall;
 

@@ -1,29 +1,31 @@
 //! The paper's experiment in one call: SGNP and GNP-RL with 2..=5 subnodes, R runs each, trained
 //! and then tested in Simulation I and II; tables, figures and a claim-by-claim report.
 //!
-//! Layout of the output directory:
-//! * `runs/m{M}/run{R}/` — one training run (see [`crate::train`]) plus `result.json`, written
-//!   last: a run with `result.json` is finished and is skipped when the experiment is rerun; a run
-//!   without it resumes from its checkpoint.
-//! * `table3.md`, `table4.md`, `report.md`, `results.json`, `fig8|fig9|fig10.{svg,png,csv}`.
+//! The experiment is one predefined sweep ([`SweepSpec::paper`]) run on the machinery of
+//! [`crate::sweep`], so the output directory is a sweep directory (`gnprl sweep status|merge`
+//! work on it, and `gnprl sweep run --shard` can spread it over machines):
+//! * `plan.json`, `sweep.toml`, `config.toml` (the base configuration);
+//! * `runs/subnodes={M}/run{R}/` — one training run (see [`crate::train`]) plus `result.json`,
+//!   written last: a run with `result.json` is finished and is skipped when the experiment is
+//!   rerun; a run without it resumes from its checkpoint;
+//! * the sweep's `runs.csv`, `summary.csv`, `summary.md`, `plots/`, and the paper's `table3.md`,
+//!   `table4.md`, `report.md`, `results.json`, `fig8|fig9|fig10.{svg,png,csv}`;
 //! * `timing.json` — wall-clock seconds (kept out of every other file, so that results are
 //!   byte-identical across machines and thread counts).
 //!
-//! Invariant: the results are a pure function of (configuration, preset, runs); the run seeds are
-//! derived from the master seed, the subnode count and the run index.
+//! Invariant: the results are a pure function of (configuration, preset, runs); a run's seed is
+//! derived from the master seed, its configuration's directory name and the run index.
 
 use crate::config::ExperimentConfig;
 use crate::error::{Error, Result};
 use crate::io;
-use crate::report::{self, ConfigSummary, ExperimentSummary, MeanSd};
-use crate::scenario::{Row, Scenario, run_scenario};
-use crate::train::{GenerationRow, TrainOptions, train};
-use crate::wall;
-use gnp::seed::derive;
-use khepera::Arena;
+use crate::report::{ConfigSummary, ExperimentSummary, MeanSd};
+use crate::scenario::Row;
+use crate::sweep::{self, RunOptions, Selection, SweepSpec};
+use crate::train::GenerationRow;
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 /// The configurations of the paper: SGNP (1 subnode) and GNP-RL with 2, 3, 4, 5 subnodes.
@@ -157,14 +159,6 @@ impl Plan {
         }
     }
 
-    /// The configuration of run `run` of the configuration with `subnodes` subnodes.
-    pub fn run_config(&self, subnodes: u32, run: u32) -> ExperimentConfig {
-        let mut c = self.config.clone();
-        set_subnodes(&mut c, subnodes);
-        c.run.seed = derive(self.config.run.seed, &[u64::from(subnodes), u64::from(run)]);
-        c
-    }
-
     pub fn validate(&self) -> Result<()> {
         if self.runs == 0 {
             return Err(Error::Invalid("--runs 0: expected at least 1".into()));
@@ -179,23 +173,12 @@ impl Plan {
                 crate::report::config_name(dup)
             )));
         }
-        for &m in &self.subnodes {
-            self.run_config(m, 0).validate()?;
-        }
-        Ok(())
+        self.sweep().plan(&self.config).map(|_| ())
     }
 
-    fn run_dir(&self, out: &Path, subnodes: u32, run: u32) -> PathBuf {
-        let config = if subnodes == ADAPTIVE {
-            "adaptive".to_string()
-        } else {
-            format!("m{subnodes}")
-        };
-        out.join("runs").join(config).join(format!("run{run:02}"))
-    }
-
-    fn total_runs(&self) -> u64 {
-        self.subnodes.len() as u64 * u64::from(self.runs)
+    /// The experiment as a sweep.
+    pub fn sweep(&self) -> SweepSpec {
+        SweepSpec::paper(self.preset, self.runs, self.config.run.seed, &self.subnodes)
     }
 }
 
@@ -212,6 +195,16 @@ pub struct RunResult {
     pub sim1_rewards: Vec<f64>,
     /// Simulation II with five faulty sensors, reward per step.
     pub sim2_k5_rewards: Vec<f64>,
+    /// The rows of a sweep's custom fault schedules, in the plan's order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub custom: Vec<CustomRows>,
+}
+
+/// The rows of one custom fault schedule test of a sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CustomRows {
+    pub name: String,
+    pub rows: Vec<Row>,
 }
 
 /// Progress across the whole experiment.
@@ -238,148 +231,42 @@ impl Default for ReproduceOptions<'_> {
     }
 }
 
-/// Trains and tests one run, or loads it if it already finished.
-fn one_run(
-    plan: &Plan,
-    arena: &Arena,
-    out: &Path,
-    subnodes: u32,
-    run: u32,
-    options: &ReproduceOptions,
-    on_generation: &(dyn Fn() + Sync),
-) -> Result<(RunResult, bool)> {
-    let dir = plan.run_dir(out, subnodes, run);
-    let result_path = dir.join("result.json");
-    let config = plan.run_config(subnodes, run);
-    if result_path.exists() {
-        let text = io::read_text(&result_path)?;
-        let result: RunResult = serde_json::from_str(&text).map_err(|e| Error::InFile {
-            path: result_path.display().to_string(),
-            message: format!("not a valid run result: {e}"),
-        })?;
-        let config_path = dir.join("config.toml");
-        if !config.same_as_toml(&io::read_text(&config_path)?) {
-            return Err(Error::InFile {
-                path: config_path.display().to_string(),
-                message: "this run was made with a different configuration; rerun with the same arguments or choose another --out".into(),
-            });
-        }
-        return Ok((result, true));
-    }
-    let progress = |_: &crate::train::Progress| on_generation();
-    let trained = train(
-        &config,
-        arena,
-        &dir,
-        &TrainOptions {
-            resume: true,
-            progress: &progress,
-            stop: options.stop,
-        },
-    )?;
-    let test_seed = derive(config.run.seed, &[0x7e57]);
-    let sim1 = run_scenario(
-        &trained.best,
-        arena,
-        &config,
-        &Scenario::Sim1,
-        true,
-        test_seed,
-    );
-    let sim2 = run_scenario(
-        &trained.best,
-        arena,
-        &config,
-        &Scenario::Sim2,
-        true,
-        test_seed,
-    );
-    let result = RunResult {
-        subnodes,
-        run,
-        seed: config.run.seed,
-        history: trained.history,
-        sim1_rewards: sim1.episodes[0].rewards().collect(),
-        sim2_k5_rewards: sim2
-            .episodes
-            .iter()
-            .find(|e| e.k == 5)
-            .map(|e| e.rewards().collect())
-            .unwrap_or_default(),
-        sim1: sim1.rows.clone(),
-        sim2: sim2.rows.clone(),
-    };
-    io::write_atomic(
-        &dir.join("rewards.csv"),
-        crate::scenario::rewards_csv(&[sim1, sim2]).as_bytes(),
-    )?;
-    io::write_atomic(
-        &result_path,
-        serde_json::to_string(&result)
-            .expect("a run result serialises")
-            .as_bytes(),
-    )?;
-    Ok((result, false))
-}
-
 /// Runs (or finishes) the experiment into `out` and writes every result file.
 pub fn reproduce(plan: &Plan, out: &Path, options: &ReproduceOptions) -> Result<ExperimentSummary> {
     plan.validate()?;
-    let arena = crate::load_arena(&plan.config.task.arena)?;
-    io::create_dir(out)?;
-    io::remove_stale_temps(out)?;
+    let spec = plan.sweep();
+    let sweep_plan = spec.plan(&plan.config)?;
     let started = Instant::now();
+    // The reproduction owns its directory: a different --runs or --subnodes replaces the plan,
+    // and the runs both plans share are reused (their seeds and directories do not change).
+    sweep_plan.write(
+        out,
+        Some(&toml::to_string(&spec).expect("a sweep spec serialises")),
+        true,
+    )?;
     io::write_atomic(&out.join("config.toml"), plan.config.to_toml().as_bytes())?;
-
-    // Run-major order (every configuration's run 0, then every run 1, ...), one run at a time
-    // with the parallelism inside each generation: whenever the experiment stops, the finished
-    // runs are the first k of every configuration (plus one partial round), so `--runs k` can
-    // report them at once.
-    let jobs: Vec<(u32, u32)> = (0..plan.runs)
-        .flat_map(|r| plan.subnodes.iter().map(move |&m| (m, r)))
-        .collect();
-    let generations = u64::from(plan.config.evolution.generations);
-    let total = ExperimentProgress {
-        generations_done: 0,
-        generations_total: plan.total_runs() * generations,
-        runs_done: 0,
-        runs_total: plan.total_runs(),
-    };
-    let generations_done = AtomicU64::new(0);
-    let runs_done = AtomicU64::new(0);
-    let report_progress = || {
-        (options.progress)(&ExperimentProgress {
-            generations_done: generations_done.load(Ordering::Relaxed),
-            runs_done: runs_done.load(Ordering::Relaxed),
-            ..total
-        })
-    };
-    let on_generation = || {
-        generations_done.fetch_add(1, Ordering::Relaxed);
-        report_progress();
-    };
-    let mut results: Vec<RunResult> = Vec::with_capacity(jobs.len());
-    for &(m, r) in &jobs {
-        let (result, skipped) = one_run(plan, &arena, out, m, r, options, &on_generation)?;
-        if skipped {
-            generations_done.fetch_add(generations, Ordering::Relaxed);
-        }
-        runs_done.fetch_add(1, Ordering::Relaxed);
-        report_progress();
-        results.push(result);
+    let report = sweep::run(
+        out,
+        Selection::ALL,
+        &RunOptions {
+            progress: options.progress,
+            stop: options.stop,
+            log: &|_| {},
+        },
+    )?;
+    if let Some((index, message)) = report.failed.first() {
+        return Err(Error::Invalid(format!(
+            "{} of the runs failed; run {index}: {message}",
+            report.failed.len()
+        )));
     }
-    // Back in configuration order for the summary.
-    results.sort_by_key(|r| (r.subnodes, r.run));
-
-    let (open_loop, open_loop_speeds) = wall::best_open_loop(
-        &arena,
-        &plan.config.sim,
-        &plan.config.task,
-        plan.config.episode.steps,
-        derive(plan.config.run.seed, &[0x0e1]),
-    );
-    let summary = summarize(plan, &results, open_loop, open_loop_speeds);
-    report::write_all(out, plan, &summary, &results)?;
+    let merged = sweep::merge(out)?;
+    let summary = merged.paper.ok_or_else(|| {
+        Error::Invalid(format!(
+            "runs {} did not finish",
+            sweep::ranges(&merged.missing)
+        ))
+    })?;
     io::write_atomic(
         &out.join("timing.json"),
         format!(

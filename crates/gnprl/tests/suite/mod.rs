@@ -5,6 +5,7 @@ mod interrupt;
 mod loaders;
 mod reproduce;
 mod scenario;
+mod sweep;
 mod train;
 mod wall;
 

@@ -40,6 +40,10 @@ fn the_tiny_preset_runs_end_to_end_and_writes_every_file() {
         "results.json",
         "config.toml",
         "timing.json",
+        "plan.json",
+        "summary.csv",
+        "runs.csv",
+        "plots/train_best-vs-subnodes.svg",
         "fig8.svg",
         "fig8.png",
         "fig8.csv",
@@ -56,9 +60,9 @@ fn the_tiny_preset_runs_end_to_end_and_writes_every_file() {
             "{name}"
         );
     }
-    for m in ["m1", "m2", "m3", "m4", "m5", "adaptive"] {
+    for m in ["1", "2", "3", "4", "5", "adaptive"] {
         for r in 0..plan.runs {
-            let run = dir.path().join(format!("runs/{m}/run{r:02}"));
+            let run = dir.path().join(format!("runs/subnodes={m}/run{r:02}"));
             for f in ["result.json", "best.json", "generations.csv", "rewards.csv"] {
                 assert!(run.join(f).is_file(), "{}/{f}", run.display());
             }
@@ -80,10 +84,10 @@ fn a_rerun_skips_finished_runs_and_ends_with_the_same_results() {
     reproduce(&plan, dir.path(), &ReproduceOptions::default()).unwrap();
     let first = snapshot(dir.path(), &is_timing);
     // A finished run is not retrained: its files keep their modification time.
-    let result = dir.path().join("runs/m3/run00/result.json");
+    let result = dir.path().join("runs/subnodes=3/run00/result.json");
     let modified = std::fs::metadata(&result).unwrap().modified().unwrap();
     // A run whose result is lost is redone from its checkpoint.
-    std::fs::remove_file(dir.path().join("runs/m1/run00/result.json")).unwrap();
+    std::fs::remove_file(dir.path().join("runs/subnodes=1/run00/result.json")).unwrap();
     reproduce(&plan, dir.path(), &ReproduceOptions::default()).unwrap();
     assert_eq!(
         std::fs::metadata(&result).unwrap().modified().unwrap(),

@@ -1,0 +1,239 @@
+//! `gnprl sweep plan|run|merge|status`: the command line of [`gnprl::sweep`]. The same `run`
+//! command line works as a Slurm array task, a Kubernetes Indexed Job pod or a GNU parallel job:
+//! the selection comes from a flag, else from the scheduler's environment, else it is every run.
+
+use super::{STOP, experiment_reporter, finished, progress_bar};
+use anyhow::Context;
+use clap::{Args, Subcommand};
+use gnprl::sweep::{self, RunOptions, RunState, Selection, SweepSpec};
+use gnprl::{Error, io};
+use std::path::PathBuf;
+
+#[derive(Subcommand)]
+pub(super) enum SweepCommand {
+    /// Expand a sweep spec into an ordered run list in DIR; prints the number of runs and how to submit them
+    Plan {
+        /// The sweep spec (TOML: base configuration, [grid] of keys × values, runs, tests; see README)
+        #[arg(long, value_name = "SWEEP.toml")]
+        spec: PathBuf,
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
+    /// Run runs of the sweep in DIR: --index I, --shard K/N, else the scheduler's task (SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX), else all. Finished runs are skipped
+    Run(RunArgs),
+    /// Gather the finished runs into runs.csv, summary.csv, summary.md and plots/; list missing runs (exit code 1 if any, unless --allow-missing)
+    Merge {
+        #[arg(long, value_name = "DIR")]
+        dir: PathBuf,
+        /// Exit with 0 even when runs are missing (the summaries hold the finished runs)
+        #[arg(long)]
+        allow_missing: bool,
+    },
+    /// Show which runs are done, running, failed, stopped part-way or not started
+    Status {
+        #[arg(long, value_name = "DIR")]
+        dir: PathBuf,
+    },
+}
+
+#[derive(Args)]
+pub(super) struct RunArgs {
+    #[arg(long, value_name = "DIR")]
+    dir: PathBuf,
+    /// Run only the run with this index (0-based)
+    #[arg(long, value_name = "I", conflicts_with = "shard")]
+    index: Option<usize>,
+    /// Run the runs i with i mod N = K
+    #[arg(long, value_name = "K/N", value_parser = Selection::parse_shard)]
+    shard: Option<Selection>,
+}
+
+pub(super) fn command(cmd: SweepCommand) -> anyhow::Result<()> {
+    match cmd {
+        SweepCommand::Plan { spec, out } => plan(spec, out),
+        SweepCommand::Run(args) => run(args),
+        SweepCommand::Merge { dir, allow_missing } => merge(dir, allow_missing),
+        SweepCommand::Status { dir } => status(dir),
+    }
+}
+
+fn plan(spec_path: PathBuf, out: PathBuf) -> anyhow::Result<()> {
+    let text = io::read_text(&spec_path)?;
+    let shown = spec_path.display().to_string();
+    let spec = SweepSpec::from_toml_str(&text, &shown)?;
+    let spec_dir = spec_path.parent().unwrap_or(std::path::Path::new("."));
+    let base = spec.base_config(spec_dir).map_err(|e| e.in_file(&shown))?;
+    let plan = spec.plan(&base).map_err(|e| e.in_file(&shown))?;
+    plan.write(&out, Some(&text), false)?;
+    let total = plan.total_runs();
+    println!(
+        "planned {total} runs ({} grid points × {} runs) in {}",
+        plan.points.len(),
+        plan.runs_per_point,
+        out.display()
+    );
+    println!("  here:      gnprl sweep run --dir {}", out.display());
+    println!(
+        "  Slurm:     sbatch --array=0-{} deploy/slurm/sweep.sbatch {}",
+        total - 1,
+        out.display()
+    );
+    println!(
+        "  parallel:  parallel gnprl sweep run --dir {} --shard {{}}/4 ::: 0 1 2 3",
+        out.display()
+    );
+    println!("  then:      gnprl sweep merge --dir {}", out.display());
+    Ok(())
+}
+
+fn run(args: RunArgs) -> anyhow::Result<()> {
+    let selection = match (args.index, args.shard) {
+        (Some(i), _) => Selection::Index(i),
+        (None, Some(shard)) => shard,
+        (None, None) => {
+            Selection::from_env(|name| std::env::var(name).ok())?.unwrap_or(Selection::ALL)
+        }
+    };
+    let plan = sweep::SweepPlan::load(&args.dir)?;
+    let indices = selection.indices(plan.total_runs())?;
+    eprintln!(
+        "sweep {}: {selection}, {} of {} runs, {} threads",
+        args.dir.display(),
+        indices.len(),
+        plan.total_runs(),
+        rayon::current_num_threads()
+    );
+    let generations: u64 = indices
+        .iter()
+        .map(|&i| {
+            plan.job(&args.dir, i)
+                .map(|j| u64::from(j.config.evolution.generations))
+        })
+        .sum::<Result<u64, Error>>()?;
+    let bar = progress_bar(
+        generations,
+        "{bar:30} {percent}% {msg} [{elapsed_precise}, ETA {eta}]",
+    );
+    let progress = experiment_reporter(bar.clone());
+    let log = |line: &str| match &bar {
+        Some(bar) => bar.println(line),
+        None => eprintln!("{line}"),
+    };
+    let result = sweep::run(
+        &args.dir,
+        selection,
+        &RunOptions {
+            progress: &progress,
+            stop: Some(&STOP),
+            log: &log,
+        },
+    );
+    let report = finished(bar, result, || {
+        format!(
+            "stopped: finished runs and checkpoints are saved in {}. Run the same command again to continue.",
+            args.dir.display()
+        )
+    })?;
+    println!(
+        "{selection}: {} ran, {} already done, {} held by another process, {} failed",
+        report.ran.len(),
+        report.skipped_done.len(),
+        report.skipped_running.len(),
+        report.failed.len()
+    );
+    if !report.failed.is_empty() {
+        for (i, message) in &report.failed {
+            eprintln!("run {i} failed: {message}");
+        }
+        anyhow::bail!(
+            "{} runs failed (error.txt in their directories); rerun the same command to retry them",
+            report.failed.len()
+        );
+    }
+    Ok(())
+}
+
+fn merge(dir: PathBuf, allow_missing: bool) -> anyhow::Result<()> {
+    let merged = sweep::merge(&dir).with_context(|| format!("merging {}", dir.display()))?;
+    println!(
+        "merged {} of {} runs into {} (runs.csv, summary.csv, summary.md, plots/{})",
+        merged.results.len(),
+        merged.plan.total_runs(),
+        dir.display(),
+        if merged.paper.is_some() {
+            ", and the paper's report.md"
+        } else {
+            ""
+        }
+    );
+    for (i, message) in &merged.failed {
+        eprintln!("run {i} failed: {message}");
+    }
+    if !merged.complete() {
+        let missing = sweep::ranges(&merged.missing);
+        eprintln!(
+            "missing runs: {missing} — finish them with `gnprl sweep run --dir {} --index I` or `sbatch --array={missing} deploy/slurm/sweep.sbatch {}`",
+            dir.display(),
+            dir.display()
+        );
+        if !allow_missing {
+            anyhow::bail!(
+                "{} of {} runs are missing (pass --allow-missing to accept a partial merge)",
+                merged.missing.len(),
+                merged.plan.total_runs()
+            );
+        }
+    }
+    Ok(())
+}
+
+fn status(dir: PathBuf) -> anyhow::Result<()> {
+    let (plan, states) = sweep::status(&dir)?;
+    let pick = |f: &dyn Fn(&RunState) -> bool| -> Vec<usize> {
+        states
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| f(s))
+            .map(|(i, _)| i)
+            .collect()
+    };
+    let done = pick(&|s| *s == RunState::Done);
+    let running = pick(&|s| matches!(s, RunState::Running(_)));
+    let failed = pick(&|s| matches!(s, RunState::Failed(_)));
+    let partial = pick(&|s| matches!(s, RunState::Partial(_)));
+    let missing = pick(&|s| *s == RunState::Missing);
+    println!(
+        "{}: {} runs — done {}, running {}, failed {}, stopped part-way {}, not started {}",
+        dir.display(),
+        plan.total_runs(),
+        done.len(),
+        running.len(),
+        failed.len(),
+        partial.len(),
+        missing.len()
+    );
+    for (i, state) in states.iter().enumerate() {
+        let job = plan.job(&dir, i)?;
+        let what = match state {
+            RunState::Done => continue,
+            RunState::Running(holder) => format!("running ({holder})"),
+            RunState::Failed(message) => format!("failed: {message}"),
+            RunState::Partial(g) => {
+                format!("stopped at generation {g} (resumes from its checkpoint)")
+            }
+            RunState::Missing => "not started".to_string(),
+        };
+        println!("  run {i:>4}  {}  {what}", job.dir.display());
+    }
+    let unfinished: Vec<usize> = (0..states.len())
+        .filter(|&i| states[i] != RunState::Done && !running.contains(&i))
+        .collect();
+    if !unfinished.is_empty() {
+        println!(
+            "to finish: sbatch --array={} deploy/slurm/sweep.sbatch {}",
+            sweep::ranges(&unfinished),
+            dir.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,508 @@
+//! Sweeps: the plan is a pure function of the spec, shards in separate processes merge to the same
+//! bytes as one process, a killed shard's rerun finishes only what is missing, and the scheduler
+//! environment contract (Slurm array, Kubernetes Indexed Job) selects the right runs.
+
+use super::{is_timing, snapshot};
+use gnprl::sweep::{self, RunState, Selection, SweepSpec};
+use std::collections::HashMap;
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+const SPEC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/sweep-tiny.toml");
+
+fn gnprl(args: &[&str], env: &[(&str, &str)]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_gnprl"))
+        .args(args)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("JOB_COMPLETION_INDEX")
+        .env_remove("SLURM_CPUS_PER_TASK")
+        .envs(env.iter().copied())
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn planned(dir: &Path) -> PathBuf {
+    let (code, out, err) = gnprl(
+        &[
+            "sweep",
+            "plan",
+            "--spec",
+            SPEC,
+            "--out",
+            dir.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("planned 8 runs (4 grid points × 2 runs)"),
+        "{out}"
+    );
+    dir.to_path_buf()
+}
+
+/// The merged files (and the finished runs' results), without wall-clock timings.
+fn merged_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    snapshot(dir, &|name| {
+        is_timing(name) || name.ends_with("running.json") || name.ends_with("checkpoint.json")
+    })
+}
+
+fn run_ok(dir: &Path, extra: &[&str], env: &[(&str, &str)]) -> String {
+    let mut args = vec!["sweep", "run", "--dir", dir.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let (code, out, err) = gnprl(&args, env);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    out
+}
+
+fn merge_ok(dir: &Path) {
+    let (code, out, err) = gnprl(&["sweep", "merge", "--dir", dir.to_str().unwrap()], &[]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("merged 8 of 8 runs"), "{out}");
+}
+
+#[test]
+fn three_shards_in_separate_processes_merge_to_the_bytes_of_one_process() {
+    let root = tempfile::tempdir().unwrap();
+    let single = planned(&root.path().join("single"));
+    run_ok(&single, &["--shard", "0/1"], &[]);
+    merge_ok(&single);
+
+    let sharded = planned(&root.path().join("sharded"));
+    let children: Vec<_> = (0..3)
+        .map(|k| {
+            Command::new(env!("CARGO_BIN_EXE_gnprl"))
+                .args(["sweep", "run", "--dir", sharded.to_str().unwrap()])
+                .args(["--shard", &format!("{k}/3")])
+                .env("RAYON_NUM_THREADS", "1")
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    for mut child in children {
+        assert!(child.wait().unwrap().success());
+    }
+    merge_ok(&sharded);
+
+    for name in ["summary.csv", "runs.csv", "summary.md"] {
+        let a = std::fs::read(single.join(name)).unwrap();
+        let b = std::fs::read(sharded.join(name)).unwrap();
+        assert!(
+            a == b,
+            "{name} differs between one process and three shards"
+        );
+    }
+    assert_eq!(merged_files(&single), merged_files(&sharded));
+    let summary = std::fs::read_to_string(single.join("summary.csv")).unwrap();
+    assert_eq!(summary.lines().count(), 5, "a header and four grid points");
+    assert!(summary.starts_with("point,learning.alpha,subnodes,runs,train_best_mean"));
+    assert!(
+        summary.contains("left_dead_mean_mean"),
+        "the custom test's column"
+    );
+    assert!(single.join("plots/sim1_mean-vs-subnodes.png").is_file());
+}
+
+#[test]
+fn a_killed_shard_rerun_finishes_the_missing_runs_only() {
+    let root = tempfile::tempdir().unwrap();
+    let straight = planned(&root.path().join("straight"));
+    run_ok(&straight, &[], &[]);
+    merge_ok(&straight);
+
+    let dir = planned(&root.path().join("killed"));
+    // Shard 0/2 holds runs 0, 2, 4, 6: kill it as it starts its third run.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gnprl"))
+        .args([
+            "sweep",
+            "run",
+            "--dir",
+            dir.to_str().unwrap(),
+            "--shard",
+            "0/2",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stderr = child.stderr.take().unwrap();
+    for line in BufReader::new(stderr).lines() {
+        if line.unwrap().starts_with("run 4:") {
+            child.kill().unwrap();
+            break;
+        }
+    }
+    child.wait().unwrap();
+    let (_, states) = sweep::status(&dir).unwrap();
+    assert_eq!(states[0], RunState::Done);
+    assert_eq!(states[2], RunState::Done);
+    assert_eq!(states[6], RunState::Missing);
+    let plan = sweep::SweepPlan::load(&dir).unwrap();
+    let finished = |i: usize| plan.job(&dir, i).unwrap().dir.join("result.json");
+    let before: HashMap<usize, std::time::SystemTime> = [0, 2]
+        .iter()
+        .map(|&i| {
+            (
+                i,
+                std::fs::metadata(finished(i)).unwrap().modified().unwrap(),
+            )
+        })
+        .collect();
+
+    let out = run_ok(&dir, &["--shard", "0/2"], &[]);
+    assert!(out.contains("2 ran, 2 already done"), "{out}");
+    for (i, t) in before {
+        assert_eq!(
+            std::fs::metadata(finished(i)).unwrap().modified().unwrap(),
+            t,
+            "run {i} was redone"
+        );
+    }
+    run_ok(&dir, &["--shard", "1/2"], &[]);
+    merge_ok(&dir);
+    assert_eq!(merged_files(&straight), merged_files(&dir));
+}
+
+#[test]
+fn slurm_and_kubernetes_environments_select_the_runs() {
+    let env = |pairs: &[(&str, &str)]| {
+        let map: HashMap<String, String> = pairs
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        Selection::from_env(move |name| map.get(name).cloned())
+    };
+    assert_eq!(env(&[]).unwrap(), None);
+    // --array=0-7: task 3 of 8 is shard 3/8, which for an 8-run sweep is run 3.
+    let slurm = env(&[
+        ("SLURM_ARRAY_TASK_ID", "3"),
+        ("SLURM_ARRAY_TASK_COUNT", "8"),
+        ("SLURM_ARRAY_TASK_MAX", "7"),
+    ])
+    .unwrap()
+    .unwrap();
+    assert_eq!(slurm, Selection::Shard { shard: 3, count: 8 });
+    assert_eq!(slurm.indices(8).unwrap(), vec![3]);
+    // --array=0-2 over 8 runs: round-robin shards.
+    let small = env(&[
+        ("SLURM_ARRAY_TASK_ID", "1"),
+        ("SLURM_ARRAY_TASK_COUNT", "3"),
+    ])
+    .unwrap()
+    .unwrap();
+    assert_eq!(small.indices(8).unwrap(), vec![1, 4, 7]);
+    // Resubmitting the missing ids of a 0-7 array (`--array=1,5,7`) reruns exactly them.
+    for id in ["1", "5", "7"] {
+        let s = env(&[
+            ("SLURM_ARRAY_TASK_ID", id),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+            ("SLURM_ARRAY_TASK_MAX", "7"),
+        ])
+        .unwrap()
+        .unwrap();
+        assert_eq!(s.indices(8).unwrap(), vec![id.parse::<usize>().unwrap()]);
+    }
+    // A lone task id is a run index.
+    assert_eq!(
+        env(&[("SLURM_ARRAY_TASK_ID", "5")]).unwrap(),
+        Some(Selection::Index(5))
+    );
+    // Kubernetes Indexed Job: the completion index, of GNPRL_SHARDS if given.
+    assert_eq!(
+        env(&[("JOB_COMPLETION_INDEX", "2")]).unwrap(),
+        Some(Selection::Index(2))
+    );
+    assert_eq!(
+        env(&[("JOB_COMPLETION_INDEX", "2"), ("GNPRL_SHARDS", "4")])
+            .unwrap()
+            .unwrap()
+            .indices(10)
+            .unwrap(),
+        vec![2, 6]
+    );
+    for bad in [
+        vec![("SLURM_ARRAY_TASK_ID", "x")],
+        vec![
+            ("SLURM_ARRAY_TASK_ID", "8"),
+            ("SLURM_ARRAY_TASK_COUNT", "8"),
+        ],
+        vec![("JOB_COMPLETION_INDEX", "1"), ("GNPRL_SHARDS", "0")],
+    ] {
+        let err = env(&bad).unwrap_err().to_string();
+        assert!(
+            err.contains(bad.last().unwrap().0) || err.contains("SLURM"),
+            "{err}"
+        );
+    }
+    assert!(Selection::Index(8).indices(8).is_err());
+    assert_eq!(
+        Selection::parse_shard("1/4"),
+        Ok(Selection::Shard { shard: 1, count: 4 })
+    );
+    for bad in ["4/4", "1", "a/2", "0/0"] {
+        assert!(Selection::parse_shard(bad).is_err(), "{bad}");
+    }
+}
+
+#[test]
+fn the_binary_takes_its_run_and_threads_from_the_slurm_environment() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = planned(&root.path().join("s"));
+    let (code, out, err) = gnprl(
+        &["sweep", "run", "--dir", dir.to_str().unwrap()],
+        &[
+            ("SLURM_ARRAY_TASK_ID", "5"),
+            ("SLURM_ARRAY_TASK_MAX", "7"),
+            ("SLURM_CPUS_PER_TASK", "1"),
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("shard 5/8, 1 of 8 runs, 1 threads"), "{err}");
+    assert!(out.contains("1 ran"), "{out}");
+    let (_, states) = sweep::status(&dir).unwrap();
+    let done: Vec<usize> = (0..8).filter(|&i| states[i] == RunState::Done).collect();
+    assert_eq!(done, vec![5]);
+    let (code, out, _) = gnprl(&["sweep", "status", "--dir", dir.to_str().unwrap()], &[]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("done 1") && out.contains("not started 7"),
+        "{out}"
+    );
+    assert!(out.contains("sbatch --array=0-4,6-7"), "{out}");
+    // An incomplete merge says what is missing and fails unless asked not to.
+    let (code, _, err) = gnprl(&["sweep", "merge", "--dir", dir.to_str().unwrap()], &[]);
+    assert_eq!(code, 1);
+    assert!(err.contains("missing runs: 0-4,6-7"), "{err}");
+    let (code, _, _) = gnprl(
+        &[
+            "sweep",
+            "merge",
+            "--dir",
+            dir.to_str().unwrap(),
+            "--allow-missing",
+        ],
+        &[],
+    );
+    assert_eq!(code, 0);
+}
+
+fn spec(extra: &str) -> SweepSpec {
+    SweepSpec::from_toml_str(
+        &format!("preset = \"tiny\"\nruns = 2\n{extra}"),
+        "test.toml",
+    )
+    .unwrap()
+}
+
+#[test]
+fn growing_the_grid_keeps_every_existing_runs_seed_and_directory() {
+    let small = spec("[grid]\n\"learning.alpha\" = [0.1]\n");
+    let large = spec("[grid]\n\"learning.alpha\" = [0.5, 0.1]\nsubnodes = [2]\n");
+    let base = small.base_config(Path::new(".")).unwrap();
+    let a = small.plan(&base).unwrap();
+    let b = large.plan(&base).unwrap();
+    assert_eq!(
+        a,
+        small.plan(&base).unwrap(),
+        "the plan is a pure function of the spec"
+    );
+    let out = Path::new("/sweep");
+    let job_a = a.job(out, 1).unwrap();
+    let job_b = b
+        .points
+        .iter()
+        .position(|p| p.name == "learning.alpha=0.1,subnodes=2")
+        .map(|p| b.job(out, b.points.len() + p).unwrap())
+        .unwrap();
+    assert_eq!(job_a.run, 1);
+    assert_eq!(job_b.run, 1);
+    assert_ne!(
+        job_a.config.run.seed, job_b.config.run.seed,
+        "different points"
+    );
+    // The same point in a grown grid keeps its seed.
+    let c = spec("[grid]\n\"learning.alpha\" = [0.1, 0.3]\n")
+        .plan(&base)
+        .unwrap();
+    let job_c = c.job(out, c.points.len()).unwrap();
+    assert_eq!(job_c.dir, job_a.dir);
+    assert_eq!(job_c.config.run.seed, job_a.config.run.seed);
+    assert_eq!(job_c.config.learning.alpha, 0.1);
+    // Runs are run-major: every point's run 0 first.
+    assert_eq!(b.job(out, 0).unwrap().run, 0);
+    assert_eq!(b.job(out, 1).unwrap().run, 0);
+    assert_eq!(b.job(out, 2).unwrap().run, 1);
+}
+
+#[test]
+fn a_grid_value_reaches_the_configuration() {
+    let s = spec(
+        "[set.evolution]\ngenerations = 4\n[grid]\nsubnodes = [\"adaptive\", 3]\npopulation = [30]\n\"learning.gamma\" = [0]\n\"task.arena\" = [\"maze\"]\n",
+    );
+    let plan = s.plan(&s.base_config(Path::new(".")).unwrap()).unwrap();
+    let first = plan.job(Path::new("d"), 0).unwrap().config;
+    assert!(first.adaptive.enabled);
+    assert_eq!(first.evolution.population, 30);
+    assert_eq!(
+        first.evolution.elite + first.evolution.crossover + first.evolution.mutation,
+        30
+    );
+    assert_eq!(first.evolution.generations, 4);
+    assert_eq!(first.learning.gamma, 0.0, "an integer for a float key");
+    assert_eq!(first.task.arena, "maze");
+    let second = plan.job(Path::new("d"), 1).unwrap().config;
+    assert!(!second.adaptive.enabled);
+    assert_eq!(second.program.subnodes, 3);
+}
+
+#[test]
+fn a_bad_spec_is_refused_with_the_key_and_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "[grid]\n\"learning.alfa\" = [1]\n",
+            "grid.learning.alfa: not a configuration key",
+        ),
+        (
+            "[grid]\n\"learnin.alpha\" = [1]\n",
+            "no configuration section \"learnin\"",
+        ),
+        ("[grid]\nsubnodes = 2\n", "grid.subnodes: expected a list"),
+        ("[grid]\nsubnodes = []\n", "grid.subnodes = []"),
+        (
+            "[grid]\nsubnodes = [0]\n",
+            "grid.subnodes: 0 is not a number of subnodes",
+        ),
+        ("[grid]\nsubnodes = [2, 2]\n", "grid.subnodes lists 2 twice"),
+        ("[grid]\n\"learning.alpha\" = [2.0]\n", "learning.alpha = 2"),
+        (
+            "[grid]\n\"learning.alpha\" = [\"x\"]\n",
+            "grid: invalid type",
+        ),
+        ("[grid]\n\"task.arena\" = [\"nowhere\"]\n", "nowhere"),
+        ("runs = 0\n", "runs = 0"),
+        ("tests = [\"sim3\"]\n", "\"sim3\" is not a test"),
+        (
+            "[[custom]]\nname = \"a b\"\nfaults = \"1:2\"\n",
+            "custom[0].name",
+        ),
+        (
+            "[[custom]]\nname = \"ab\"\nfaults = \"x\"\n",
+            "custom[0].faults",
+        ),
+        (
+            "report = \"paper\"\n[grid]\n\"learning.alpha\" = [0.1]\n",
+            "report = \"paper\" needs",
+        ),
+        ("colour = 3\n", "unknown field `colour`"),
+        ("[set]\nsubnodes = 2\n", "set.subnodes: sweep it in [grid]"),
+    ];
+    for (i, (text, expected)) in cases.iter().enumerate() {
+        let path = dir.path().join(format!("spec{i}.toml"));
+        std::fs::write(&path, format!("preset = \"tiny\"\n{text}")).unwrap();
+        let out = dir.path().join(format!("out{i}"));
+        let (code, _, err) = gnprl(
+            &[
+                "sweep",
+                "plan",
+                "--spec",
+                path.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            &[],
+        );
+        assert_eq!(code, 2, "{text}: {err}");
+        assert!(err.contains(expected), "{text}: {err:?} lacks {expected:?}");
+        assert!(
+            err.contains(&format!("spec{i}.toml")),
+            "names the file: {err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(!out.join("plan.json").exists());
+    }
+    // A directory holding another sweep is not overwritten.
+    let out = dir.path().join("taken");
+    let first = dir.path().join("first.toml");
+    std::fs::write(&first, "preset = \"tiny\"\n").unwrap();
+    let second = dir.path().join("second.toml");
+    std::fs::write(&second, "preset = \"tiny\"\nruns = 3\n").unwrap();
+    let plan = |spec: &Path| {
+        gnprl(
+            &[
+                "sweep",
+                "plan",
+                "--spec",
+                spec.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            &[],
+        )
+    };
+    assert_eq!(plan(&first).0, 0);
+    assert_eq!(
+        plan(&first).0,
+        0,
+        "planning the same sweep again is harmless"
+    );
+    let (code, _, err) = plan(&second);
+    assert_eq!(code, 2);
+    assert!(err.contains("holds a different sweep"), "{err}");
+    let (code, _, err) = gnprl(
+        &["sweep", "run", "--dir", dir.path().to_str().unwrap()],
+        &[],
+    );
+    assert_eq!(code, 2);
+    assert!(err.contains("no sweep plan here"), "{err}");
+    let (code, _, err) = gnprl(
+        &[
+            "sweep",
+            "run",
+            "--dir",
+            out.to_str().unwrap(),
+            "--index",
+            "9",
+        ],
+        &[],
+    );
+    assert_eq!(code, 2);
+    assert!(err.contains("run index 9"), "{err}");
+}
+
+#[test]
+fn a_failed_run_is_reported_and_retried() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = planned(&root.path().join("f"));
+    let plan = sweep::SweepPlan::load(&dir).unwrap();
+    // A file where run 1's directory should be makes that run fail; the others go on.
+    let blocked = plan.job(&dir, 1).unwrap().dir;
+    std::fs::create_dir_all(blocked.parent().unwrap()).unwrap();
+    std::fs::write(&blocked, "in the way").unwrap();
+    let (code, out, err) = gnprl(
+        &[
+            "sweep",
+            "run",
+            "--dir",
+            dir.to_str().unwrap(),
+            "--shard",
+            "1/4",
+        ],
+        &[],
+    );
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("1 ran") && out.contains("1 failed"), "{out}");
+    assert!(err.contains("run 1 failed"), "{err}");
+    std::fs::remove_file(&blocked).unwrap();
+    let out = run_ok(&dir, &["--shard", "1/4"], &[]);
+    assert!(out.contains("1 ran, 1 already done"), "{out}");
+}
