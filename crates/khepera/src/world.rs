@@ -19,11 +19,19 @@
 //! first use after the robot has moved farther. The buffer is allocated once per world, so `step`
 //! and the readings never allocate.
 //!
+//! Rays test a shorter list still, the *seen list*: the near shapes whose surface is within
+//! `sight` (the farthest point of any ray from the centre) of the current centre, collected on the
+//! first reading of a step. A shape outside it cannot be hit before the sensor range, so leaving it
+//! out changes no reading; most steps see one or two shapes, many none (then every reading is 0
+//! without casting a ray).
+//!
 //! # Invariants
 //! - After `step`, the robot overlaps no shape: centre-to-core distance >= contact distance - 1e-12
 //!   (provided it did not overlap before the step; a pose set inside a shape is pushed out).
 //! - While `near_valid`, `near` holds every shape whose surface is within `near_reach + NEAR_SLACK`
 //!   of `near_at`, and `nearest_surface` is the smallest surface distance from `near_at` (capped).
+//! - While `seen_valid`, `seen` holds, in near-list order, every near shape whose surface is within
+//!   `sight + SEEN_MARGIN` of the current centre.
 //! - Noise is a function of `(noise_seed, steps, sensor)` only, so reading order never matters.
 
 use crate::arena::Arena;
@@ -63,6 +71,10 @@ const RESYNC_PERIOD: u64 = 256;
 /// Number of distinct turns per period: `right - left` ranges over `-20..=20`.
 const TURNS: usize = 4 * MAX_WHEEL_SPEED as usize + 1;
 
+/// Slack (metres) added to `sight` when collecting the seen list, far above the rounding of a ray
+/// cast: a shape whose computed hit lies just inside the sensor range is always seen.
+const SEEN_MARGIN: f64 = 1e-9;
+
 /// One sensor's ray in the world frame, for pictures and diagnostics.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SensorRay {
@@ -83,6 +95,8 @@ struct Params {
     range: f64,
     noise_at_range: f64,
     near_reach: f64,
+    /// Farthest distance from the centre any ray reaches within the sensor range, metres.
+    sight: f64,
     /// The near list must be taken from all shapes: `near_reach + NEAR_SLACK` exceeds the grid's
     /// reach.
     unculled: bool,
@@ -94,7 +108,7 @@ struct Params {
     turn_substep: [(f64, f64); TURNS],
 }
 
-/// One robot in one arena. Cheap to create (one small allocation), `Send`, borrows the arena.
+/// One robot in one arena. Cheap to create (two small allocations), `Send`, borrows the arena.
 #[derive(Clone, Debug)]
 pub struct World<'a> {
     arena: &'a Arena,
@@ -110,6 +124,9 @@ pub struct World<'a> {
     near: Vec<Shape>,
     near_valid: bool,
     near_at: Vec2,
+    /// The near shapes a ray can hit at the current pose (see the module doc).
+    seen: Vec<Shape>,
+    seen_valid: bool,
     /// Smallest surface distance from `near_at` over all shapes, capped at
     /// `near_reach + NEAR_SLACK`, metres.
     nearest_surface: f64,
@@ -144,6 +161,13 @@ impl<'a> World<'a> {
             }
             table
         };
+        let rays = SENSOR_MOUNTS.map(|m| {
+            (
+                Vec2::from_array(m.ray_origin()),
+                Vec2::from_array(m.direction()),
+            )
+        });
+        let sight = rays.iter().map(|(o, _)| o.norm()).fold(0.0, f64::max) + config.sensor_range;
         let params = Params {
             dt: config.control_period,
             substeps: config.substeps,
@@ -151,17 +175,12 @@ impl<'a> World<'a> {
             range: config.sensor_range,
             noise_at_range: config.noise_at_range,
             near_reach,
+            sight,
             unculled: near_reach + NEAR_SLACK > GRID_REACH,
             substeps_reach: MAX_SUBSTEP_MOVE * f64::from(config.substeps),
             turn_period: turn_table(config.control_period),
             turn_substep: turn_table(h),
         };
-        let rays = SENSOR_MOUNTS.map(|m| {
-            (
-                Vec2::from_array(m.ray_origin()),
-                Vec2::from_array(m.direction()),
-            )
-        });
         World {
             arena,
             params,
@@ -175,6 +194,8 @@ impl<'a> World<'a> {
             near: Vec::with_capacity(arena.shapes().len()),
             near_valid: false,
             near_at: Vec2::default(),
+            seen: Vec::with_capacity(arena.shapes().len()),
+            seen_valid: false,
             nearest_surface: 0.0,
             noise_key: step_key(noise_seed, 0),
             cached: 0,
@@ -282,8 +303,8 @@ impl<'a> World<'a> {
             "sensor index {sensor} out of range 0..8"
         );
         if self.cached & (1 << sensor) == 0 {
-            self.ensure_near();
-            self.readings[sensor] = self.compute_reading(sensor, &self.near);
+            self.ensure_seen();
+            self.readings[sensor] = self.seen_reading(sensor);
             self.cached |= 1 << sensor;
         }
         self.readings[sensor]
@@ -328,10 +349,10 @@ impl<'a> World<'a> {
         if missing == 0 {
             return;
         }
-        self.ensure_near();
+        self.ensure_seen();
         for i in 0..SENSOR_COUNT {
             if missing & (1 << i) != 0 {
-                self.readings[i] = self.compute_reading(i, &self.near);
+                self.readings[i] = self.seen_reading(i);
             }
         }
         self.cached |= missing;
@@ -386,9 +407,47 @@ impl<'a> World<'a> {
         (d < BODY_RADIUS + self.params.range).then_some(d - BODY_RADIUS)
     }
 
-    /// Forgets the cached readings (the near list stays: its validity is geometric).
+    /// Forgets the cached readings and the seen list (the near list stays: its validity is
+    /// geometric).
     fn invalidate(&mut self) {
         self.cached = 0;
+        self.seen_valid = false;
+    }
+
+    /// Makes `seen` valid for the current pose (see the module doc).
+    #[inline]
+    fn ensure_seen(&mut self) {
+        if self.seen_valid {
+            return;
+        }
+        self.ensure_near();
+        let p = self.centre();
+        let sight = self.params.sight + SEEN_MARGIN;
+        self.seen.clear();
+        for s in &self.near {
+            let limit = sight + s.radius;
+            // Capacity is the arena's shape count: this push never allocates.
+            if (p - s.closest_core_point(p)).norm_sq() < limit * limit {
+                self.seen.push(*s);
+            }
+        }
+        self.seen_valid = true;
+        if self.seen.is_empty() {
+            // Nothing in sight: every reading is 0, cached at once for the remaining requests.
+            self.readings = [0; SENSOR_COUNT];
+            self.cached = u8::MAX;
+        }
+    }
+
+    /// The true reading of `sensor` against the (valid) seen list: 0 without a ray cast if it is
+    /// empty.
+    #[inline(always)]
+    fn seen_reading(&self, sensor: usize) -> u16 {
+        if self.seen.is_empty() {
+            0
+        } else {
+            self.compute_reading(sensor, &self.seen)
+        }
     }
 
     /// Smallest surface distance from the current centre over the near list (valid near list).
