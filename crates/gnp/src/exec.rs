@@ -132,13 +132,17 @@ fn choose(
         return base + rng.random_range(0..m);
     }
     let qs = &program.q[base..base + m];
-    // Branch-light: the maximum, then a bit mask of the subnodes that reach it.
+    // Branch-light: the maximum, then a bit mask of the subnodes that reach it. The ties are
+    // counted in the same pass: `count_ones` is a dozen instructions on baseline x86-64, which
+    // has no `popcnt`.
     let best = qs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mut maxima = 0u64;
+    let mut ties = 0u32;
     for (p, &q) in qs.iter().enumerate() {
-        maxima |= u64::from(q == best) << p;
+        let top = q == best;
+        maxima |= u64::from(top) << p;
+        ties += u32::from(top);
     }
-    let ties = maxima.count_ones();
     if ties > 1 {
         // Drop a uniformly random number of the lowest maxima: the next one is the pick.
         for _ in 0..rng.random_range(0..ties) {
