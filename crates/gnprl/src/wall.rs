@@ -252,6 +252,18 @@ impl<'a> WallTask<'a> {
         if !self.world.any_wall_in_sensor_range() {
             return false;
         }
+        if self.world.true_readings_below(1000) {
+            // No reading can be >= 1000 (an observed one is a true one or 0): C is whether any
+            // is > 100, known at the first such sensor, which saves casting the remaining rays.
+            return (0..SENSOR_COUNT).any(|sensor| {
+                let x = if self.reward_from_true_sensors {
+                    self.world.true_reading(sensor)
+                } else {
+                    self.world.reading(sensor)
+                };
+                x > 100
+            });
+        }
         let mut any_near = false;
         for sensor in 0..SENSOR_COUNT {
             let x = if self.reward_from_true_sensors {

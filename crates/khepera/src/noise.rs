@@ -29,6 +29,11 @@ pub(crate) fn step_key(seed: u64, step: u64) -> u64 {
     mix64(mix64(seed.wrapping_add(GAMMA)) ^ step.wrapping_mul(GAMMA))
 }
 
+/// No draw of [`standard_normal`] exceeds this in magnitude: a layer or wedge returns
+/// `|x| <= X[0] < R`, the tail `R - ln(a) / R` with `a >= 2^-53`, i.e. at most
+/// `R + 53 ln 2 / R = 13.708`. Lets the world bound a reading without drawing its noise.
+pub(crate) const MAX_ABS_NORMAL: f64 = 14.0;
+
 /// A standard normal draw determined by `(seed, step, sensor)` alone, given
 /// `step_key(seed, step)`.
 ///
@@ -139,6 +144,17 @@ mod tests {
             let p = b as f64 / n;
             let sd = (e * (1.0 - e) / n).sqrt();
             assert!((p - e).abs() < 5.0 * sd, "tail {k}: {p} vs {e}");
+        }
+    }
+
+    #[test]
+    fn draws_stay_within_the_bound() {
+        // The most extreme tail: the smallest uniform `a`, 2^-53.
+        let x = uniform_open01(0).ln() / R;
+        assert!(R - x < MAX_ABS_NORMAL && X[0] < MAX_ABS_NORMAL, "{}", R - x);
+        for step in 0..200_000u64 {
+            let z = standard_normal(step_key(3, step), (step % 8) as usize);
+            assert!(z.abs() <= MAX_ABS_NORMAL, "{z}");
         }
     }
 

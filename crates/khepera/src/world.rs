@@ -39,9 +39,9 @@ use crate::config::SimConfig;
 use crate::geometry::{Shape, Vec2};
 use crate::grid::GRID_REACH;
 use crate::kinematics::{Motion, Pose, body_speeds};
-use crate::noise::{standard_normal, step_key};
+use crate::noise::{MAX_ABS_NORMAL, standard_normal, step_key};
 use crate::sensors::{SENSOR_MOUNTS, SensorSet, quantise, response};
-use crate::{BODY_RADIUS, MAX_WHEEL_SPEED, SENSOR_COUNT};
+use crate::{BODY_RADIUS, MAX_READING, MAX_WHEEL_SPEED, SENSOR_COUNT};
 
 /// The near list always reaches at least this far beyond the body (metres), so that it also covers
 /// every shape the robot can touch within a step or two even when the sensor range is tiny.
@@ -95,6 +95,9 @@ struct Params {
     range: f64,
     noise_at_range: f64,
     near_reach: f64,
+    /// Farthest distance from the centre at which a ray starts, metres (the body radius, up to
+    /// rounding).
+    ray_start: f64,
     /// Farthest distance from the centre any ray reaches within the sensor range, metres.
     sight: f64,
     /// The near list must be taken from all shapes: `near_reach + NEAR_SLACK` exceeds the grid's
@@ -167,7 +170,8 @@ impl<'a> World<'a> {
                 Vec2::from_array(m.direction()),
             )
         });
-        let sight = rays.iter().map(|(o, _)| o.norm()).fold(0.0, f64::max) + config.sensor_range;
+        let ray_start = rays.iter().map(|(o, _)| o.norm()).fold(0.0, f64::max);
+        let sight = ray_start + config.sensor_range;
         let params = Params {
             dt: config.control_period,
             substeps: config.substeps,
@@ -175,6 +179,7 @@ impl<'a> World<'a> {
             range: config.sensor_range,
             noise_at_range: config.noise_at_range,
             near_reach,
+            ray_start,
             sight,
             unculled: near_reach + NEAR_SLACK > GRID_REACH,
             substeps_reach: MAX_SUBSTEP_MOVE * f64::from(config.substeps),
@@ -371,6 +376,30 @@ impl<'a> World<'a> {
         } else {
             self.nearest_surface_here() < limit
         }
+    }
+
+    /// Whether every true reading at the current pose is surely below `threshold`, decided
+    /// without casting a ray: from a lower bound of the distance to the nearest surface, the
+    /// response at that distance and the largest noise a draw can add. `false` promises nothing.
+    pub fn true_readings_below(&mut self, threshold: u16) -> bool {
+        let moved = self.ensure_near();
+        let range = self.params.range;
+        // Every hit lies at least this far along its ray.
+        let d = self.nearest_surface - moved - self.params.ray_start - SEEN_MARGIN;
+        if d <= 0.0 {
+            return false;
+        }
+        let f = (d / range).min(1.0);
+        let max_reading = f64::from(MAX_READING);
+        // A hit at g = distance / range >= f responds 1023 (1 - g) <= 1023 (1 - f), with a noise
+        // std of noise_at_range 1023 g (1 - g), where g (1 - g) <= min(1 - f, 1/4).
+        let mut value = max_reading * (1.0 - f);
+        if self.params.noise {
+            value +=
+                MAX_ABS_NORMAL * self.params.noise_at_range * max_reading * (1.0 - f).min(0.25);
+        }
+        // A reading is the value plus 0.5, truncated; the margin dwarfs every rounding above.
+        value + 0.5 < f64::from(threshold) - 1e-6
     }
 
     /// The eight true readings computed against every shape of the arena, without the grid: the
