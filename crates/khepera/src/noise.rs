@@ -23,10 +23,23 @@ pub(crate) fn mix64(mut z: u64) -> u64 {
 /// splitmix64's increment (the golden ratio in 64 bits), separating the mixed inputs.
 const GAMMA: u64 = 0x9e37_79b9_7f4a_7c15;
 
-/// The part of a draw's key shared by all sensors of one step: computed once per step.
-#[inline]
+/// The part of a draw's key shared by all sensors of one step (the world computes it through
+/// [`step_key_of_seed_key`]; the tests call this form).
+#[cfg(test)]
 pub(crate) fn step_key(seed: u64, step: u64) -> u64 {
-    mix64(mix64(seed.wrapping_add(GAMMA)) ^ step.wrapping_mul(GAMMA))
+    step_key_of_seed_key(seed_key(seed), step)
+}
+
+/// The part of a draw's key shared by all steps of one seed: a world computes it once.
+#[inline]
+pub(crate) fn seed_key(seed: u64) -> u64 {
+    mix64(seed.wrapping_add(GAMMA))
+}
+
+/// `step_key(seed, step)` given `seed_key(seed)`: one mix per step instead of two.
+#[inline]
+pub(crate) fn step_key_of_seed_key(seed_key: u64, step: u64) -> u64 {
+    mix64(seed_key ^ step.wrapping_mul(GAMMA))
 }
 
 /// No draw of [`standard_normal`] exceeds this in magnitude: a layer or wedge returns

@@ -39,7 +39,7 @@ use crate::config::SimConfig;
 use crate::geometry::{Shape, Vec2};
 use crate::grid::GRID_REACH;
 use crate::kinematics::{Motion, Pose, body_speeds};
-use crate::noise::{MAX_ABS_NORMAL, standard_normal, step_key};
+use crate::noise::{MAX_ABS_NORMAL, seed_key, standard_normal, step_key_of_seed_key};
 use crate::sensors::{SENSOR_MOUNTS, SensorSet, quantise, response};
 use crate::{BODY_RADIUS, MAX_READING, MAX_WHEEL_SPEED, SENSOR_COUNT};
 
@@ -116,7 +116,8 @@ struct Params {
 pub struct World<'a> {
     arena: &'a Arena,
     params: Params,
-    noise_seed: u64,
+    /// `seed_key(noise_seed)`: the half of the noise key that does not change with the step.
+    seed_key: u64,
     motion: Motion,
     left: i32,
     right: i32,
@@ -133,7 +134,7 @@ pub struct World<'a> {
     /// Smallest surface distance from `near_at` over all shapes, capped at
     /// `near_reach + NEAR_SLACK`, metres.
     nearest_surface: f64,
-    /// `step_key(noise_seed, steps)`, updated by `step`.
+    /// `step_key(noise_seed, steps)`, updated by `step` from `seed_key`.
     noise_key: u64,
     /// Bit i set: `readings[i]` holds the true reading of sensor i at the current pose and step.
     cached: u8,
@@ -189,7 +190,7 @@ impl<'a> World<'a> {
         World {
             arena,
             params,
-            noise_seed,
+            seed_key: seed_key(noise_seed),
             motion: Motion::new(arena.start()),
             left: 0,
             right: 0,
@@ -202,7 +203,7 @@ impl<'a> World<'a> {
             seen: Vec::with_capacity(arena.shapes().len()),
             seen_valid: false,
             nearest_surface: 0.0,
-            noise_key: step_key(noise_seed, 0),
+            noise_key: step_key_of_seed_key(seed_key(noise_seed), 0),
             cached: 0,
             readings: [0; SENSOR_COUNT],
         }
@@ -289,7 +290,7 @@ impl<'a> World<'a> {
             }
         }
         self.steps += 1;
-        self.noise_key = step_key(self.noise_seed, self.steps);
+        self.noise_key = step_key_of_seed_key(self.seed_key, self.steps);
         if self.steps % RESYNC_PERIOD == 0 {
             self.motion.resync();
         }
