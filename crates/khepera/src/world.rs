@@ -16,14 +16,14 @@
 //! grid cell), where `near_reach = BODY_RADIUS + max(sensor_range, MIN_MOTION_REACH)` is what a
 //! robot needs around its centre. The list therefore stays valid while the centre is within
 //! `NEAR_SLACK` of `near_at`, i.e. for a few steps; it is collected again, into the same buffer, on
-//! first use after the robot has moved farther. The buffer is allocated once per world, so `step`
-//! and the readings never allocate.
+//! first use after the robot has moved farther.
 //!
 //! Rays test a shorter list still, the *seen list*: the near shapes whose surface is within
 //! `sight` (the farthest point of any ray from the centre) of the current centre, collected on the
 //! first reading of a step. A shape outside it cannot be hit before the sensor range, so leaving it
-//! out changes no reading; most steps see one or two shapes, many none (then every reading is 0
-//! without casting a ray).
+//! out changes no reading; when it is empty every reading is cached as 0 without casting a ray.
+//! Both lists are buffers with the arena's shape count as capacity, allocated once per world, so
+//! `step` and the readings never allocate.
 //!
 //! # Invariants
 //! - After `step`, the robot overlaps no shape: centre-to-core distance >= contact distance - 1e-12
