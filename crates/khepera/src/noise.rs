@@ -23,11 +23,29 @@ pub(crate) fn mix64(mut z: u64) -> u64 {
 /// splitmix64's increment (the golden ratio in 64 bits), separating the mixed inputs.
 const GAMMA: u64 = 0x9e37_79b9_7f4a_7c15;
 
-/// The part of a draw's key shared by all sensors of one step: computed once per step.
-#[inline]
+/// The part of a draw's key shared by all sensors of one step (the world computes it through
+/// [`step_key_of_seed_key`]; the tests call this form).
+#[cfg(test)]
 pub(crate) fn step_key(seed: u64, step: u64) -> u64 {
-    mix64(mix64(seed.wrapping_add(GAMMA)) ^ step.wrapping_mul(GAMMA))
+    step_key_of_seed_key(seed_key(seed), step)
 }
+
+/// The part of a draw's key shared by all steps of one seed: a world computes it once.
+#[inline]
+pub(crate) fn seed_key(seed: u64) -> u64 {
+    mix64(seed.wrapping_add(GAMMA))
+}
+
+/// `step_key(seed, step)` given `seed_key(seed)`: one mix per step instead of two.
+#[inline]
+pub(crate) fn step_key_of_seed_key(seed_key: u64, step: u64) -> u64 {
+    mix64(seed_key ^ step.wrapping_mul(GAMMA))
+}
+
+/// No draw of [`standard_normal`] exceeds this in magnitude: a layer or wedge returns
+/// `|x| <= X[0] < R`, the tail `R - ln(a) / R` with `a >= 2^-53`, i.e. at most
+/// `R + 53 ln 2 / R = 13.708`. Lets the world bound a reading without drawing its noise.
+pub(crate) const MAX_ABS_NORMAL: f64 = 14.0;
 
 /// A standard normal draw determined by `(seed, step, sensor)` alone, given
 /// `step_key(seed, step)`.
@@ -139,6 +157,17 @@ mod tests {
             let p = b as f64 / n;
             let sd = (e * (1.0 - e) / n).sqrt();
             assert!((p - e).abs() < 5.0 * sd, "tail {k}: {p} vs {e}");
+        }
+    }
+
+    #[test]
+    fn draws_stay_within_the_bound() {
+        // The most extreme tail: the smallest uniform `a`, 2^-53.
+        let x = uniform_open01(0).ln() / R;
+        assert!(R - x < MAX_ABS_NORMAL && X[0] < MAX_ABS_NORMAL, "{}", R - x);
+        for step in 0..200_000u64 {
+            let z = standard_normal(step_key(3, step), (step % 8) as usize);
+            assert!(z.abs() <= MAX_ABS_NORMAL, "{z}");
         }
     }
 

@@ -16,14 +16,22 @@
 //! grid cell), where `near_reach = BODY_RADIUS + max(sensor_range, MIN_MOTION_REACH)` is what a
 //! robot needs around its centre. The list therefore stays valid while the centre is within
 //! `NEAR_SLACK` of `near_at`, i.e. for a few steps; it is collected again, into the same buffer, on
-//! first use after the robot has moved farther. The buffer is allocated once per world, so `step`
-//! and the readings never allocate.
+//! first use after the robot has moved farther.
+//!
+//! Rays test a shorter list still, the *seen list*: the near shapes whose surface is within
+//! `sight` (the farthest point of any ray from the centre) of the current centre, collected on the
+//! first reading of a step. A shape outside it cannot be hit before the sensor range, so leaving it
+//! out changes no reading; when it is empty every reading is cached as 0 without casting a ray.
+//! Both lists are buffers with the arena's shape count as capacity, allocated once per world, so
+//! `step` and the readings never allocate.
 //!
 //! # Invariants
 //! - After `step`, the robot overlaps no shape: centre-to-core distance >= contact distance - 1e-12
 //!   (provided it did not overlap before the step; a pose set inside a shape is pushed out).
 //! - While `near_valid`, `near` holds every shape whose surface is within `near_reach + NEAR_SLACK`
 //!   of `near_at`, and `nearest_surface` is the smallest surface distance from `near_at` (capped).
+//! - While `seen_valid`, `seen` holds, in near-list order, every near shape whose surface is within
+//!   `sight + SEEN_MARGIN` of the current centre.
 //! - Noise is a function of `(noise_seed, steps, sensor)` only, so reading order never matters.
 
 use crate::arena::Arena;
@@ -31,9 +39,9 @@ use crate::config::SimConfig;
 use crate::geometry::{Shape, Vec2};
 use crate::grid::GRID_REACH;
 use crate::kinematics::{Motion, Pose, body_speeds};
-use crate::noise::{standard_normal, step_key};
+use crate::noise::{MAX_ABS_NORMAL, seed_key, standard_normal, step_key_of_seed_key};
 use crate::sensors::{SENSOR_MOUNTS, SensorSet, quantise, response};
-use crate::{BODY_RADIUS, MAX_WHEEL_SPEED, SENSOR_COUNT};
+use crate::{BODY_RADIUS, MAX_READING, MAX_WHEEL_SPEED, SENSOR_COUNT};
 
 /// The near list always reaches at least this far beyond the body (metres), so that it also covers
 /// every shape the robot can touch within a step or two even when the sensor range is tiny.
@@ -63,6 +71,10 @@ const RESYNC_PERIOD: u64 = 256;
 /// Number of distinct turns per period: `right - left` ranges over `-20..=20`.
 const TURNS: usize = 4 * MAX_WHEEL_SPEED as usize + 1;
 
+/// Slack (metres) added to `sight` when collecting the seen list, far above the rounding of a ray
+/// cast: a shape whose computed hit lies just inside the sensor range is always seen.
+const SEEN_MARGIN: f64 = 1e-9;
+
 /// One sensor's ray in the world frame, for pictures and diagnostics.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SensorRay {
@@ -83,6 +95,11 @@ struct Params {
     range: f64,
     noise_at_range: f64,
     near_reach: f64,
+    /// Farthest distance from the centre at which a ray starts, metres (the body radius, up to
+    /// rounding).
+    ray_start: f64,
+    /// Farthest distance from the centre any ray reaches within the sensor range, metres.
+    sight: f64,
     /// The near list must be taken from all shapes: `near_reach + NEAR_SLACK` exceeds the grid's
     /// reach.
     unculled: bool,
@@ -94,12 +111,13 @@ struct Params {
     turn_substep: [(f64, f64); TURNS],
 }
 
-/// One robot in one arena. Cheap to create (one small allocation), `Send`, borrows the arena.
+/// One robot in one arena. Cheap to create (two small allocations), `Send`, borrows the arena.
 #[derive(Clone, Debug)]
 pub struct World<'a> {
     arena: &'a Arena,
     params: Params,
-    noise_seed: u64,
+    /// `seed_key(noise_seed)`: the half of the noise key that does not change with the step.
+    seed_key: u64,
     motion: Motion,
     left: i32,
     right: i32,
@@ -110,10 +128,13 @@ pub struct World<'a> {
     near: Vec<Shape>,
     near_valid: bool,
     near_at: Vec2,
+    /// The near shapes a ray can hit at the current pose (see the module doc).
+    seen: Vec<Shape>,
+    seen_valid: bool,
     /// Smallest surface distance from `near_at` over all shapes, capped at
     /// `near_reach + NEAR_SLACK`, metres.
     nearest_surface: f64,
-    /// `step_key(noise_seed, steps)`, updated by `step`.
+    /// `step_key(noise_seed, steps)`, updated by `step` from `seed_key`.
     noise_key: u64,
     /// Bit i set: `readings[i]` holds the true reading of sensor i at the current pose and step.
     cached: u8,
@@ -144,6 +165,14 @@ impl<'a> World<'a> {
             }
             table
         };
+        let rays = SENSOR_MOUNTS.map(|m| {
+            (
+                Vec2::from_array(m.ray_origin()),
+                Vec2::from_array(m.direction()),
+            )
+        });
+        let ray_start = rays.iter().map(|(o, _)| o.norm()).fold(0.0, f64::max);
+        let sight = ray_start + config.sensor_range;
         let params = Params {
             dt: config.control_period,
             substeps: config.substeps,
@@ -151,21 +180,17 @@ impl<'a> World<'a> {
             range: config.sensor_range,
             noise_at_range: config.noise_at_range,
             near_reach,
+            ray_start,
+            sight,
             unculled: near_reach + NEAR_SLACK > GRID_REACH,
             substeps_reach: MAX_SUBSTEP_MOVE * f64::from(config.substeps),
             turn_period: turn_table(config.control_period),
             turn_substep: turn_table(h),
         };
-        let rays = SENSOR_MOUNTS.map(|m| {
-            (
-                Vec2::from_array(m.ray_origin()),
-                Vec2::from_array(m.direction()),
-            )
-        });
         World {
             arena,
             params,
-            noise_seed,
+            seed_key: seed_key(noise_seed),
             motion: Motion::new(arena.start()),
             left: 0,
             right: 0,
@@ -175,8 +200,10 @@ impl<'a> World<'a> {
             near: Vec::with_capacity(arena.shapes().len()),
             near_valid: false,
             near_at: Vec2::default(),
+            seen: Vec::with_capacity(arena.shapes().len()),
+            seen_valid: false,
             nearest_surface: 0.0,
-            noise_key: step_key(noise_seed, 0),
+            noise_key: step_key_of_seed_key(seed_key(noise_seed), 0),
             cached: 0,
             readings: [0; SENSOR_COUNT],
         }
@@ -263,7 +290,7 @@ impl<'a> World<'a> {
             }
         }
         self.steps += 1;
-        self.noise_key = step_key(self.noise_seed, self.steps);
+        self.noise_key = step_key_of_seed_key(self.seed_key, self.steps);
         if self.steps % RESYNC_PERIOD == 0 {
             self.motion.resync();
         }
@@ -282,8 +309,8 @@ impl<'a> World<'a> {
             "sensor index {sensor} out of range 0..8"
         );
         if self.cached & (1 << sensor) == 0 {
-            self.ensure_near();
-            self.readings[sensor] = self.compute_reading(sensor, &self.near);
+            self.ensure_seen();
+            self.readings[sensor] = self.seen_reading(sensor);
             self.cached |= 1 << sensor;
         }
         self.readings[sensor]
@@ -328,10 +355,10 @@ impl<'a> World<'a> {
         if missing == 0 {
             return;
         }
-        self.ensure_near();
+        self.ensure_seen();
         for i in 0..SENSOR_COUNT {
             if missing & (1 << i) != 0 {
-                self.readings[i] = self.compute_reading(i, &self.near);
+                self.readings[i] = self.seen_reading(i);
             }
         }
         self.cached |= missing;
@@ -350,6 +377,30 @@ impl<'a> World<'a> {
         } else {
             self.nearest_surface_here() < limit
         }
+    }
+
+    /// Whether every true reading at the current pose is surely below `threshold`, decided
+    /// without casting a ray: from a lower bound of the distance to the nearest surface, the
+    /// response at that distance and the largest noise a draw can add. `false` promises nothing.
+    pub fn true_readings_below(&mut self, threshold: u16) -> bool {
+        let moved = self.ensure_near();
+        let range = self.params.range;
+        // Every hit lies at least this far along its ray.
+        let d = self.nearest_surface - moved - self.params.ray_start - SEEN_MARGIN;
+        if d <= 0.0 {
+            return false;
+        }
+        let f = (d / range).min(1.0);
+        let max_reading = f64::from(MAX_READING);
+        // A hit at g = distance / range >= f responds 1023 (1 - g) <= 1023 (1 - f), with a noise
+        // std of noise_at_range 1023 g (1 - g), where g (1 - g) <= min(1 - f, 1/4).
+        let mut value = max_reading * (1.0 - f);
+        if self.params.noise {
+            value +=
+                MAX_ABS_NORMAL * self.params.noise_at_range * max_reading * (1.0 - f).min(0.25);
+        }
+        // A reading is the value plus 0.5, truncated; the margin dwarfs every rounding above.
+        value + 0.5 < f64::from(threshold) - 1e-6
     }
 
     /// The eight true readings computed against every shape of the arena, without the grid: the
@@ -386,9 +437,47 @@ impl<'a> World<'a> {
         (d < BODY_RADIUS + self.params.range).then_some(d - BODY_RADIUS)
     }
 
-    /// Forgets the cached readings (the near list stays: its validity is geometric).
+    /// Forgets the cached readings and the seen list (the near list stays: its validity is
+    /// geometric).
     fn invalidate(&mut self) {
         self.cached = 0;
+        self.seen_valid = false;
+    }
+
+    /// Makes `seen` valid for the current pose (see the module doc).
+    #[inline]
+    fn ensure_seen(&mut self) {
+        if self.seen_valid {
+            return;
+        }
+        self.ensure_near();
+        let p = self.centre();
+        let sight = self.params.sight + SEEN_MARGIN;
+        self.seen.clear();
+        for s in &self.near {
+            let limit = sight + s.radius;
+            // Capacity is the arena's shape count: this push never allocates.
+            if (p - s.closest_core_point(p)).norm_sq() < limit * limit {
+                self.seen.push(*s);
+            }
+        }
+        self.seen_valid = true;
+        if self.seen.is_empty() {
+            // Nothing in sight: every reading is 0, cached at once for the remaining requests.
+            self.readings = [0; SENSOR_COUNT];
+            self.cached = u8::MAX;
+        }
+    }
+
+    /// The true reading of `sensor` against the (valid) seen list: 0 without a ray cast if it is
+    /// empty.
+    #[inline(always)]
+    fn seen_reading(&self, sensor: usize) -> u16 {
+        if self.seen.is_empty() {
+            0
+        } else {
+            self.compute_reading(sensor, &self.seen)
+        }
     }
 
     /// Smallest surface distance from the current centre over the near list (valid near list).
