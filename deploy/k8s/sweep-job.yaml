@@ -66,14 +66,16 @@ spec:
             limits: {cpu: "1", memory: 1Gi}
           volumeMounts:
             - {name: sweep, mountPath: /sweep}
-            # - {name: spec, mountPath: /spec, readOnly: true}
+            - {name: spec, mountPath: /spec, readOnly: true}
       volumes:
         - name: sweep
           persistentVolumeClaim: {claimName: gnprl-sweep}
-        # To ship the spec without rebuilding the image:
-        #   kubectl create configmap gnprl-sweep-spec --from-file=sweep.toml=SWEEP.toml
-        # - name: spec
-        #   configMap: {name: gnprl-sweep-spec}
+        # The spec (and any base configuration or arena file it names, relative to it) comes
+        # from a ConfigMap:
+        #   kubectl create configmap gnprl-sweep-spec --from-file=sweep.toml=SWEEP.toml [--from-file=base.toml=...]
+        # If the image carries the spec under /spec instead, delete this volume and its mount.
+        - name: spec
+          configMap: {name: gnprl-sweep-spec}
 ---
 # Step 2: the shards. Indexed Job: pod k gets JOB_COMPLETION_INDEX=k.
 apiVersion: batch/v1
@@ -120,6 +122,8 @@ spec:
             # rayon threads; match the CPU limit (the node's core count is usually larger).
             - name: RAYON_NUM_THREADS
               value: "2"
+          # An arena file named by the spec is resolved to an absolute path when planning: keep
+          # it at the same path in every pod (e.g. in the image, or on the PVC).
           resources:
             requests: {cpu: "2", memory: 1Gi}
             limits: {cpu: "2", memory: 4Gi}

@@ -51,11 +51,8 @@ if [[ ! -d $dir ]]; then
     exit 2
 fi
 
-# rayon's global pool honours RAYON_NUM_THREADS; match the Slurm allocation
-# (gnprl also follows SLURM_CPUS_PER_TASK itself; both give the same count).
-if [[ -n ${SLURM_CPUS_PER_TASK:-} && -z ${RAYON_NUM_THREADS:-} ]]; then
-    export RAYON_NUM_THREADS=$SLURM_CPUS_PER_TASK
-fi
+# gnprl sizes its thread pool from SLURM_CPUS_PER_TASK itself (over any
+# RAYON_NUM_THREADS exported from the login shell).
 
 echo "gnprl-sweep: job ${SLURM_ARRAY_JOB_ID:-${SLURM_JOB_ID:-?}} task ${SLURM_ARRAY_TASK_ID:-?}" \
     "(min ${SLURM_ARRAY_TASK_MIN:-?}, max ${SLURM_ARRAY_TASK_MAX:-?}, count ${SLURM_ARRAY_TASK_COUNT:-?})" \

@@ -340,11 +340,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
 }
 
 /// A Slurm task gets the cores it asked for (`--cpus-per-task`), not every core of its node:
-/// rayon takes `SLURM_CPUS_PER_TASK` threads unless `RAYON_NUM_THREADS` says otherwise.
+/// rayon takes `SLURM_CPUS_PER_TASK` threads when that is set, even over a `RAYON_NUM_THREADS`
+/// exported from the login shell (sbatch passes the submitting environment on).
 fn use_scheduler_threads() -> anyhow::Result<()> {
-    if std::env::var_os("RAYON_NUM_THREADS").is_some() {
-        return Ok(());
-    }
     let Ok(text) = std::env::var("SLURM_CPUS_PER_TASK") else {
         return Ok(());
     };

@@ -6,6 +6,7 @@ use crate::error::{Error, Result};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Reads a UTF-8 text file; a directory or a missing file is an error naming the path.
 pub fn read_text(path: &Path) -> Result<String> {
@@ -21,14 +22,42 @@ pub fn read_text(path: &Path) -> Result<String> {
     fs::read_to_string(path).map_err(|e| Error::io(path, e))
 }
 
-/// The temporary sibling a file is written to before it is renamed into place.
+/// The temporary sibling a file is written to before it is renamed into place. Unique per host,
+/// process and write, so that two writers of one file never share a temporary file — not even
+/// two processes on different machines that both have pid 1 (containers) and share a directory.
 pub fn temp_path(path: &Path) -> PathBuf {
+    static WRITES: AtomicU64 = AtomicU64::new(0);
     let mut name = path
         .file_name()
         .map(|n| n.to_os_string())
         .unwrap_or_default();
-    name.push(format!(".{}.tmp", std::process::id()));
+    name.push(format!(
+        ".{}.{}.{}.tmp",
+        host_name(),
+        std::process::id(),
+        WRITES.fetch_add(1, Ordering::Relaxed)
+    ));
     path.with_file_name(name)
+}
+
+/// This machine's host name (`unknown` if it cannot be read), with characters that do not belong
+/// in a file name replaced.
+pub fn host_name() -> String {
+    let name = fs::read_to_string("/proc/sys/kernel/hostname")
+        .map(|h| h.trim().to_string())
+        .ok()
+        .filter(|h| !h.is_empty())
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .unwrap_or_else(|| "unknown".into());
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }
 
 /// Writes `bytes` to `path` atomically: temp file, flush and sync, rename.

@@ -173,7 +173,7 @@ impl Plan {
                 crate::report::config_name(dup)
             )));
         }
-        self.sweep().plan(&self.config).map(|_| ())
+        self.sweep().plan(&self.config, Path::new(".")).map(|_| ())
     }
 
     /// The experiment as a sweep.
@@ -234,9 +234,15 @@ impl Default for ReproduceOptions<'_> {
 /// Runs (or finishes) the experiment into `out` and writes every result file.
 pub fn reproduce(plan: &Plan, out: &Path, options: &ReproduceOptions) -> Result<ExperimentSummary> {
     plan.validate()?;
-    let spec = plan.sweep();
-    let sweep_plan = spec.plan(&plan.config)?;
+    let mut spec = plan.sweep();
+    let sweep_plan = spec.plan(&plan.config, Path::new("."))?;
     let started = Instant::now();
+    io::create_dir(out)?;
+    io::remove_stale_temps(out)?;
+    // The written spec names the base configuration beside it, so that `gnprl sweep plan --spec
+    // OUT/sweep.toml` plans exactly this experiment, flags and --config included.
+    io::write_atomic(&out.join("config.toml"), plan.config.to_toml().as_bytes())?;
+    spec.base = Some("config.toml".into());
     // The reproduction owns its directory: a different --runs or --subnodes replaces the plan,
     // and the runs both plans share are reused (their seeds and directories do not change).
     sweep_plan.write(
@@ -244,7 +250,6 @@ pub fn reproduce(plan: &Plan, out: &Path, options: &ReproduceOptions) -> Result<
         Some(&toml::to_string(&spec).expect("a sweep spec serialises")),
         true,
     )?;
-    io::write_atomic(&out.join("config.toml"), plan.config.to_toml().as_bytes())?;
     let report = sweep::run(
         out,
         Selection::ALL,

@@ -353,7 +353,9 @@ impl SweepSpec {
     }
 
     /// Expands the spec over `base` into the ordered plan, checking every point's configuration.
-    pub fn plan(&self, base: &ExperimentConfig) -> Result<SweepPlan> {
+    /// Relative arena paths are taken relative to `spec_dir` and stored absolute, so that a run
+    /// does not depend on the directory it is started from.
+    pub fn plan(&self, base: &ExperimentConfig, spec_dir: &Path) -> Result<SweepPlan> {
         if self.runs == 0 {
             return Err(Error::Invalid("runs = 0: expected at least 1".into()));
         }
@@ -361,6 +363,11 @@ impl SweepSpec {
         let mut fixed = Vec::new();
         flatten("", &self.set, &mut fixed);
         for (key, _) in &fixed {
+            if key == "run.seed" {
+                return Err(Error::Invalid(
+                    "set.run.seed: every run's seed derives from the spec's `seed` (the master seed), its grid point and its run number".into(),
+                ));
+            }
             if PSEUDO_KEYS.contains(&key.as_str()) {
                 return Err(Error::Invalid(format!(
                     "set.{key}: sweep it in [grid], or set the configuration keys themselves"
@@ -375,6 +382,11 @@ impl SweepSpec {
         let mut axes = Vec::new();
         let mut axis_values = Vec::new();
         for (key, value) in flat_grid {
+            if key == "run.seed" {
+                return Err(Error::Invalid(
+                    "grid.run.seed: seeds are not swept; `runs` gives each grid point that many seeds, derived from the spec's `seed`".into(),
+                ));
+            }
             let toml::Value::Array(values) = value else {
                 return Err(Error::Invalid(format!(
                     "grid.{key}: expected a list of values, e.g. [1, 2]"
@@ -442,7 +454,7 @@ impl SweepSpec {
                 .enumerate()
                 .map(|(a, (axis, &c))| (axis.key.clone(), axis_values[a][c].clone()))
                 .collect();
-            let config = apply_keys(&base, &assignments, "grid")?;
+            let mut config = apply_keys(&base, &assignments, "grid")?;
             let name = if axes.is_empty() {
                 "base".to_string()
             } else {
@@ -453,6 +465,11 @@ impl SweepSpec {
                     .join(",")
             };
             let name = safe_name(&name);
+            if name.len() > MAX_NAME {
+                return Err(Error::Invalid(format!(
+                    "grid point {name:?}: its directory name is longer than {MAX_NAME} bytes; sweep fewer keys or shorter values"
+                )));
+            }
             if let Some(other) = points.iter().find(|q| q.name == name) {
                 return Err(Error::Invalid(format!(
                     "grid points {} and {p} both get the directory name {name:?}: make their values differ in letters or digits",
@@ -462,7 +479,7 @@ impl SweepSpec {
                         .unwrap_or(0)
                 )));
             }
-            crate::load_arena(&config.task.arena)
+            resolve_arena(&mut config, spec_dir)
                 .map_err(|e| Error::Invalid(format!("grid point {name}: {e}")))?;
             points.push(Point {
                 name,
@@ -513,6 +530,12 @@ impl SweepSpec {
                     c.name
                 )));
             }
+            if ["train", "sim1", "sim2"].contains(&c.name.as_str()) {
+                return Err(Error::Invalid(format!(
+                    "custom[{i}].name = {:?}: reserved for the built-in columns; choose another name",
+                    c.name
+                )));
+            }
             if self.custom[..i].iter().any(|o| o.name == c.name) {
                 return Err(Error::Invalid(format!(
                     "custom[{i}].name = {:?}: used twice",
@@ -538,6 +561,23 @@ impl SweepSpec {
         }
         Ok(tests)
     }
+}
+
+/// Longest directory name of a grid point (file systems allow 255 bytes).
+const MAX_NAME: usize = 200;
+
+/// Checks that the arena loads; a relative path becomes absolute (relative to `spec_dir`).
+fn resolve_arena(config: &mut ExperimentConfig, spec_dir: &Path) -> Result<()> {
+    let spec = config.task.arena.clone();
+    if khepera::Arena::builtin(&spec).is_none() {
+        let path = spec_dir.join(&spec);
+        let absolute = std::fs::canonicalize(&path).map_err(|e| Error::Arena {
+            spec: spec.clone(),
+            source: khepera::ArenaError::Io { path, source: e },
+        })?;
+        config.task.arena = absolute.display().to_string();
+    }
+    crate::load_arena(&config.task.arena).map(|_| ())
 }
 
 /// `(dotted key, value)` for every leaf of `table` that is not itself a table.
@@ -651,6 +691,33 @@ fn apply_keys(
         .map(|(k, v)| format!("{k} = {v}"))
         .collect::<Vec<_>>()
         .join(", ");
+    // `subnodes` and `population` set several keys; one given explicitly beside them must keep
+    // its value, or two grid points would differ in name only.
+    let result: toml::Table =
+        toml::from_str(&config.to_toml()).expect("a configuration reads back");
+    for (key, value) in keys {
+        if PSEUDO_KEYS.contains(&key.as_str()) {
+            continue;
+        }
+        let mut node = Some(&result);
+        let parts: Vec<&str> = key.split('.').collect();
+        let (leaf, sections) = parts.split_last().expect("split yields one part");
+        for part in sections {
+            node = node.and_then(|t| t.get(*part)).and_then(|v| v.as_table());
+        }
+        let now = node.and_then(|t| t.get(*leaf));
+        let same = match (now, value) {
+            (Some(toml::Value::Float(a)), toml::Value::Integer(b)) => *a == *b as f64,
+            (Some(a), b) => a == b,
+            (None, _) => false,
+        };
+        if !same {
+            return Err(Error::Invalid(format!(
+                "{section} ({shown}): {key} = {value} is overridden by {} (they set {key} themselves); sweep one or the other",
+                PSEUDO_KEYS.join(" / ")
+            )));
+        }
+    }
     config
         .validate()
         .map_err(|e| Error::Invalid(format!("{section} ({shown}): {e}")))?;
@@ -708,38 +775,102 @@ impl SweepPlan {
                 ),
             });
         }
-        if plan.points.is_empty() || plan.runs_per_point == 0 {
-            return Err(Error::InFile {
-                path: path.display().to_string(),
-                message: "the plan has no runs".into(),
-            });
-        }
+        plan.check().map_err(|message| Error::InFile {
+            path: path.display().to_string(),
+            message,
+        })?;
         Ok(plan)
+    }
+
+    /// The invariants `plan` establishes, checked again on a plan read from a file (it may have
+    /// been edited, or written by another version).
+    fn check(&self) -> std::result::Result<(), String> {
+        if self.points.is_empty() || self.runs_per_point == 0 {
+            return Err("the plan has no runs".into());
+        }
+        let expected: usize = self.axes.iter().map(|a| a.labels.len()).product();
+        if expected != self.points.len() {
+            return Err(format!(
+                "{} points for axes of {expected} combinations",
+                self.points.len()
+            ));
+        }
+        for (p, point) in self.points.iter().enumerate() {
+            if point.coordinates.len() != self.axes.len()
+                || point
+                    .coordinates
+                    .iter()
+                    .zip(&self.axes)
+                    .any(|(&c, a)| c >= a.labels.len())
+            {
+                return Err(format!("point {p} ({}): bad coordinates", point.name));
+            }
+            if point.name.is_empty()
+                || point.name.len() > MAX_NAME
+                || point.name != safe_name(&point.name)
+                || point.name.starts_with('.')
+                || self.points[..p].iter().any(|q| q.name == point.name)
+            {
+                return Err(format!("point {p}: bad or repeated name {:?}", point.name));
+            }
+        }
+        for test in &self.tests {
+            if let TestSpec::Custom { name, faults, .. } = test {
+                faults
+                    .parse::<FaultSchedule>()
+                    .map_err(|e| format!("custom test {name}: {e}"))?;
+            }
+        }
+        if self.report.is_some()
+            && (self.axes.len() != 1
+                || self.axes[0].key != "subnodes"
+                || self.preset.as_deref().and_then(Preset::parse).is_none())
+        {
+            return Err("a paper report needs a preset and a grid over subnodes only".into());
+        }
+        Ok(())
     }
 
     fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a plan serialises") + "\n"
     }
 
-    /// Writes `plan.json` (and the spec text, if given) into `dir`. An existing different plan
-    /// is an error unless `replace`: shards may be running against it.
-    pub fn write(&self, dir: &Path, spec_text: Option<&str>, replace: bool) -> Result<()> {
+    /// Writes `plan.json` (and the spec text, if given) into `dir`. An existing plan may only be
+    /// replaced by one that keeps what its runs mean (every grid point the two share has the same
+    /// configuration, and the tests are the same), unless `replace`: shards may be running
+    /// against it, and finished runs must stay valid. Returns how many of the new plan's runs the
+    /// old one already had.
+    pub fn write(&self, dir: &Path, spec_text: Option<&str>, replace: bool) -> Result<usize> {
         io::create_dir(dir)?;
-        io::remove_stale_temps(dir)?;
         let path = dir.join(PLAN_FILE);
+        let mut kept = 0;
         if !replace && path.is_file() {
-            let existing = io::read_text(&path)?;
-            if existing != self.to_json() {
+            let old = SweepPlan::load(dir)?;
+            let conflict = old.tests != self.tests
+                || old.seed != self.seed
+                || old.points.iter().any(|o| {
+                    self.points
+                        .iter()
+                        .any(|n| n.name == o.name && n.config != o.config)
+                });
+            if conflict {
                 return Err(Error::InFile {
                     path: path.display().to_string(),
-                    message: "this directory holds a different sweep; choose another --out (or delete the directory)".into(),
+                    message: "this directory holds a different sweep (other tests, master seed, or configurations under the same point names); choose another --out".into(),
                 });
             }
+            let shared = self
+                .points
+                .iter()
+                .filter(|n| old.points.iter().any(|o| o.name == n.name))
+                .count();
+            kept = shared * self.runs_per_point.min(old.runs_per_point) as usize;
         }
         if let Some(text) = spec_text {
             io::write_atomic(&dir.join(SPEC_FILE), text.as_bytes())?;
         }
-        io::write_atomic(&path, self.to_json().as_bytes())
+        io::write_atomic(&path, self.to_json().as_bytes())?;
+        Ok(kept)
     }
 
     /// The reproduction's [`Plan`] for a `report = "paper"` sweep.
@@ -770,39 +901,60 @@ impl SweepPlan {
 #[derive(Debug, Serialize, Deserialize)]
 struct Running {
     host: String,
+    /// The kernel's boot id: a pid from before a reboot names no process.
+    #[serde(default)]
+    boot: String,
     pid: u32,
 }
 
 const RUNNING_FILE: &str = "running.json";
 const ERROR_FILE: &str = "error.txt";
 const RESULT_FILE: &str = "result.json";
-/// A `running.json` from another host that is older than this is taken as a dead process.
+/// `status` shows a marker from another host as running while it is younger than this (it is
+/// refreshed every [`HEARTBEAT_EVERY`] of training).
 const STALE_AFTER: Duration = Duration::from_secs(15 * 60);
 const HEARTBEAT_EVERY: Duration = Duration::from_secs(60);
 
-fn host_name() -> String {
-    std::fs::read_to_string("/proc/sys/kernel/hostname")
-        .map(|h| h.trim().to_string())
-        .ok()
-        .or_else(|| std::env::var("HOSTNAME").ok())
-        .unwrap_or_else(|| "unknown".into())
+fn boot_id() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/random/boot_id")
+        .map(|b| b.trim().to_string())
+        .unwrap_or_default()
 }
 
-/// Whether another live process is working on the run in `dir`.
-fn running_elsewhere(dir: &Path) -> Option<String> {
-    let path = dir.join(RUNNING_FILE);
-    let text = std::fs::read_to_string(&path).ok()?;
-    let running: Running = serde_json::from_str(&text).ok()?;
-    if running.host == host_name() {
-        let alive = running.pid != std::process::id()
-            && Path::new(&format!("/proc/{}", running.pid)).exists();
-        return alive.then(|| format!("pid {} on this host", running.pid));
+fn this_process() -> Running {
+    Running {
+        host: io::host_name(),
+        boot: boot_id(),
+        pid: std::process::id(),
     }
+}
+
+fn read_marker(dir: &Path) -> Option<(Running, Option<Duration>)> {
+    let path = dir.join(RUNNING_FILE);
+    let running: Running = serde_json::from_str(&std::fs::read_to_string(&path).ok()?).ok()?;
+    // A marker from the future (clock skew between hosts) counts as fresh.
     let age = std::fs::metadata(&path)
         .and_then(|m| m.modified())
         .ok()
-        .and_then(|t| SystemTime::now().duration_since(t).ok())?;
-    (age < STALE_AFTER).then(|| format!("pid {} on {}", running.pid, running.host))
+        .map(|t| SystemTime::now().duration_since(t).unwrap_or_default());
+    Some((running, age))
+}
+
+/// Whether a live gnprl process on this machine (not this one) works on the run in `dir`.
+/// Only this machine's processes can be checked; a marker from another host never blocks a
+/// run, because a killed pod or a requeued Slurm task leaves its marker behind and its
+/// replacement must take over. Should two processes ever run one run, they write the same
+/// bytes (a run is deterministic) through distinct temporary files.
+fn held_on_this_host(marker: &Running) -> bool {
+    let me = this_process();
+    if marker.host != me.host || marker.boot != me.boot || marker.pid == me.pid {
+        return false;
+    }
+    let comm = |pid: &str| std::fs::read_to_string(format!("/proc/{pid}/comm")).ok();
+    match (comm(&marker.pid.to_string()), comm("self")) {
+        (Some(theirs), Some(ours)) => theirs == ours,
+        _ => false,
+    }
 }
 
 /// How a sweep process reports and stops.
@@ -981,7 +1133,6 @@ fn run_plan(
             runs_total: jobs.len() as u64,
         })
     };
-    let host = host_name();
     let mut report = RunReport::default();
     for job in &jobs {
         let generations = u64::from(job.config.evolution.generations);
@@ -990,30 +1141,40 @@ fn run_plan(
             report_progress();
         };
         if job.dir.join(RESULT_FILE).exists() {
-            finished_result(job)?;
             generations_done.fetch_add(generations, Ordering::Relaxed);
-            report.skipped_done.push(job.index);
+            match finished_result(job) {
+                Ok(_) => report.skipped_done.push(job.index),
+                Err(e) => {
+                    (options.log)(&format!("run {} failed: {e}", job.index));
+                    report.failed.push((job.index, e.to_string()));
+                }
+            }
             finish(&report_progress);
             continue;
         }
-        if let Some(holder) = running_elsewhere(&job.dir) {
-            (options.log)(&format!(
-                "run {} ({}): skipped, {holder} is running it",
-                job.index,
-                job.dir.display()
-            ));
-            generations_done.fetch_add(generations, Ordering::Relaxed);
-            report.skipped_running.push(job.index);
-            finish(&report_progress);
-            continue;
+        if let Some((marker, _)) = read_marker(&job.dir) {
+            if held_on_this_host(&marker) {
+                (options.log)(&format!(
+                    "run {} ({}): skipped, pid {} on this host is running it",
+                    job.index,
+                    job.dir.display(),
+                    marker.pid
+                ));
+                generations_done.fetch_add(generations, Ordering::Relaxed);
+                report.skipped_running.push(job.index);
+                finish(&report_progress);
+                continue;
+            }
+            if marker.host != io::host_name() {
+                (options.log)(&format!(
+                    "run {}: taking over from pid {} on {} (its marker was left behind, or it runs the same run: the results are the same)",
+                    job.index, marker.pid, marker.host
+                ));
+            }
         }
         (options.log)(&format!("run {}: {}", job.index, job.dir.display()));
         let marker = job.dir.join(RUNNING_FILE);
-        let marker_text = serde_json::to_string(&Running {
-            host: host.clone(),
-            pid: std::process::id(),
-        })
-        .expect("a marker serialises");
+        let marker_text = serde_json::to_string(&this_process()).expect("a marker serialises");
         let before = generations_done.load(Ordering::Relaxed);
         let last_beat = Mutex::new(Instant::now());
         let on_generation = || {
@@ -1071,7 +1232,7 @@ pub fn status(dir: &Path) -> Result<(SweepPlan, Vec<RunState>)> {
             let job = plan.job(dir, i)?;
             Ok(if job.dir.join(RESULT_FILE).is_file() {
                 RunState::Done
-            } else if let Some(holder) = running_elsewhere(&job.dir) {
+            } else if let Some(holder) = running_state(&job.dir) {
                 RunState::Running(holder)
             } else if let Ok(message) = std::fs::read_to_string(job.dir.join(ERROR_FILE)) {
                 RunState::Failed(message.trim().to_string())
@@ -1083,6 +1244,24 @@ pub fn status(dir: &Path) -> Result<(SweepPlan, Vec<RunState>)> {
         })
         .collect::<Result<Vec<_>>>()?;
     Ok((plan, states))
+}
+
+/// Who runs the run in `dir`, as far as can be told: a live process here, or a fresh marker
+/// from another host.
+fn running_state(dir: &Path) -> Option<String> {
+    let (marker, age) = read_marker(dir)?;
+    if held_on_this_host(&marker) {
+        return Some(format!("pid {} on this host", marker.pid));
+    }
+    let age = age?;
+    (marker.host != io::host_name() && age < STALE_AFTER).then(|| {
+        format!(
+            "pid {} on {}, heard from {} s ago",
+            marker.pid,
+            marker.host,
+            age.as_secs()
+        )
+    })
 }
 
 fn checkpoint_generation(dir: &Path) -> Option<u32> {
@@ -1252,11 +1431,14 @@ pub fn merge(dir: &Path) -> Result<Merged> {
     let mut failed = Vec::new();
     for (i, state) in states.iter().enumerate() {
         match state {
-            RunState::Done => {
-                let job = plan.job(dir, i)?;
-                let result = finished_result(&job)?.expect("the state said done");
-                results.push((i, result));
-            }
+            RunState::Done => match plan.job(dir, i).and_then(|job| finished_result(&job)) {
+                Ok(Some(result)) => results.push((i, result)),
+                Ok(None) => missing.push(i),
+                Err(e) => {
+                    failed.push((i, e.to_string()));
+                    missing.push(i);
+                }
+            },
             RunState::Failed(message) => {
                 failed.push((i, message.clone()));
                 missing.push(i);
@@ -1287,7 +1469,7 @@ fn write_merged(dir: &Path, merged: &Merged) -> Result<Option<crate::report::Exp
     runs_csv.push('\n');
     for (index, result) in &merged.results {
         let point = &plan.points[index % plan.points.len()];
-        let _ = write!(runs_csv, "{index},{}", point.name);
+        let _ = write!(runs_csv, "{index},{}", csv_field(&point.name));
         for (axis, &c) in plan.axes.iter().zip(&point.coordinates) {
             let _ = write!(runs_csv, ",{}", csv_field(&axis.labels[c]));
         }
@@ -1320,7 +1502,7 @@ fn write_merged(dir: &Path, merged: &Merged) -> Result<Option<crate::report::Exp
     }
     summary_csv.push('\n');
     for (p, point) in plan.points.iter().enumerate() {
-        let _ = write!(summary_csv, "{}", point.name);
+        let _ = write!(summary_csv, "{}", csv_field(&point.name));
         for (axis, &c) in plan.axes.iter().zip(&point.coordinates) {
             let _ = write!(summary_csv, ",{}", csv_field(&axis.labels[c]));
         }
@@ -1369,7 +1551,7 @@ fn write_merged(dir: &Path, merged: &Merged) -> Result<Option<crate::report::Exp
     for (p, point) in plan.points.iter().enumerate() {
         let mut line = String::from("|");
         for (axis, &c) in plan.axes.iter().zip(&point.coordinates) {
-            let _ = write!(line, " {} |", axis.labels[c]);
+            let _ = write!(line, " {} |", axis.labels[c].replace('|', "\\|"));
         }
         let runs = stats[p].first().map_or(0, |s| s.0);
         let _ = write!(line, " {runs} |");

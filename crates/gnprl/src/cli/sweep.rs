@@ -63,8 +63,8 @@ fn plan(spec_path: PathBuf, out: PathBuf) -> anyhow::Result<()> {
     let spec = SweepSpec::from_toml_str(&text, &shown)?;
     let spec_dir = spec_path.parent().unwrap_or(std::path::Path::new("."));
     let base = spec.base_config(spec_dir).map_err(|e| e.in_file(&shown))?;
-    let plan = spec.plan(&base).map_err(|e| e.in_file(&shown))?;
-    plan.write(&out, Some(&text), false)?;
+    let plan = spec.plan(&base, spec_dir).map_err(|e| e.in_file(&shown))?;
+    let kept = plan.write(&out, Some(&text), false)?;
     let total = plan.total_runs();
     println!(
         "planned {total} runs ({} grid points × {} runs) in {}",
@@ -72,11 +72,21 @@ fn plan(spec_path: PathBuf, out: PathBuf) -> anyhow::Result<()> {
         plan.runs_per_point,
         out.display()
     );
+    if kept > 0 {
+        println!("  {kept} of them were in the directory's earlier plan: finished ones are kept");
+    }
     println!("  here:      gnprl sweep run --dir {}", out.display());
+    // Slurm's default MaxArraySize is 1001: a larger sweep shares runs among 1000 tasks.
+    let tasks = total.min(1000);
     println!(
-        "  Slurm:     sbatch --array=0-{} deploy/slurm/sweep.sbatch {}",
-        total - 1,
-        out.display()
+        "  Slurm:     sbatch --array=0-{} deploy/slurm/sweep.sbatch {}{}",
+        tasks - 1,
+        out.display(),
+        if tasks < total {
+            "   (1000 tasks, each a shard: Slurm's default MaxArraySize is 1001)"
+        } else {
+            ""
+        }
     );
     println!(
         "  parallel:  parallel gnprl sweep run --dir {} --shard {{}}/4 ::: 0 1 2 3",

@@ -1,5 +1,5 @@
 //! Interruptions: SIGKILL at many moments, then resume, gives the uninterrupted run's bytes and
-//! never leaves a partial result file; SIGINT stops cleanly after a checkpoint.
+//! never leaves a partial result file; SIGINT and SIGTERM stop cleanly after a checkpoint.
 
 use super::{is_timing, snapshot};
 use std::io::{BufRead, BufReader};
@@ -123,6 +123,16 @@ fn reproduce_killed_at_five_moments_resumes_to_identical_files() {
 
 #[test]
 fn ctrl_c_saves_a_checkpoint_and_says_how_to_resume() {
+    interrupted_by("-INT");
+}
+
+/// What a scheduler sends: Slurm's scancel and time limit, Kubernetes' pod termination.
+#[test]
+fn sigterm_saves_a_checkpoint_like_ctrl_c() {
+    interrupted_by("-TERM");
+}
+
+fn interrupted_by(signal: &str) {
     let dir = tempfile::tempdir().unwrap();
     let mut child = command(TRAIN, dir.path(), false).spawn().unwrap();
     let stderr = child.stderr.take().unwrap();
@@ -132,7 +142,7 @@ fn ctrl_c_saves_a_checkpoint_and_says_how_to_resume() {
         let line = line.unwrap();
         if !signalled && generations_in(&line).is_some_and(|g| g >= 3) {
             Command::new("kill")
-                .args(["-INT", &child.id().to_string()])
+                .args([signal, &child.id().to_string()])
                 .status()
                 .unwrap();
             signalled = true;

@@ -17,6 +17,7 @@ fn gnprl(args: &[&str], env: &[(&str, &str)]) -> (i32, String, String) {
         .env_remove("SLURM_ARRAY_TASK_ID")
         .env_remove("JOB_COMPLETION_INDEX")
         .env_remove("SLURM_CPUS_PER_TASK")
+        .env_remove("RAYON_NUM_THREADS")
         .envs(env.iter().copied())
         .output()
         .unwrap();
@@ -102,14 +103,41 @@ fn three_shards_in_separate_processes_merge_to_the_bytes_of_one_process() {
         );
     }
     assert_eq!(merged_files(&single), merged_files(&sharded));
+    for name in ["summary.csv", "runs.csv"] {
+        let text = std::fs::read_to_string(single.join(name)).unwrap();
+        let fields = |line: &str| csv_fields(line).len();
+        let header = text.lines().next().unwrap();
+        for line in text.lines() {
+            assert_eq!(fields(line), fields(header), "{name}: {line}");
+        }
+    }
     let summary = std::fs::read_to_string(single.join("summary.csv")).unwrap();
     assert_eq!(summary.lines().count(), 5, "a header and four grid points");
+    let first = csv_fields(summary.lines().nth(1).unwrap());
+    assert_eq!(
+        first[..4],
+        ["learning.alpha=0.1,subnodes=1", "0.1", "1", "2"]
+    );
     assert!(summary.starts_with("point,learning.alpha,subnodes,runs,train_best_mean"));
     assert!(
         summary.contains("left_dead_mean_mean"),
         "the custom test's column"
     );
     assert!(single.join("plots/sim1_mean-vs-subnodes.png").is_file());
+}
+
+/// The fields of a CSV line (double-quoted fields may hold commas).
+fn csv_fields(line: &str) -> Vec<String> {
+    let mut fields = vec![String::new()];
+    let mut quoted = false;
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => fields.push(String::new()),
+            c => fields.last_mut().unwrap().push(c),
+        }
+    }
+    fields
 }
 
 #[test]
@@ -145,10 +173,15 @@ fn a_killed_shard_rerun_finishes_the_missing_runs_only() {
     let (_, states) = sweep::status(&dir).unwrap();
     assert_eq!(states[0], RunState::Done);
     assert_eq!(states[2], RunState::Done);
+    // Run 4 was starting when the kill came (it may just have finished); run 6 never began.
     assert_eq!(states[6], RunState::Missing);
+    let done: Vec<usize> = [0, 2, 4, 6]
+        .into_iter()
+        .filter(|&i| states[i] == RunState::Done)
+        .collect();
     let plan = sweep::SweepPlan::load(&dir).unwrap();
     let finished = |i: usize| plan.job(&dir, i).unwrap().dir.join("result.json");
-    let before: HashMap<usize, std::time::SystemTime> = [0, 2]
+    let before: HashMap<usize, std::time::SystemTime> = done
         .iter()
         .map(|&i| {
             (
@@ -159,7 +192,8 @@ fn a_killed_shard_rerun_finishes_the_missing_runs_only() {
         .collect();
 
     let out = run_ok(&dir, &["--shard", "0/2"], &[]);
-    assert!(out.contains("2 ran, 2 already done"), "{out}");
+    let expected = format!("{} ran, {} already done", 4 - done.len(), done.len());
+    assert!(out.contains(&expected), "{out} (expected {expected})");
     for (i, t) in before {
         assert_eq!(
             std::fs::metadata(finished(i)).unwrap().modified().unwrap(),
@@ -229,19 +263,29 @@ fn slurm_and_kubernetes_environments_select_the_runs() {
             .unwrap(),
         vec![2, 6]
     );
-    for bad in [
-        vec![("SLURM_ARRAY_TASK_ID", "x")],
-        vec![
-            ("SLURM_ARRAY_TASK_ID", "8"),
-            ("SLURM_ARRAY_TASK_COUNT", "8"),
-        ],
-        vec![("JOB_COMPLETION_INDEX", "1"), ("GNPRL_SHARDS", "0")],
+    for (bad, expected) in [
+        (
+            vec![("SLURM_ARRAY_TASK_ID", "x")],
+            "SLURM_ARRAY_TASK_ID=\"x\": expected a number",
+        ),
+        (
+            vec![
+                ("SLURM_ARRAY_TASK_ID", "8"),
+                ("SLURM_ARRAY_TASK_COUNT", "8"),
+            ],
+            "SLURM_ARRAY_TASK_ID=8 is not below the array's size 8",
+        ),
+        (
+            vec![("JOB_COMPLETION_INDEX", "1"), ("GNPRL_SHARDS", "0")],
+            "GNPRL_SHARDS=0",
+        ),
+        (
+            vec![("JOB_COMPLETION_INDEX", "4"), ("GNPRL_SHARDS", "4")],
+            "JOB_COMPLETION_INDEX=4 is not below GNPRL_SHARDS=4",
+        ),
     ] {
         let err = env(&bad).unwrap_err().to_string();
-        assert!(
-            err.contains(bad.last().unwrap().0) || err.contains("SLURM"),
-            "{err}"
-        );
+        assert!(err.contains(expected), "{err:?} lacks {expected:?}");
     }
     assert!(Selection::Index(8).indices(8).is_err());
     assert_eq!(
@@ -263,6 +307,7 @@ fn the_binary_takes_its_run_and_threads_from_the_slurm_environment() {
             ("SLURM_ARRAY_TASK_ID", "5"),
             ("SLURM_ARRAY_TASK_MAX", "7"),
             ("SLURM_CPUS_PER_TASK", "1"),
+            ("RAYON_NUM_THREADS", "2"),
         ],
     );
     assert_eq!(code, 0, "{err}");
@@ -308,11 +353,11 @@ fn growing_the_grid_keeps_every_existing_runs_seed_and_directory() {
     let small = spec("[grid]\n\"learning.alpha\" = [0.1]\n");
     let large = spec("[grid]\n\"learning.alpha\" = [0.5, 0.1]\nsubnodes = [2]\n");
     let base = small.base_config(Path::new(".")).unwrap();
-    let a = small.plan(&base).unwrap();
-    let b = large.plan(&base).unwrap();
+    let a = small.plan(&base, Path::new(".")).unwrap();
+    let b = large.plan(&base, Path::new(".")).unwrap();
     assert_eq!(
         a,
-        small.plan(&base).unwrap(),
+        small.plan(&base, Path::new(".")).unwrap(),
         "the plan is a pure function of the spec"
     );
     let out = Path::new("/sweep");
@@ -331,7 +376,7 @@ fn growing_the_grid_keeps_every_existing_runs_seed_and_directory() {
     );
     // The same point in a grown grid keeps its seed.
     let c = spec("[grid]\n\"learning.alpha\" = [0.1, 0.3]\n")
-        .plan(&base)
+        .plan(&base, Path::new("."))
         .unwrap();
     let job_c = c.job(out, c.points.len()).unwrap();
     assert_eq!(job_c.dir, job_a.dir);
@@ -348,7 +393,9 @@ fn a_grid_value_reaches_the_configuration() {
     let s = spec(
         "[set.evolution]\ngenerations = 4\n[grid]\nsubnodes = [\"adaptive\", 3]\npopulation = [30]\n\"learning.gamma\" = [0]\n\"task.arena\" = [\"maze\"]\n",
     );
-    let plan = s.plan(&s.base_config(Path::new(".")).unwrap()).unwrap();
+    let plan = s
+        .plan(&s.base_config(Path::new(".")).unwrap(), Path::new("."))
+        .unwrap();
     let first = plan.job(Path::new("d"), 0).unwrap().config;
     assert!(first.adaptive.enabled);
     assert_eq!(first.evolution.population, 30);
@@ -405,6 +452,19 @@ fn a_bad_spec_is_refused_with_the_key_and_value() {
         ),
         ("colour = 3\n", "unknown field `colour`"),
         ("[set]\nsubnodes = 2\n", "set.subnodes: sweep it in [grid]"),
+        (
+            "[grid]\n\"run.seed\" = [1, 2]\n",
+            "grid.run.seed: seeds are not swept",
+        ),
+        ("[set]\n\"run.seed\" = 3\n", "set.run.seed"),
+        (
+            "[[custom]]\nname = \"train\"\nfaults = \"1:2\"\n",
+            "reserved",
+        ),
+        (
+            "[grid]\npopulation = [3]\n\"evolution.tournament\" = [3, 5]\n",
+            "evolution.tournament = 5 is overridden",
+        ),
     ];
     for (i, (text, expected)) in cases.iter().enumerate() {
         let path = dir.path().join(format!("spec{i}.toml"));
@@ -435,7 +495,7 @@ fn a_bad_spec_is_refused_with_the_key_and_value() {
     let first = dir.path().join("first.toml");
     std::fs::write(&first, "preset = \"tiny\"\n").unwrap();
     let second = dir.path().join("second.toml");
-    std::fs::write(&second, "preset = \"tiny\"\nruns = 3\n").unwrap();
+    std::fs::write(&second, "preset = \"tiny\"\nseed = 2\n").unwrap();
     let plan = |spec: &Path| {
         gnprl(
             &[
@@ -484,10 +544,9 @@ fn a_failed_run_is_reported_and_retried() {
     let root = tempfile::tempdir().unwrap();
     let dir = planned(&root.path().join("f"));
     let plan = sweep::SweepPlan::load(&dir).unwrap();
-    // A file where run 1's directory should be makes that run fail; the others go on.
-    let blocked = plan.job(&dir, 1).unwrap().dir;
-    std::fs::create_dir_all(blocked.parent().unwrap()).unwrap();
-    std::fs::write(&blocked, "in the way").unwrap();
+    // A directory where run 1's config.toml should go makes that run fail; the others go on.
+    let run_dir = plan.job(&dir, 1).unwrap().dir;
+    std::fs::create_dir_all(run_dir.join("config.toml")).unwrap();
     let (code, out, err) = gnprl(
         &[
             "sweep",
@@ -501,8 +560,90 @@ fn a_failed_run_is_reported_and_retried() {
     );
     assert_eq!(code, 1, "{out}{err}");
     assert!(out.contains("1 ran") && out.contains("1 failed"), "{out}");
+    assert!(
+        err.contains("run 1 failed") && err.contains("config.toml"),
+        "{err}"
+    );
+    let recorded = std::fs::read_to_string(run_dir.join("error.txt")).unwrap();
+    assert!(recorded.contains("config.toml"), "{recorded}");
+    let (_, states) = sweep::status(&dir).unwrap();
+    assert!(matches!(&states[1], RunState::Failed(m) if m.contains("config.toml")));
+    assert_eq!(states[5], RunState::Done);
+    let (code, _, err) = gnprl(&["sweep", "merge", "--dir", dir.to_str().unwrap()], &[]);
+    assert_eq!(code, 1);
     assert!(err.contains("run 1 failed"), "{err}");
-    std::fs::remove_file(&blocked).unwrap();
+
+    std::fs::remove_dir(run_dir.join("config.toml")).unwrap();
     let out = run_ok(&dir, &["--shard", "1/4"], &[]);
     assert!(out.contains("1 ran, 1 already done"), "{out}");
+    assert!(!run_dir.join("error.txt").exists());
+}
+
+#[test]
+fn adding_runs_to_a_planned_directory_keeps_the_finished_ones() {
+    let root = tempfile::tempdir().unwrap();
+    let spec = root.path().join("grow.toml");
+    let write = |runs: u32, subnodes: &str| {
+        std::fs::write(
+            &spec,
+            format!("preset = \"tiny\"\nruns = {runs}\n[set]\n\"evolution.generations\" = 1\n[grid]\nsubnodes = {subnodes}\n"),
+        )
+        .unwrap()
+    };
+    let dir = root.path().join("g");
+    let plan = || {
+        gnprl(
+            &[
+                "sweep",
+                "plan",
+                "--spec",
+                spec.to_str().unwrap(),
+                "--out",
+                dir.to_str().unwrap(),
+            ],
+            &[],
+        )
+    };
+    write(1, "[1, 2]");
+    assert_eq!(plan().0, 0);
+    run_ok(&dir, &[], &[]);
+    write(2, "[1, 2, 3]");
+    let (code, out, err) = plan();
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("planned 6 runs") && out.contains("2 of them were in"),
+        "{out}"
+    );
+    let out = run_ok(&dir, &[], &[]);
+    assert!(out.contains("4 ran, 2 already done"), "{out}");
+}
+
+#[test]
+fn the_shipped_paper_sweep_is_the_reproduction() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../sweeps/");
+    let load = |name: &str| {
+        let path = format!("{root}{name}");
+        let spec =
+            SweepSpec::from_toml_str(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
+        spec.plan(&spec.base_config(Path::new(".")).unwrap(), Path::new("."))
+            .unwrap()
+    };
+    let shipped = load("paper.toml");
+    let reproduction = gnprl::reproduce::Plan::new(gnprl::reproduce::Preset::Paper);
+    let built = reproduction
+        .sweep()
+        .plan(&reproduction.config, Path::new("."))
+        .unwrap();
+    assert_eq!(shipped.points, built.points);
+    assert_eq!(shipped.tests, built.tests);
+    assert_eq!(shipped.total_runs(), 60);
+    let d = Path::new("d");
+    for i in [0, 17, 59] {
+        assert_eq!(
+            shipped.job(d, i).unwrap().config,
+            built.job(d, i).unwrap().config
+        );
+    }
+    // The commented example plans too.
+    assert_eq!(load("subnodes-epsilon.toml").total_runs(), 45);
 }
