@@ -245,11 +245,16 @@ pub fn sweep_plots(
             } else {
                 axis.key.clone()
             };
+            // A partial merge has fewer runs at some points than the plan asks for.
+            let counts = values.iter().map(|v| v.0).filter(|&n| n > 0);
+            let (low, high) = counts.fold((usize::MAX, 0), |(l, h), n| (l.min(n), h.max(n)));
+            let runs = if low >= high {
+                high.to_string()
+            } else {
+                format!("{low}-{high}")
+            };
             let chart = LineChart {
-                title: format!(
-                    "{metric} against {} (mean ± sd over {} runs)",
-                    axis.key, plan.runs_per_point
-                ),
+                title: format!("{metric} against {} (mean ± sd over {runs} runs)", axis.key),
                 x_label,
                 y_label: metric.clone(),
                 series,

@@ -16,6 +16,7 @@ pub(super) enum SweepCommand {
         /// The sweep spec (TOML: base configuration, [grid] of keys × values, runs, tests; see README)
         #[arg(long, value_name = "SWEEP.toml")]
         spec: PathBuf,
+        /// The sweep directory to write (a directory holding a compatible plan is extended)
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
     },
@@ -23,6 +24,7 @@ pub(super) enum SweepCommand {
     Run(RunArgs),
     /// Gather the finished runs into runs.csv, summary.csv, summary.md and plots/; list missing runs (exit code 1 if any, unless --allow-missing)
     Merge {
+        /// The sweep directory
         #[arg(long, value_name = "DIR")]
         dir: PathBuf,
         /// Exit with 0 even when runs are missing (the summaries hold the finished runs)
@@ -31,13 +33,18 @@ pub(super) enum SweepCommand {
     },
     /// Show which runs are done, running, failed, stopped part-way or not started
     Status {
+        /// The sweep directory
         #[arg(long, value_name = "DIR")]
         dir: PathBuf,
     },
 }
 
 #[derive(Args)]
+#[command(
+    after_help = "Without --index or --shard the runs come from the scheduler's environment:\n  Slurm array task: shard SLURM_ARRAY_TASK_ID/(SLURM_ARRAY_TASK_MAX+1) (or .../SLURM_ARRAY_TASK_COUNT)\n  Kubernetes Indexed Job: shard JOB_COMPLETION_INDEX/GNPRL_SHARDS, or run JOB_COMPLETION_INDEX if GNPRL_SHARDS is unset\n  neither: every run.\nThreads: SLURM_CPUS_PER_TASK when set, else RAYON_NUM_THREADS, else all cores.\nExit codes: 0 done, 1 a run failed (error.txt in its directory), 2 bad input, 130 interrupted (SIGINT/SIGTERM; checkpoint saved)."
+)]
 pub(super) struct RunArgs {
+    /// The sweep directory (made by `gnprl sweep plan`)
     #[arg(long, value_name = "DIR")]
     dir: PathBuf,
     /// Run only the run with this index (0-based)
