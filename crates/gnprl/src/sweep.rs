@@ -374,7 +374,8 @@ impl SweepSpec {
                 )));
             }
         }
-        let base = apply_keys(base, &fixed, "set")?;
+        // Checked alone first, so that a bad fixed key is named as such.
+        apply_keys(base, &fixed, "set")?;
 
         let mut flat_grid = Vec::new();
         flatten("", &self.grid, &mut flat_grid);
@@ -454,7 +455,10 @@ impl SweepSpec {
                 .enumerate()
                 .map(|(a, (axis, &c))| (axis.key.clone(), axis_values[a][c].clone()))
                 .collect();
-            let mut config = apply_keys(&base, &assignments, "grid")?;
+            // Fixed and swept keys together, so that a pseudo-key cannot silently undo either.
+            let all: Vec<(String, toml::Value)> =
+                fixed.iter().cloned().chain(assignments).collect();
+            let mut config = apply_keys(base, &all, "grid")?;
             let name = if axes.is_empty() {
                 "base".to_string()
             } else {

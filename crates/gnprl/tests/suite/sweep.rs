@@ -465,6 +465,10 @@ fn a_bad_spec_is_refused_with_the_key_and_value() {
             "[grid]\npopulation = [3]\n\"evolution.tournament\" = [3, 5]\n",
             "evolution.tournament = 5 is overridden",
         ),
+        (
+            "[set]\n\"evolution.tournament\" = 6\n[grid]\npopulation = [3]\n",
+            "evolution.tournament = 6 is overridden",
+        ),
     ];
     for (i, (text, expected)) in cases.iter().enumerate() {
         let path = dir.path().join(format!("spec{i}.toml"));
