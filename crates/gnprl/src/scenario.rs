@@ -190,16 +190,7 @@ pub fn run_scenario(
                 episode_seed(0),
             );
             let episode = EpisodeRecord { k: 0, trace };
-            let mut bounds: Vec<u32> = schedule
-                .entries()
-                .iter()
-                .map(|&(s, _)| s)
-                .filter(|&s| s > 0 && s < *steps)
-                .collect();
-            bounds.insert(0, 0);
-            bounds.push(*steps);
-            bounds.dedup();
-            let rows = bounds
+            let rows = interval_bounds(schedule, *steps)
                 .windows(2)
                 .map(|w| {
                     let faults = schedule.faults_at(w[0]);
@@ -218,6 +209,23 @@ pub fn run_scenario(
         episodes,
         rows,
     }
+}
+
+/// The 0-based step bounds of a custom test's rows, `0, ..., steps`: a row per interval between
+/// changes of the faulty set.
+pub fn interval_bounds(schedule: &FaultSchedule, steps: u32) -> Vec<u32> {
+    let mut bounds: Vec<u32> = std::iter::once(0)
+        .chain(
+            schedule
+                .entries()
+                .iter()
+                .map(|&(s, _)| s)
+                .filter(|&s| s > 0 && s < steps),
+        )
+        .collect();
+    bounds.push(steps);
+    bounds.dedup();
+    bounds
 }
 
 /// The paper's row labels.

@@ -1050,13 +1050,9 @@ pub fn execute(
             )
         })
         .collect();
-    let rows_of = |wanted: &TestSpec| {
-        outcomes
-            .iter()
-            .find(|(t, _)| *t == wanted)
-            .map(|(_, r)| r.rows.clone())
-            .unwrap_or_default()
-    };
+    let outcome_of =
+        |wanted: &TestSpec| outcomes.iter().find(|(t, _)| *t == wanted).map(|(_, r)| r);
+    let (sim1, sim2) = (outcome_of(&TestSpec::Sim1), outcome_of(&TestSpec::Sim2));
     let result = RunResult {
         subnodes: if config.adaptive.enabled {
             ADAPTIVE
@@ -1066,17 +1062,13 @@ pub fn execute(
         run: job.run,
         seed: config.run.seed,
         history: trained.history,
-        sim1: rows_of(&TestSpec::Sim1),
-        sim2: rows_of(&TestSpec::Sim2),
-        sim1_rewards: outcomes
-            .iter()
-            .find(|(t, _)| **t == TestSpec::Sim1)
-            .map(|(_, r)| r.episodes[0].rewards().collect())
+        sim1: sim1.map(|r| r.rows.clone()).unwrap_or_default(),
+        sim2: sim2.map(|r| r.rows.clone()).unwrap_or_default(),
+        sim1_rewards: sim1
+            .map(|r| r.episodes[0].rewards().collect())
             .unwrap_or_default(),
-        sim2_k5_rewards: outcomes
-            .iter()
-            .find(|(t, _)| **t == TestSpec::Sim2)
-            .and_then(|(_, r)| r.episodes.iter().find(|e| e.k == 5))
+        sim2_k5_rewards: sim2
+            .and_then(|r| r.episodes.iter().find(|e| e.k == 5))
             .map(|e| e.rewards().collect())
             .unwrap_or_default(),
         custom: outcomes
@@ -1137,13 +1129,13 @@ fn run_plan(
             runs_total: jobs.len() as u64,
         })
     };
+    let finish = || {
+        runs_done.fetch_add(1, Ordering::Relaxed);
+        report_progress();
+    };
     let mut report = RunReport::default();
     for job in &jobs {
         let generations = u64::from(job.config.evolution.generations);
-        let finish = |report_progress: &dyn Fn()| {
-            runs_done.fetch_add(1, Ordering::Relaxed);
-            report_progress();
-        };
         if job.dir.join(RESULT_FILE).exists() {
             generations_done.fetch_add(generations, Ordering::Relaxed);
             match finished_result(job) {
@@ -1153,7 +1145,7 @@ fn run_plan(
                     report.failed.push((job.index, e.to_string()));
                 }
             }
-            finish(&report_progress);
+            finish();
             continue;
         }
         if let Some((marker, _)) = read_marker(&job.dir) {
@@ -1166,7 +1158,7 @@ fn run_plan(
                 ));
                 generations_done.fetch_add(generations, Ordering::Relaxed);
                 report.skipped_running.push(job.index);
-                finish(&report_progress);
+                finish();
                 continue;
             }
             if marker.host != io::host_name() {
@@ -1210,7 +1202,7 @@ fn run_plan(
                 report.failed.push((job.index, message));
             }
         }
-        finish(&report_progress);
+        finish();
     }
     Ok(report)
 }
@@ -1388,20 +1380,12 @@ fn metrics(plan: &SweepPlan) -> Vec<Metric> {
 
 /// Rows a custom test produces: one per interval between fault changes.
 fn custom_row_count(test: &TestSpec) -> usize {
-    let TestSpec::Custom { steps, .. } = test else {
-        return 0;
-    };
-    let Scenario::Custom { schedule, .. } = test.scenario() else {
-        return 0;
-    };
-    let mut bounds: Vec<u32> = schedule
-        .entries()
-        .iter()
-        .map(|&(s, _)| s)
-        .filter(|&s| s > 0 && s < *steps)
-        .collect();
-    bounds.dedup();
-    bounds.len() + 1
+    match test.scenario() {
+        Scenario::Custom { schedule, steps } => {
+            crate::scenario::interval_bounds(&schedule, steps).len() - 1
+        }
+        _ => 0,
+    }
 }
 
 fn mean(values: &[f64]) -> f64 {

@@ -28,18 +28,23 @@ fn gnprl(args: &[&str], env: &[(&str, &str)]) -> (i32, String, String) {
     )
 }
 
-fn planned(dir: &Path) -> PathBuf {
-    let (code, out, err) = gnprl(
+/// `gnprl sweep plan --spec SPEC --out OUT`.
+fn plan_into(spec: &Path, out: &Path) -> (i32, String, String) {
+    gnprl(
         &[
             "sweep",
             "plan",
             "--spec",
-            SPEC,
+            spec.to_str().unwrap(),
             "--out",
-            dir.to_str().unwrap(),
+            out.to_str().unwrap(),
         ],
         &[],
-    );
+    )
+}
+
+fn planned(dir: &Path) -> PathBuf {
+    let (code, out, err) = plan_into(Path::new(SPEC), dir);
     assert_eq!(code, 0, "{err}");
     assert!(
         out.contains("planned 8 runs (4 grid points × 2 runs)"),
@@ -474,17 +479,7 @@ fn a_bad_spec_is_refused_with_the_key_and_value() {
         let path = dir.path().join(format!("spec{i}.toml"));
         std::fs::write(&path, format!("preset = \"tiny\"\n{text}")).unwrap();
         let out = dir.path().join(format!("out{i}"));
-        let (code, _, err) = gnprl(
-            &[
-                "sweep",
-                "plan",
-                "--spec",
-                path.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-            ],
-            &[],
-        );
+        let (code, _, err) = plan_into(&path, &out);
         assert_eq!(code, 2, "{text}: {err}");
         assert!(err.contains(expected), "{text}: {err:?} lacks {expected:?}");
         assert!(
@@ -500,19 +495,7 @@ fn a_bad_spec_is_refused_with_the_key_and_value() {
     std::fs::write(&first, "preset = \"tiny\"\n").unwrap();
     let second = dir.path().join("second.toml");
     std::fs::write(&second, "preset = \"tiny\"\nseed = 2\n").unwrap();
-    let plan = |spec: &Path| {
-        gnprl(
-            &[
-                "sweep",
-                "plan",
-                "--spec",
-                spec.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-            ],
-            &[],
-        )
-    };
+    let plan = |spec: &Path| plan_into(spec, &out);
     assert_eq!(plan(&first).0, 0);
     assert_eq!(
         plan(&first).0,
@@ -595,19 +578,7 @@ fn adding_runs_to_a_planned_directory_keeps_the_finished_ones() {
         .unwrap()
     };
     let dir = root.path().join("g");
-    let plan = || {
-        gnprl(
-            &[
-                "sweep",
-                "plan",
-                "--spec",
-                spec.to_str().unwrap(),
-                "--out",
-                dir.to_str().unwrap(),
-            ],
-            &[],
-        )
-    };
+    let plan = || plan_into(&spec, &dir);
     write(1, "[1, 2]");
     assert_eq!(plan().0, 0);
     run_ok(&dir, &[], &[]);
