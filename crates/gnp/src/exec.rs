@@ -132,10 +132,38 @@ fn choose(
         return base + rng.random_range(0..m);
     }
     let qs = &program.q[base..base + m];
+    // The paper's sizes get a copy of `greedy` for their `m`, unrolled by the compiler: the
+    // choice is made on every node transition, and the loops over a run-time `m` cost about
+    // twice the instructions.
+    base + match m {
+        2 => greedy::<2>(qs, rng),
+        3 => greedy::<3>(qs, rng),
+        4 => greedy::<4>(qs, rng),
+        5 => greedy::<5>(qs, rng),
+        _ => greedy_among(qs, rng),
+    }
+}
+
+/// [`greedy_among`] for `qs.len() == M`.
+#[inline(always)]
+fn greedy<const M: usize>(qs: &[f64], rng: &mut GnpRng) -> usize {
+    let qs: &[f64; M] = qs.try_into().expect("M Q values");
+    greedy_among(qs, rng)
+}
+
+/// The position of a largest of `qs` (at most 64), ties broken uniformly at random with one
+/// draw when there are any.
+#[inline(always)]
+fn greedy_among(qs: &[f64], rng: &mut GnpRng) -> usize {
     // Branch-light: the maximum, then a bit mask of the subnodes that reach it. The ties are
     // counted in the same pass: `count_ones` is a dozen instructions on baseline x86-64, which
-    // has no `popcnt`.
-    let best = qs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    // has no `popcnt`. `if q > best` ignores a NaN as `f64::max` would, in one `maxsd`.
+    let mut best = f64::NEG_INFINITY;
+    for &q in qs {
+        if q > best {
+            best = q;
+        }
+    }
     let mut maxima = 0u64;
     let mut ties = 0u32;
     for (p, &q) in qs.iter().enumerate() {
@@ -149,7 +177,7 @@ fn choose(
             maxima &= maxima - 1;
         }
     }
-    base + maxima.trailing_zeros() as usize
+    maxima.trailing_zeros() as usize
 }
 
 /// Runs `program` on `task` for `params.steps` steps, learning with Sarsa when enabled, and

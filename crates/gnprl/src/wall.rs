@@ -200,6 +200,8 @@ pub struct WallTask<'a> {
     world: World<'a>,
     schedule: FaultSchedule,
     reward_from_true_sensors: bool,
+    /// The sensor the last computation of `C` stopped at (see `contact_factor`).
+    c_hint: usize,
     left: i32,
     right: i32,
     step: u32,
@@ -215,6 +217,7 @@ impl<'a> WallTask<'a> {
             world: World::new(arena, sim, 0),
             schedule: FaultSchedule::none(),
             reward_from_true_sensors: task.reward_from_true_sensors,
+            c_hint: 0,
             left: 0,
             right: 0,
             step: 0,
@@ -247,31 +250,44 @@ impl<'a> WallTask<'a> {
         &mut self.world
     }
 
+    /// The reading `C` is computed from: true or observed, by configuration.
+    #[inline]
+    fn c_reading(&mut self, sensor: usize) -> u16 {
+        if self.reward_from_true_sensors {
+            self.world.true_reading(sensor)
+        } else {
+            self.world.reading(sensor)
+        }
+    }
+
     /// `C` of Eq. 1 at the current pose, from the true or the observed readings.
+    ///
+    /// `C` does not depend on the order in which the sensors are read (a reading is a function
+    /// of the pose and the step alone), so the scan starts at `c_hint`, the sensor that decided
+    /// `C` last time, and goes round from there: a robot beside a wall usually has the same
+    /// sensor above 100 (or at 1000) step after step, and the remaining rays are not cast.
     fn contact_factor(&mut self) -> bool {
         if !self.world.any_wall_in_sensor_range() {
             return false;
         }
+        let start = self.c_hint;
+        let order = (0..SENSOR_COUNT).map(|k| (start + k) % SENSOR_COUNT);
         if self.world.true_readings_below(1000) {
             // No reading can be >= 1000 (an observed one is a true one or 0): C is whether any
-            // is > 100, known at the first such sensor, which saves casting the remaining rays.
-            return (0..SENSOR_COUNT).any(|sensor| {
-                let x = if self.reward_from_true_sensors {
-                    self.world.true_reading(sensor)
-                } else {
-                    self.world.reading(sensor)
-                };
-                x > 100
-            });
+            // is > 100, known at the first such sensor.
+            for sensor in order {
+                if self.c_reading(sensor) > 100 {
+                    self.c_hint = sensor;
+                    return true;
+                }
+            }
+            return false;
         }
         let mut any_near = false;
-        for sensor in 0..SENSOR_COUNT {
-            let x = if self.reward_from_true_sensors {
-                self.world.true_reading(sensor)
-            } else {
-                self.world.reading(sensor)
-            };
+        for sensor in order {
+            let x = self.c_reading(sensor);
             if x >= 1000 {
+                self.c_hint = sensor;
                 return false;
             }
             any_near |= x > 100;
@@ -288,6 +304,7 @@ impl Task for WallTask<'_> {
     fn reset(&mut self, seed: u64) {
         self.world = World::new(self.arena, &self.sim, seed);
         self.world.set_faults(self.schedule.faults_at(0));
+        self.c_hint = 0;
         self.left = 0;
         self.right = 0;
         self.step = 0;

@@ -324,6 +324,10 @@ impl<'a> World<'a> {
     pub fn reading(&mut self, sensor: usize) -> u16 {
         if self.faults.contains(sensor) {
             0
+        } else if sensor < SENSOR_COUNT && self.cached & (1 << sensor) != 0 {
+            // A cached reading without the call: a program judges the same sensor again and
+            // again within a step.
+            self.readings[sensor]
         } else {
             self.true_reading(sensor)
         }

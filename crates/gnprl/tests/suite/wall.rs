@@ -238,3 +238,67 @@ fn the_open_loop_baseline_tries_every_pair() {
     // Straight at full speed along the wall pays 1.0 for 100 steps: nothing beats it.
     assert_eq!((best, speeds), (1.0, (10, 10)));
 }
+
+/// The reward takes shortcuts (no readings when the speeds pay nothing, bounds instead of rays,
+/// a scan that starts at the sensor that decided `C` the step before); whatever the path, it must
+/// equal Eq. 1 applied to all eight readings at the same pose and step.
+#[test]
+fn the_rewards_shortcuts_agree_with_eq_1_on_all_eight_readings() {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move |n: u64| {
+        // splitmix64: a test needs no better generator.
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        (z ^ (z >> 31)) % n
+    };
+    let config = ExperimentConfig::default();
+    for arena_name in ["default", "maze"] {
+        let arena = Arena::builtin(arena_name).unwrap();
+        for from_truth in [true, false] {
+            let task_config = TaskConfig {
+                reward_from_true_sensors: from_truth,
+                ..config.task.clone()
+            };
+            let faults = SensorSet::from_bits((1 << 2) | (1 << 5));
+            let mut task = WallTask::new(&arena, &config.sim, &task_config)
+                .with_faults(FaultSchedule::new(vec![(0, faults)]));
+            task.reset(7);
+            let (mut paid, mut saturated, mut near) = (0, 0, 0);
+            let (mut left, mut right) = (0, 0);
+            for step in 0..20_000 {
+                if next(8) == 0 {
+                    left = next(21) as i32 - 10;
+                    right = next(21) as i32 - 10;
+                    // Mostly forward, so that the robot reaches the walls and rams them.
+                    if step % 3 != 0 {
+                        (left, right) = (left.abs(), right.abs());
+                    }
+                }
+                task.process(0, wall::SET_LEFT_WHEEL, left);
+                task.process(0, wall::SET_RIGHT_WHEEL, right);
+                let got = task.end_step(0);
+                let world = task.world_mut();
+                let readings = if from_truth {
+                    world.true_readings()
+                } else {
+                    world.readings()
+                };
+                let expected = reward(right, left, &readings);
+                assert_eq!(
+                    got, expected,
+                    "{arena_name}, from truth {from_truth}, step {step}: readings {readings:?}"
+                );
+                paid += usize::from(got != 0.0);
+                saturated += usize::from(readings.iter().any(|&x| x >= 1000));
+                near += usize::from(readings.iter().any(|&x| x > 100));
+            }
+            // Every branch of C was taken: paid steps, steps at a wall, steps beside one.
+            assert!(
+                paid > 100 && saturated > 100 && near > saturated + 100,
+                "{arena_name}, from truth {from_truth}: {paid} paid, {saturated} at 1000, {near} > 100"
+            );
+        }
+    }
+}
