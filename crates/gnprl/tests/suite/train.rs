@@ -119,6 +119,34 @@ fn interrupted_and_resumed_training_gives_byte_identical_files() {
     }
 }
 
+/// A sweep derives seeds from all of `u64`, but TOML integers stop at `i64::MAX`: such a run's
+/// `config.toml` and checkpoint must still read back, so that it can resume.
+#[test]
+fn a_seed_above_i64_max_survives_config_toml_and_a_resume() {
+    let mut c = small();
+    c.run.seed = 11_774_779_724_171_252_956;
+    let text = c.to_toml();
+    assert!(text.contains("seed = \"11774779724171252956\""), "{text}");
+    assert!(c.same_as_toml(&text));
+    let back: ExperimentConfig = toml::from_str(&text).unwrap();
+    assert_eq!(back, c);
+    // Small seeds stay plain integers, and a quoted one is read too.
+    assert!(small().to_toml().contains("seed = 11\n"));
+    let quoted: ExperimentConfig = toml::from_str("[run]\nseed = \"11\"\n").unwrap();
+    assert_eq!(quoted.run.seed, 11);
+    for bad in [
+        "seed = -1",
+        "seed = \"x\"",
+        "seed = \"18446744073709551616\"",
+    ] {
+        let err = toml::from_str::<ExperimentConfig>(&format!("[run]\n{bad}\n")).unwrap_err();
+        assert!(err.to_string().contains("whole number"), "{bad}: {err}");
+    }
+    let straight = snapshot(train_with_stops(&c, &[]).path(), &is_timing);
+    let resumed = snapshot(train_with_stops(&c, &[1, 3]).path(), &is_timing);
+    assert_eq!(straight, resumed);
+}
+
 #[test]
 fn an_existing_run_is_not_overwritten_without_resume() {
     let c = small();
