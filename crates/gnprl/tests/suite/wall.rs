@@ -244,15 +244,8 @@ fn the_open_loop_baseline_tries_every_pair() {
 /// equal Eq. 1 applied to all eight readings at the same pose and step.
 #[test]
 fn the_rewards_shortcuts_agree_with_eq_1_on_all_eight_readings() {
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = move |n: u64| {
-        // splitmix64: a test needs no better generator.
-        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        (z ^ (z >> 31)) % n
-    };
+    // Draw `k` of a step, below `n`: the project's counter-based seed mixer is generator enough.
+    let draw = |step: u32, k: u64, n: u64| seed::derive(7, &[u64::from(step), k]) % n;
     let config = ExperimentConfig::default();
     for arena_name in ["default", "maze"] {
         let arena = Arena::builtin(arena_name).unwrap();
@@ -268,9 +261,9 @@ fn the_rewards_shortcuts_agree_with_eq_1_on_all_eight_readings() {
             let (mut paid, mut saturated, mut near) = (0, 0, 0);
             let (mut left, mut right) = (0, 0);
             for step in 0..20_000 {
-                if next(8) == 0 {
-                    left = next(21) as i32 - 10;
-                    right = next(21) as i32 - 10;
+                if draw(step, 0, 8) == 0 {
+                    left = draw(step, 1, 21) as i32 - 10;
+                    right = draw(step, 2, 21) as i32 - 10;
                     // Mostly forward, so that the robot reaches the walls and rams them.
                     if step % 3 != 0 {
                         (left, right) = (left.abs(), right.abs());
