@@ -180,6 +180,16 @@ fn greedy_among(qs: &[f64], rng: &mut GnpRng) -> usize {
     maxima.trailing_zeros() as usize
 }
 
+/// Sarsa's update of `Q[sub]` after the transition to `next_sub` with reward `reward`.
+#[inline(always)]
+fn sarsa(program: &mut Program, sub: usize, next_sub: usize, reward: f64, alpha: f64, gamma: f64) {
+    // `reward + ...` also when the reward is 0: `0.0 + x` is not `x` for x = -0.0, and the
+    // update must be bit for bit the same whichever branch makes it.
+    let target = reward + gamma * program.q[next_sub];
+    let q = &mut program.q[sub];
+    *q += alpha * (target - *q);
+}
+
 /// Runs `program` on `task` for `params.steps` steps, learning with Sarsa when enabled, and
 /// returns the episode's outcome. The task must have been [`reset`](Task::reset) by the caller.
 pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
@@ -243,20 +253,25 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
                     task.process(agent, function, param);
                     program.next[sub * stride]
                 };
-                let ended = time >= timing.step_threshold;
-                let reward = if ended { task.end_step(agent) } else { 0.0 };
+                // The choice at `next` comes before the step's end: `end_step` touches neither the
+                // program nor `rng`, so the order changes nothing, and the end of the step is then
+                // one branch instead of two (taken every few transitions, too irregularly to
+                // predict: each mispredicts about one step in five).
                 let next_sub = choose(program, next, active, exploration, rng);
-                if learning {
-                    let target = reward + gamma * program.q[next_sub];
-                    let q = &mut program.q[sub];
-                    *q += alpha * (target - *q);
-                }
                 *pointer = Pointer {
                     node: next,
                     sub: next_sub,
                 };
                 step_transitions += 1;
-                if ended {
+                if time < timing.step_threshold {
+                    if learning {
+                        sarsa(program, sub, next_sub, 0.0, alpha, gamma);
+                    }
+                } else {
+                    let reward = task.end_step(agent);
+                    if learning {
+                        sarsa(program, sub, next_sub, reward, alpha, gamma);
+                    }
                     total_reward += reward;
                     step_reward += reward;
                     transitions += u64::from(step_transitions);
