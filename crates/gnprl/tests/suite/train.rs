@@ -4,6 +4,7 @@ use super::{is_timing, snapshot, tiny_config};
 use gnprl::reproduce::set_population;
 use gnprl::train::{Progress, TrainOptions, load_individual, train};
 use gnprl::{Error, ExperimentConfig, load_arena};
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 fn small() -> ExperimentConfig {
@@ -69,6 +70,15 @@ fn training_writes_its_files_and_the_best_individual_loads() {
 /// Trains `config` into a fresh directory, stopping after each generation in `stops`, resuming
 /// each time; returns the directory.
 fn train_with_stops(config: &ExperimentConfig, stops: &[u32]) -> tempfile::TempDir {
+    train_with_stops_editing(config, stops, &|_| {})
+}
+
+/// [`train_with_stops`], calling `edit` on the directory after each stop.
+fn train_with_stops_editing(
+    config: &ExperimentConfig,
+    stops: &[u32],
+    edit: &dyn Fn(&Path),
+) -> tempfile::TempDir {
     let arena = load_arena(&config.task.arena).unwrap();
     let dir = tempfile::tempdir().unwrap();
     for (i, &stop_after) in stops.iter().enumerate() {
@@ -88,6 +98,7 @@ fn train_with_stops(config: &ExperimentConfig, stops: &[u32]) -> tempfile::TempD
             matches!(result, Err(Error::Interrupted)),
             "stop after {stop_after}: {result:?}"
         );
+        edit(dir.path());
     }
     train(
         config,
@@ -144,6 +155,47 @@ fn a_seed_above_i64_max_survives_config_toml_and_a_resume() {
     }
     let straight = snapshot(train_with_stops(&c, &[]).path(), &is_timing);
     let resumed = snapshot(train_with_stops(&c, &[1, 3]).path(), &is_timing);
+    assert_eq!(straight, resumed);
+}
+
+#[test]
+fn a_run_stopped_by_a_version_that_wrote_big_seeds_unquoted_resumes() {
+    let mut c = small();
+    c.run.seed = 11_774_779_724_171_252_956;
+    let straight = snapshot(train_with_stops(&c, &[]).path(), &is_timing);
+    // Stopped after generation 3, then its files rewritten as versions before the quoted seed
+    // wrote them: a bare integer above i64::MAX. The TOML reader hands such an integer to the
+    // seed's visitor as a u64, so the run resumes, and ends with the files of a straight run
+    // (config.toml rewritten quoted).
+    let unquote = |dir: &Path| {
+        for (file, quoted, bare) in [
+            (
+                "config.toml",
+                "seed = \"11774779724171252956\"",
+                "seed = 11774779724171252956",
+            ),
+            (
+                "checkpoint.json",
+                "seed = \\\"11774779724171252956\\\"",
+                "seed = 11774779724171252956",
+            ),
+        ] {
+            let path = dir.join(file);
+            let text = std::fs::read_to_string(&path).unwrap();
+            assert!(text.contains(quoted), "{file}: {text}");
+            std::fs::write(&path, text.replace(quoted, bare)).unwrap();
+        }
+        let legacy = std::fs::read_to_string(dir.join("config.toml")).unwrap();
+        assert_eq!(
+            ExperimentConfig::from_toml_str(&legacy, "config.toml").unwrap(),
+            c
+        );
+        assert!(c.same_as_toml(&legacy));
+    };
+    let resumed = snapshot(
+        train_with_stops_editing(&c, &[3], &unquote).path(),
+        &is_timing,
+    );
     assert_eq!(straight, resumed);
 }
 
