@@ -617,7 +617,10 @@ impl<'a> World<'a> {
 fn nearest_hit(shapes: &[Shape], o: Vec2, u: Vec2, range: f64) -> f64 {
     let mut best = f64::INFINITY;
     for s in shapes {
-        best = best.min(s.ray_hit(o, u, range));
+        // Not `f64::min`, whose NaN handling costs six instructions per shape; a NaN (which
+        // `ray_hit` never returns) would be ignored here as `min` ignores it.
+        let t = s.ray_hit(o, u, range);
+        best = if t < best { t } else { best };
     }
     best
 }
