@@ -255,8 +255,8 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
                 };
                 // The choice at `next` comes before the step's end: `end_step` touches neither the
                 // program nor `rng`, so the order changes nothing, and the end of the step is then
-                // one branch instead of two (taken every few transitions, too irregularly to
-                // predict: each mispredicts about one step in five).
+                // one branch instead of two (the end comes after an irregular number of
+                // transitions: each of the two mispredicted about once per step).
                 let next_sub = choose(program, next, active, exploration, rng);
                 *pointer = Pointer {
                     node: next,
