@@ -190,6 +190,98 @@ fn sarsa(program: &mut Program, sub: usize, next_sub: usize, reward: f64, alpha:
     *q += alpha * (target - *q);
 }
 
+/// What the transitions of a step read and do not change (ε may change between steps).
+#[derive(Clone, Copy)]
+struct StepRules {
+    timing: TimingConfig,
+    alpha: f64,
+    gamma: f64,
+    learning: bool,
+    judgment_nodes: u32,
+    stride: usize,
+    exploration: Exploration,
+}
+
+/// One step of every agent; returns the step's reward and adds to `totals` (total reward,
+/// transitions). `M` is the number of selectable subnodes when it is a paper size (1-5), else 0
+/// and `active` gives it.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn one_step<T: Task + ?Sized, O: EpisodeObserver + ?Sized, const M: usize>(
+    program: &mut Program,
+    task: &mut T,
+    pointers: &mut [Pointer],
+    rules: &StepRules,
+    active: usize,
+    step: u32,
+    rng: &mut GnpRng,
+    observer: &mut O,
+    totals: &mut (f64, u64),
+) -> f64 {
+    let m = if M == 0 { active } else { M };
+    let StepRules {
+        timing,
+        alpha,
+        gamma,
+        learning,
+        judgment_nodes,
+        stride,
+        exploration,
+    } = *rules;
+    let (total_reward, transitions) = totals;
+    let mut step_reward = 0.0;
+    for (agent, pointer) in pointers.iter_mut().enumerate() {
+        let mut time = if step == 0 { timing.start_delay } else { 0 };
+        let mut step_transitions = 0u32;
+        loop {
+            let Pointer { node, sub } = *pointer;
+            let function = usize::from(program.functions[sub]);
+            let param = program.params[sub];
+            let next = if node <= judgment_nodes {
+                time += timing.judgment_delay;
+                let branch = task.judge(agent, function, param);
+                debug_assert!(branch < stride, "task returned branch {branch}");
+                program.next[sub * stride + branch]
+            } else {
+                time += timing.processing_delay;
+                task.process(agent, function, param);
+                program.next[sub * stride]
+            };
+            // The choice at `next` comes before the step's end: `end_step` touches neither the
+            // program nor `rng`, so the order changes nothing, and the end of the step is then
+            // one branch instead of two (the end comes after an irregular number of
+            // transitions: each of the two mispredicted about once per step).
+            let next_sub = choose(program, next, m, exploration, rng);
+            *pointer = Pointer {
+                node: next,
+                sub: next_sub,
+            };
+            step_transitions += 1;
+            if time < timing.step_threshold {
+                if learning {
+                    sarsa(program, sub, next_sub, 0.0, alpha, gamma);
+                }
+            } else {
+                let reward = task.end_step(agent);
+                if learning {
+                    sarsa(program, sub, next_sub, reward, alpha, gamma);
+                }
+                *total_reward += reward;
+                step_reward += reward;
+                *transitions += u64::from(step_transitions);
+                observer.on_step(&StepRecord {
+                    step,
+                    agent: agent as u32,
+                    reward,
+                    transitions: step_transitions,
+                });
+                break;
+            }
+        }
+    }
+    step_reward
+}
+
 /// Runs `program` on `task` for `params.steps` steps, learning with Sarsa when enabled, and
 /// returns the episode's outcome. The task must have been [`reset`](Task::reset) by the caller.
 pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
@@ -232,59 +324,43 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
         })
         .collect();
 
-    let mut total_reward = 0.0;
-    let mut transitions = 0u64;
+    // (total reward, transitions)
+    let mut totals = (0.0, 0u64);
     for step in 0..params.steps {
-        let mut step_reward = 0.0;
-        for (agent, pointer) in pointers.iter_mut().enumerate() {
-            let mut time = if step == 0 { timing.start_delay } else { 0 };
-            let mut step_transitions = 0u32;
-            loop {
-                let Pointer { node, sub } = *pointer;
-                let function = usize::from(program.functions[sub]);
-                let param = program.params[sub];
-                let next = if node <= judgment_nodes {
-                    time += timing.judgment_delay;
-                    let branch = task.judge(agent, function, param);
-                    debug_assert!(branch < stride, "task returned branch {branch}");
-                    program.next[sub * stride + branch]
-                } else {
-                    time += timing.processing_delay;
-                    task.process(agent, function, param);
-                    program.next[sub * stride]
-                };
-                // The choice at `next` comes before the step's end: `end_step` touches neither the
-                // program nor `rng`, so the order changes nothing, and the end of the step is then
-                // one branch instead of two (the end comes after an irregular number of
-                // transitions: each of the two mispredicted about once per step).
-                let next_sub = choose(program, next, active, exploration, rng);
-                *pointer = Pointer {
-                    node: next,
-                    sub: next_sub,
-                };
-                step_transitions += 1;
-                if time < timing.step_threshold {
-                    if learning {
-                        sarsa(program, sub, next_sub, 0.0, alpha, gamma);
-                    }
-                } else {
-                    let reward = task.end_step(agent);
-                    if learning {
-                        sarsa(program, sub, next_sub, reward, alpha, gamma);
-                    }
-                    total_reward += reward;
-                    step_reward += reward;
-                    transitions += u64::from(step_transitions);
-                    observer.on_step(&StepRecord {
-                        step,
-                        agent: agent as u32,
-                        reward,
-                        transitions: step_transitions,
-                    });
-                    break;
-                }
-            }
+        let rules = StepRules {
+            timing,
+            alpha,
+            gamma,
+            learning,
+            judgment_nodes,
+            stride,
+            exploration,
+        };
+        // One copy of the step per paper size of `m`, so that the choice among the Q values is
+        // unrolled and needs no dispatch on every transition.
+        macro_rules! step_for {
+            ($m:literal) => {
+                one_step::<T, O, $m>(
+                    program,
+                    task,
+                    &mut pointers,
+                    &rules,
+                    active,
+                    step,
+                    rng,
+                    observer,
+                    &mut totals,
+                )
+            };
         }
+        let step_reward = match active {
+            1 => step_for!(1),
+            2 => step_for!(2),
+            3 => step_for!(3),
+            4 => step_for!(4),
+            5 => step_for!(5),
+            _ => step_for!(0),
+        };
         if let Some(detector) = detector.as_mut() {
             if boost_left > 0 {
                 boost_left -= 1;
@@ -314,6 +390,7 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
             }
         }
     }
+    let (total_reward, transitions) = totals;
     EpisodeOutcome {
         fitness: task.fitness(total_reward, params.steps),
         total_reward,
