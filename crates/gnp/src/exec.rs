@@ -211,7 +211,7 @@ fn one_step<T: Task + ?Sized, O: EpisodeObserver + ?Sized, const M: usize>(
     program: &mut Program,
     task: &mut T,
     pointers: &mut [Pointer],
-    rules: &StepRules,
+    rules: StepRules,
     active: usize,
     step: u32,
     rng: &mut GnpRng,
@@ -219,6 +219,7 @@ fn one_step<T: Task + ?Sized, O: EpisodeObserver + ?Sized, const M: usize>(
     totals: &mut (f64, u64),
 ) -> f64 {
     let m = if M == 0 { active } else { M };
+    // Copied out, so that the loop keeps them in registers.
     let StepRules {
         timing,
         alpha,
@@ -227,7 +228,7 @@ fn one_step<T: Task + ?Sized, O: EpisodeObserver + ?Sized, const M: usize>(
         judgment_nodes,
         stride,
         exploration,
-    } = *rules;
+    } = rules;
     let (total_reward, transitions) = totals;
     let mut step_reward = 0.0;
     for (agent, pointer) in pointers.iter_mut().enumerate() {
@@ -291,21 +292,20 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
     rng: &mut GnpRng,
     observer: &mut O,
 ) -> EpisodeOutcome {
-    let timing = params.timing;
-    let LearningConfig {
-        alpha,
-        gamma,
-        epsilon,
-        enabled: learning,
-        ..
-    } = params.learning;
-    let exploration = Exploration::new(epsilon);
-    let judgment_nodes = program.judgment_nodes;
-    let stride = program.branches as usize;
+    let learning = params.learning;
+    let base_exploration = Exploration::new(learning.epsilon);
+    // Fixed for the episode but for ε, which the adaptive mode raises for a while.
+    let mut rules = StepRules {
+        timing: params.timing,
+        alpha: learning.alpha,
+        gamma: learning.gamma,
+        learning: learning.enabled,
+        judgment_nodes: program.judgment_nodes,
+        stride: program.branches as usize,
+        exploration: base_exploration,
+    };
     let agents = task.agents().max(1);
 
-    let base_exploration = exploration;
-    let mut exploration = exploration;
     let adaptive = params.adaptive;
     let mut detector = adaptive.enabled.then(|| TroubleDetector::new(adaptive));
     let all = program.subnodes as usize;
@@ -320,22 +320,13 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
     let mut pointers: Vec<Pointer> = (0..agents)
         .map(|_| Pointer {
             node: start,
-            sub: choose(program, start, active, exploration, rng),
+            sub: choose(program, start, active, rules.exploration, rng),
         })
         .collect();
 
     // (total reward, transitions)
     let mut totals = (0.0, 0u64);
     for step in 0..params.steps {
-        let rules = StepRules {
-            timing,
-            alpha,
-            gamma,
-            learning,
-            judgment_nodes,
-            stride,
-            exploration,
-        };
         // One copy of the step per paper size of `m`, so that the choice among the Q values is
         // unrolled and needs no dispatch on every transition.
         macro_rules! step_for {
@@ -344,7 +335,7 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
                     program,
                     task,
                     &mut pointers,
-                    &rules,
+                    rules,
                     active,
                     step,
                     rng,
@@ -365,7 +356,7 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
             if boost_left > 0 {
                 boost_left -= 1;
                 if boost_left == 0 {
-                    exploration = base_exploration;
+                    rules.exploration = base_exploration;
                 }
             }
             match detector.observe(step_reward) {
@@ -375,7 +366,7 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
                     active = all;
                     boost_left = adaptive.boost_steps;
                     if boost_left > 0 {
-                        exploration = Exploration::new(adaptive.epsilon_boost);
+                        rules.exploration = Exploration::new(adaptive.epsilon_boost);
                     }
                 }
                 Signal::Recovered => {
@@ -385,7 +376,7 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
                     }
                     active = (adaptive.base_subnodes as usize).clamp(1, all);
                     boost_left = 0;
-                    exploration = base_exploration;
+                    rules.exploration = base_exploration;
                 }
             }
         }
