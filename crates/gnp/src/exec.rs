@@ -116,7 +116,7 @@ impl Exploration {
 
 /// Chooses one of the first `m` (the selectable) subnodes of `node` ε-greedy and returns its
 /// flat index.
-#[inline]
+#[inline(always)]
 fn choose(
     program: &Program,
     node: u32,

@@ -283,16 +283,22 @@ impl<'a> WallTask<'a> {
             }
             return false;
         }
-        let mut any_near = false;
-        for sensor in order {
-            let x = self.c_reading(sensor);
-            if x >= 1000 {
+        // Near a surface. Only the few sensors whose bound allows 1000 are read for it; then C
+        // is whether any reads > 100, looked for among those the bounds allow.
+        let bounds = self.world.true_reading_bounds();
+        for (sensor, &bound) in bounds.iter().enumerate() {
+            if bound >= 1000.0 && self.c_reading(sensor) >= 1000 {
                 self.c_hint = sensor;
                 return false;
             }
-            any_near |= x > 100;
         }
-        any_near
+        for sensor in order {
+            if bounds[sensor] >= 101.0 && self.c_reading(sensor) > 100 {
+                self.c_hint = sensor;
+                return true;
+            }
+        }
+        false
     }
 }
 

@@ -94,6 +94,11 @@ struct Params {
     noise: bool,
     range: f64,
     noise_at_range: f64,
+    /// `1 / range`, for bounds only (a reading divides by the range).
+    inverse_range: f64,
+    /// The largest noise a draw can add to a reading, over `min(1 - g, 1/4)` at relative
+    /// distance `g` (0 without noise): `MAX_ABS_NORMAL noise_at_range 1023`.
+    noise_bound: f64,
     near_reach: f64,
     /// Farthest distance from the centre at which a ray starts, metres (the body radius, up to
     /// rounding).
@@ -125,6 +130,10 @@ pub struct World<'a> {
     faults: SensorSet,
     /// Ray origin and direction of each sensor, robot frame.
     rays: [(Vec2, Vec2); SENSOR_COUNT],
+    /// The rays' origins again as x and y arrays, the layout in which the eight-wide loops of
+    /// [`World::true_reading_bounds`] vectorise without shuffles.
+    origin_x: [f64; SENSOR_COUNT],
+    origin_y: [f64; SENSOR_COUNT],
     near: Vec<Shape>,
     near_valid: bool,
     near_at: Vec2,
@@ -179,6 +188,12 @@ impl<'a> World<'a> {
             noise: config.sensor_noise && config.noise_at_range > 0.0,
             range: config.sensor_range,
             noise_at_range: config.noise_at_range,
+            inverse_range: 1.0 / config.sensor_range,
+            noise_bound: if config.sensor_noise {
+                MAX_ABS_NORMAL * config.noise_at_range * f64::from(MAX_READING)
+            } else {
+                0.0
+            },
             near_reach,
             ray_start,
             sight,
@@ -197,6 +212,8 @@ impl<'a> World<'a> {
             steps: 0,
             faults: SensorSet::empty(),
             rays,
+            origin_x: rays.map(|(o, _)| o.x),
+            origin_y: rays.map(|(o, _)| o.y),
             near: Vec::with_capacity(arena.shapes().len()),
             near_valid: false,
             near_at: Vec2::default(),
@@ -388,23 +405,85 @@ impl<'a> World<'a> {
     /// response at that distance and the largest noise a draw can add. `false` promises nothing.
     pub fn true_readings_below(&mut self, threshold: u16) -> bool {
         let moved = self.ensure_near();
-        let range = self.params.range;
-        // Every hit lies at least this far along its ray.
-        let d = self.nearest_surface - moved - self.params.ray_start - SEEN_MARGIN;
-        if d <= 0.0 {
+        if self.readings_below_at_clearance(self.nearest_surface - moved, threshold) {
+            return true;
+        }
+        if moved == 0.0 {
             return false;
         }
-        let f = (d / range).min(1.0);
+        // The bound from where the near list was collected is loose by up to `NEAR_SLACK`, which
+        // is far more than the 3 mm that decide this near a wall: try the clearance here (a shape
+        // off the near list is at least `reach - moved` away).
+        let reach = self.params.near_reach + NEAR_SLACK;
+        let here = self.nearest_surface_here().min(reach - moved);
+        self.readings_below_at_clearance(here, threshold)
+    }
+
+    /// Whether every true reading is surely below `threshold` when no surface is closer than
+    /// `clearance` to the centre (see [`World::true_readings_below`]).
+    #[inline]
+    fn readings_below_at_clearance(&self, clearance: f64, threshold: u16) -> bool {
+        // Every hit lies at least this far along its ray.
+        self.reading_bound(clearance - self.params.ray_start) < f64::from(threshold)
+    }
+
+    /// An upper bound of every true reading whose ray meets no surface before `nearest_hit`
+    /// (metres along the ray), from the response there and the largest noise a draw can add.
+    /// Branch-free, so that the eight of [`World::true_reading_bounds`] vectorise.
+    #[inline(always)]
+    fn reading_bound(&self, nearest_hit: f64) -> f64 {
         let max_reading = f64::from(MAX_READING);
+        // f <= 0 (a ray starting at a surface) gives a value above 1023, clamped below.
+        let f = ((nearest_hit - SEEN_MARGIN) * self.params.inverse_range).min(1.0);
         // A hit at g = distance / range >= f responds 1023 (1 - g) <= 1023 (1 - f), with a noise
         // std of noise_at_range 1023 g (1 - g), where g (1 - g) <= min(1 - f, 1/4).
-        let mut value = max_reading * (1.0 - f);
-        if self.params.noise {
-            value +=
-                MAX_ABS_NORMAL * self.params.noise_at_range * max_reading * (1.0 - f).min(0.25);
+        let value = max_reading * (1.0 - f) + self.params.noise_bound * (1.0 - f).min(0.25);
+        // A reading is the value plus 0.5, truncated; the margins dwarf every rounding above
+        // (the product by `1 / range` included).
+        (value + 0.5 + 1e-6).min(max_reading)
+    }
+
+    /// Upper bounds of the eight true readings at the current pose, computed without casting a
+    /// ray: sensor i reads at most `bounds[i]` (not a whole number: compare, don't convert). Each comes from a lower bound of the distance
+    /// between the sensor's ray origin and the nearest surface (for a wall, the distance to the
+    /// line through its core), which no hit along the ray can undercut. Costs about a ray cast
+    /// in all; it pays where several readings would otherwise be cast only to be compared.
+    pub fn true_reading_bounds(&mut self) -> [f64; SENSOR_COUNT] {
+        let moved = self.ensure_near();
+        let start = self.params.ray_start;
+        // Shapes off the near list are farther than this from every ray origin.
+        let off_list = self.params.near_reach + NEAR_SLACK - moved - start;
+        let whole_body = (self.nearest_surface - moved - start).min(off_list);
+        if self.reading_bound(whole_body) < 1.0 {
+            return [0.0; SENSOR_COUNT];
         }
-        // A reading is the value plus 0.5, truncated; the margin dwarfs every rounding above.
-        value + 0.5 < f64::from(threshold) - 1e-6
+        let mut nearest = [off_list; SENSOR_COUNT];
+        let p = self.centre();
+        let (c, s) = (self.motion.cos, self.motion.sin);
+        // Into the robot frame with the transpose of the rays' rotation, so that the origins
+        // need no turning; an imperfect (c, s) moves the bounds by far less than SEEN_MARGIN.
+        let to_robot = |v: Vec2| Vec2::new(c * v.x + s * v.y, c * v.y - s * v.x);
+        let (xs, ys) = (&self.origin_x, &self.origin_y);
+        for shape in &self.near {
+            let from_core = p - shape.a;
+            let r = shape.radius;
+            if shape.len == 0.0 {
+                let q = to_robot(from_core);
+                for i in 0..SENSOR_COUNT {
+                    let (dx, dy) = (q.x + xs[i], q.y + ys[i]);
+                    let d = (dx * dx + dy * dy).sqrt() - r;
+                    nearest[i] = if d < nearest[i] { d } else { nearest[i] };
+                }
+            } else {
+                let h = from_core.dot(shape.n);
+                let n = to_robot(shape.n);
+                for i in 0..SENSOR_COUNT {
+                    let d = (h + (xs[i] * n.x + ys[i] * n.y)).abs() - r;
+                    nearest[i] = if d < nearest[i] { d } else { nearest[i] };
+                }
+            }
+        }
+        nearest.map(|d| self.reading_bound(d))
     }
 
     /// The eight true readings computed against every shape of the arena, without the grid: the

@@ -2,9 +2,11 @@
 //!
 //! Modules: `motion` (kinematics in open space), `contact` (collisions never overlap, sliding),
 //! `sensing` (the response curve, range, faults), `noise` (seeded, order-independent), `arenas`
-//! (files, validation, built-ins) and `culling` (the grid changes no reading). Shared helpers here.
+//! (files, validation, built-ins), `culling` (the grid changes no reading) and `bounds` (the
+//! reading bounds hold). Shared helpers here.
 
 mod arenas;
+mod bounds;
 mod contact;
 mod culling;
 mod motion;
