@@ -321,7 +321,7 @@ impl Task for WallTask<'_> {
 
     #[inline]
     fn judge(&mut self, _agent: usize, function: usize, param: i32) -> usize {
-        usize::from(i32::from(self.world.reading(function)) < param)
+        usize::from(self.world.reading_below(function, param))
     }
 
     #[inline]

@@ -136,7 +136,7 @@ impl Shape {
 
     /// The parameter `t` in `[0, max_t]` at which the ray `o + t u` (`u` a unit vector) first meets
     /// the shape, or `f64::INFINITY` if it does not within `max_t`. A ray starting inside returns 0.
-    #[inline]
+    #[inline(always)]
     pub fn ray_hit(&self, o: Vec2, u: Vec2, max_t: f64) -> f64 {
         let r = self.radius;
         let d = o - self.a;
@@ -182,7 +182,7 @@ impl Shape {
 
 /// First `t` in `[0, max_t]` at which `oc + t u` is within `r` of the origin (`oc` is the ray origin
 /// relative to the circle centre, `u` a unit vector), else infinity; 0 if it starts inside.
-#[inline]
+#[inline(always)]
 fn ray_circle(oc: Vec2, u: Vec2, r: f64, max_t: f64) -> f64 {
     let c = oc.norm_sq() - r * r;
     if c <= 0.0 {

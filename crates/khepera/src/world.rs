@@ -148,6 +148,9 @@ pub struct World<'a> {
     /// Bit i set: `readings[i]` holds the true reading of sensor i at the current pose and step.
     cached: u8,
     readings: [u16; SENSOR_COUNT],
+    /// `bounds` holds [`World::true_reading_bounds`] at the current pose and step.
+    bounds_valid: bool,
+    bounds: [f64; SENSOR_COUNT],
 }
 
 impl<'a> World<'a> {
@@ -223,6 +226,8 @@ impl<'a> World<'a> {
             noise_key: step_key_of_seed_key(seed_key(noise_seed), 0),
             cached: 0,
             readings: [0; SENSOR_COUNT],
+            bounds_valid: false,
+            bounds: [0.0; SENSOR_COUNT],
         }
     }
 
@@ -319,7 +324,7 @@ impl<'a> World<'a> {
     ///
     /// # Panics
     /// If `sensor >= 8`.
-    #[inline]
+    #[inline(never)]
     pub fn true_reading(&mut self, sensor: usize) -> u16 {
         assert!(
             sensor < SENSOR_COUNT,
@@ -348,6 +353,34 @@ impl<'a> World<'a> {
         } else {
             self.true_reading(sensor)
         }
+    }
+
+    /// Whether sensor `sensor` reports less than `threshold`, i.e. `reading(sensor) < threshold`,
+    /// decided without a ray cast when the sensor is faulty, its reading is cached, or the
+    /// bounds of this pose and step, if [`World::true_reading_bounds`] computed them, settle it.
+    ///
+    /// # Panics
+    /// If `sensor >= 8`.
+    #[inline]
+    pub fn reading_below(&mut self, sensor: usize, threshold: i32) -> bool {
+        if self.faults.contains(sensor) {
+            0 < threshold
+        } else if sensor < SENSOR_COUNT && self.cached & (1 << sensor) != 0 {
+            i32::from(self.readings[sensor]) < threshold
+        } else {
+            self.uncached_reading_below(sensor, threshold)
+        }
+    }
+
+    /// [`World::reading_below`] for a working sensor whose reading is not cached: out of line,
+    /// like [`World::true_reading`], so that the inlined part stays two tests.
+    #[inline(never)]
+    fn uncached_reading_below(&mut self, sensor: usize, threshold: i32) -> bool {
+        if sensor < SENSOR_COUNT && self.bounds_valid && self.bounds[sensor] < f64::from(threshold)
+        {
+            return true;
+        }
+        i32::from(self.true_reading(sensor)) < threshold
     }
 
     /// All eight true readings.
@@ -449,6 +482,14 @@ impl<'a> World<'a> {
     /// line through its core), which no hit along the ray can undercut. Costs about a ray cast
     /// in all; it pays where several readings would otherwise be cast only to be compared.
     pub fn true_reading_bounds(&mut self) -> [f64; SENSOR_COUNT] {
+        if !self.bounds_valid {
+            self.bounds = self.compute_reading_bounds();
+            self.bounds_valid = true;
+        }
+        self.bounds
+    }
+
+    fn compute_reading_bounds(&mut self) -> [f64; SENSOR_COUNT] {
         let moved = self.ensure_near();
         let start = self.params.ray_start;
         // Shapes off the near list are farther than this from every ray origin.
@@ -525,10 +566,11 @@ impl<'a> World<'a> {
     fn invalidate(&mut self) {
         self.cached = 0;
         self.seen_valid = false;
+        self.bounds_valid = false;
     }
 
     /// Makes `seen` valid for the current pose (see the module doc).
-    #[inline]
+    #[inline(always)]
     fn ensure_seen(&mut self) {
         if self.seen_valid {
             return;
@@ -578,7 +620,7 @@ impl<'a> World<'a> {
 
     /// Makes `near` valid for the current centre (see the module doc) and returns how far the
     /// centre is from `near_at`, metres (<= `NEAR_SLACK`).
-    #[inline]
+    #[inline(always)]
     fn ensure_near(&mut self) -> f64 {
         let p = self.centre();
         let d2 = (p - self.near_at).norm_sq();
@@ -589,6 +631,7 @@ impl<'a> World<'a> {
         if d2 == 0.0 { 0.0 } else { d2.sqrt() }
     }
 
+    #[inline(never)]
     fn collect_near(&mut self, p: Vec2) {
         let shapes = self.arena.shapes();
         let reach = self.params.near_reach + NEAR_SLACK;
@@ -665,7 +708,7 @@ impl<'a> World<'a> {
     }
 
     /// Ray origin and direction of `sensor` in the world frame.
-    #[inline]
+    #[inline(always)]
     fn ray_world(&self, sensor: usize) -> (Vec2, Vec2) {
         let (o, u) = self.rays[sensor];
         let (c, s) = (self.motion.cos, self.motion.sin);
@@ -692,7 +735,7 @@ impl<'a> World<'a> {
 }
 
 /// Distance along the ray `o + t u` to the nearest of `shapes`, or infinity beyond `range`.
-#[inline]
+#[inline(always)]
 fn nearest_hit(shapes: &[Shape], o: Vec2, u: Vec2, range: f64) -> f64 {
     let mut best = f64::INFINITY;
     for s in shapes {

@@ -110,3 +110,41 @@ fn beside_a_wall_the_sensors_facing_away_are_bounded_below_what_the_reward_tests
     world.set_pose(Pose::from_degrees(0.0, -0.5, 0.0));
     assert_eq!(world.true_reading_bounds(), [0.0; 8]);
 }
+
+#[test]
+fn reading_below_answers_as_the_reading_does_whatever_is_cached() {
+    // Along a drive with two faulty sensors, at every step: once before anything is cached, once
+    // after the bounds alone, and once with every reading cached, for thresholds around each
+    // reading and its bound.
+    let arena = Arena::builtin("default").unwrap();
+    let mut world = World::new(&arena, &SimConfig::default(), 9);
+    world.set_faults(khepera::SensorSet::from_bits(0b0010_0100));
+    for step in 0..3000u32 {
+        let turn = ((step / 50) % 5) as i32 - 2;
+        world.set_wheel_speeds(9 + turn, 9 - turn);
+        world.step();
+        let mut reference = world.clone();
+        let readings = reference.readings();
+        let bounds = reference.true_reading_bounds();
+        for stage in 0..3 {
+            let mut probe = world.clone();
+            if stage >= 1 {
+                probe.true_reading_bounds();
+            }
+            if stage == 2 {
+                probe.readings();
+            }
+            for sensor in 0..8 {
+                let (x, b) = (i32::from(readings[sensor]), bounds[sensor] as i32);
+                for threshold in [-1, 0, 1, x, x + 1, b, b + 1, 1023, 1024, i32::MAX] {
+                    let mut fresh = probe.clone();
+                    assert_eq!(
+                        fresh.reading_below(sensor, threshold),
+                        x < threshold,
+                        "step {step}, stage {stage}, sensor {sensor} reads {x}, threshold {threshold}"
+                    );
+                }
+            }
+        }
+    }
+}
