@@ -267,14 +267,16 @@ impl<'a> WallTask<'a> {
     /// `C` last time, and goes round from there: a robot beside a wall usually has the same
     /// sensor above 100 (or at 1000) step after step, and the remaining rays are not cast.
     fn contact_factor(&mut self) -> bool {
-        if !self.world.any_wall_in_sensor_range() {
+        let bound = self.world.true_readings_bound();
+        if bound < 101.0 {
+            // No reading can exceed 100 (an observed one is a true one or 0).
             return false;
         }
         let start = self.c_hint;
         let order = (0..SENSOR_COUNT).map(|k| (start + k) % SENSOR_COUNT);
-        if self.world.true_readings_below(1000) {
-            // No reading can be >= 1000 (an observed one is a true one or 0): C is whether any
-            // is > 100, known at the first such sensor.
+        if bound < 1000.0 {
+            // No reading can reach 1000: C is whether any is > 100, known at the first such
+            // sensor.
             for sensor in order {
                 if self.c_reading(sensor) > 100 {
                     self.c_hint = sensor;

@@ -25,6 +25,11 @@
 //! Both lists are buffers with the arena's shape count as capacity, allocated once per world, so
 //! `step` and the readings never allocate.
 //!
+//! Bounds answer "can this reading reach t?" without a ray: [`World::true_readings_bound`] for all
+//! eight at once (from the clearance), [`World::true_reading_bounds`] per sensor (from the
+//! distance between each ray origin and the nearest surface line; cached for the pose and step,
+//! and then also used by [`World::reading_below`]).
+//!
 //! # Invariants
 //! - After `step`, the robot overlaps no shape: centre-to-core distance >= contact distance - 1e-12
 //!   (provided it did not overlap before the step; a pose set inside a shape is pushed out).
@@ -33,6 +38,8 @@
 //! - While `seen_valid`, `seen` holds, in near-list order, every near shape whose surface is within
 //!   `sight + SEEN_MARGIN` of the current centre.
 //! - Noise is a function of `(noise_seed, steps, sensor)` only, so reading order never matters.
+//! - While `bounds_valid`, `bounds[i]` is at least the true reading of sensor i at the current
+//!   pose and step.
 
 use crate::arena::Arena;
 use crate::config::SimConfig;
@@ -434,30 +441,28 @@ impl<'a> World<'a> {
     }
 
     /// Whether every true reading at the current pose is surely below `threshold`, decided
-    /// without casting a ray: from a lower bound of the distance to the nearest surface, the
-    /// response at that distance and the largest noise a draw can add. `false` promises nothing.
+    /// without casting a ray (from [`World::true_readings_bound`]). `false` promises nothing.
     pub fn true_readings_below(&mut self, threshold: u16) -> bool {
-        let moved = self.ensure_near();
-        if self.readings_below_at_clearance(self.nearest_surface - moved, threshold) {
-            return true;
-        }
-        if moved == 0.0 {
-            return false;
-        }
-        // The bound from where the near list was collected is loose by up to `NEAR_SLACK`, which
-        // is far more than the 3 mm that decide this near a wall: try the clearance here (a shape
-        // off the near list is at least `reach - moved` away).
-        let reach = self.params.near_reach + NEAR_SLACK;
-        let here = self.nearest_surface_here().min(reach - moved);
-        self.readings_below_at_clearance(here, threshold)
+        self.true_readings_bound() < f64::from(threshold)
     }
 
-    /// Whether every true reading is surely below `threshold` when no surface is closer than
-    /// `clearance` to the centre (see [`World::true_readings_below`]).
-    #[inline]
-    fn readings_below_at_clearance(&self, clearance: f64, threshold: u16) -> bool {
-        // Every hit lies at least this far along its ray.
-        self.reading_bound(clearance - self.params.ray_start) < f64::from(threshold)
+    /// An upper bound of all eight true readings at the current pose (not a whole number),
+    /// computed without casting a ray: the response at a lower bound of the distance to the
+    /// nearest surface, plus the largest noise a draw can add. Below 1 when no surface is within
+    /// range of any ray.
+    pub fn true_readings_bound(&mut self) -> f64 {
+        let moved = self.ensure_near();
+        let start = self.params.ray_start;
+        let bound = self.reading_bound(self.nearest_surface - moved - start);
+        if bound < 1.0 || moved == 0.0 {
+            return bound;
+        }
+        // The bound from where the near list was collected is loose by up to `NEAR_SLACK`, far
+        // more than the 3 mm within which a reading can reach 1000: the clearance here (a shape off
+        // the near list is at least `reach - moved` away).
+        let reach = self.params.near_reach + NEAR_SLACK;
+        let here = self.nearest_surface_here().min(reach - moved);
+        self.reading_bound(here - start)
     }
 
     /// An upper bound of every true reading whose ray meets no surface before `nearest_hit`
