@@ -60,9 +60,12 @@ def main():
             print(f"{cost:>15,}  {100 * cost / total:5.1f} %  {name[:100]}")
         return
     second = self_costs(args[1])
-    print(f"{sum(first.values()):>15,} {sum(second.values()):>15,} {sum(second.values()) - sum(first.values()):>+15,}  total")
-    for name in sorted(set(first) | set(second), key=lambda n: -abs(second[n] - first[n]))[:rows]:
-        print(f"{first[name]:>15,} {second[name]:>15,} {second[name] - first[name]:>+15,}  {name[:90]}")
+    before, after = sum(first.values()), sum(second.values())
+    print(f"{before:>15,} {after:>15,} {after - before:>+15,}  total")
+    changed = sorted(set(first) | set(second), key=lambda n: -abs(second[n] - first[n]))
+    for name in changed[:rows]:
+        a, b = first[name], second[name]
+        print(f"{a:>15,} {b:>15,} {b - a:>+15,}  {name[:90]}")
 
 
 if __name__ == "__main__":

@@ -448,8 +448,8 @@ impl<'a> World<'a> {
 
     /// An upper bound of all eight true readings at the current pose (not a whole number),
     /// computed without casting a ray: the response at a lower bound of the distance to the
-    /// nearest surface, plus the largest noise a draw can add. Below 1 when no surface is within
-    /// range of any ray.
+    /// nearest surface, plus the largest noise a draw can add. Below 1, it proves every reading
+    /// 0.
     pub fn true_readings_bound(&mut self) -> f64 {
         let moved = self.ensure_near();
         let start = self.params.ray_start;
@@ -458,8 +458,8 @@ impl<'a> World<'a> {
             return bound;
         }
         // The bound from where the near list was collected is loose by up to `NEAR_SLACK`, far
-        // more than the 3 mm within which a reading can reach 1000: the clearance here (a shape off
-        // the near list is at least `reach - moved` away).
+        // more than the 3 mm within which a reading can reach 1000: the clearance here (a shape
+        // off the near list is at least `reach - moved` away).
         let reach = self.params.near_reach + NEAR_SLACK;
         let here = self.nearest_surface_here().min(reach - moved);
         self.reading_bound(here - start)
@@ -482,10 +482,11 @@ impl<'a> World<'a> {
     }
 
     /// Upper bounds of the eight true readings at the current pose, computed without casting a
-    /// ray: sensor i reads at most `bounds[i]` (not a whole number: compare, don't convert). Each comes from a lower bound of the distance
-    /// between the sensor's ray origin and the nearest surface (for a wall, the distance to the
-    /// line through its core), which no hit along the ray can undercut. Costs about a ray cast
-    /// in all; it pays where several readings would otherwise be cast only to be compared.
+    /// ray: sensor i reads at most `bounds[i]` (not a whole number: compare, don't convert).
+    /// Each comes from a lower bound of the distance between the sensor's ray origin and the
+    /// nearest surface (for a wall, the distance to the line through its core), which no hit
+    /// along the ray can undercut. Computed once per pose and step, at the cost of about two ray
+    /// casts; it pays where several readings would otherwise be cast only to be compared.
     pub fn true_reading_bounds(&mut self) -> [f64; SENSOR_COUNT] {
         if !self.bounds_valid {
             self.bounds = self.compute_reading_bounds();
