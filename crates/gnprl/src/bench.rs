@@ -12,7 +12,7 @@ use crate::config::ExperimentConfig;
 use crate::reproduce::set_population;
 use crate::wall::{self, WallTask};
 use gnp::evolution::{self, Run};
-use khepera::{Arena, SimConfig, Wall, World};
+use khepera::{Arena, SENSOR_COUNT, SimConfig, Wall, World};
 use std::time::{Duration, Instant};
 
 /// One measured figure.
@@ -84,9 +84,15 @@ pub fn simulator_steps_per_second(arena: &Arena, sensors: usize, budget: Duratio
         seed += 1;
         let mut world = World::new(arena, &config, seed);
         for _ in 0..steps_per_call {
+            // All eight through the batch call a user would make (one pass, no call per
+            // sensor), as the criterion bench does; a subset one by one.
             let mut r = [0u16; 8];
-            for &i in subset {
-                r[i] = world.reading(i);
+            if subset.len() == SENSOR_COUNT {
+                r = world.readings();
+            } else {
+                for &i in subset {
+                    r[i] = world.reading(i);
+                }
             }
             let (l, rr) = reactive(&r);
             world.set_wheel_speeds(l, rr);
