@@ -1,6 +1,7 @@
-//! The reading bounds are sound: no true reading ever exceeds [`World::true_reading_bounds`], and
-//! [`World::true_readings_below`] never promises what a reading breaks. They must also be tight
-//! enough to spare rays beside a wall, which is what they are for.
+//! The reading bounds are sound: no true reading ever exceeds its [`World::true_reading_bounds`]
+//! or [`World::true_readings_bound`], [`World::true_readings_below`] never promises what a reading
+//! breaks, and [`World::reading_below`] answers as the reading does. The per-sensor bounds must
+//! also be tight enough to spare rays beside a wall, which is what they are for.
 
 use khepera::{Arena, BODY_RADIUS, Pose, SimConfig, World};
 use proptest::prelude::*;
@@ -10,12 +11,17 @@ use crate::{arena, config, min_gap, wall};
 /// Checks both bounds against the true readings at the world's current pose and step.
 fn check_bounds(world: &mut World, context: &str) -> Result<(), TestCaseError> {
     let bounds = world.true_reading_bounds();
+    let all = world.true_readings_bound();
     let below = [1, 101, 500, 1000, 1023].map(|t| (t, world.true_readings_below(t)));
     let readings = world.true_readings();
     for (i, (&reading, &bound)) in readings.iter().zip(&bounds).enumerate() {
         prop_assert!(
             f64::from(reading) <= bound,
             "{context}: sensor {i} reads {reading} above its bound {bound}"
+        );
+        prop_assert!(
+            f64::from(reading) <= all,
+            "{context}: sensor {i} reads {reading} above the bound of all, {all}"
         );
     }
     for (threshold, promised) in below {
