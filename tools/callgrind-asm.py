@@ -14,46 +14,26 @@ import re
 import subprocess
 import sys
 
+from callgrind_profile import cost_lines
+
 
 def main():
     if len(sys.argv) < 4:
         sys.exit(__doc__)
     out, binary, symbol = sys.argv[1:4]
     minimum = int(sys.argv[4]) if len(sys.argv) > 4 else 1
-    names = {}
-    function = None
     address = 0
-    after_calls = False
     counts = collections.Counter()
-    for line in open(out):
-        line = line.rstrip("\n")
-        named = re.match(r"(c?fn)=\((\d+)\)(?: (.*))?", line)
-        if named:
-            kind, number, name = named.groups()
-            if name:
-                names[number] = name
-            if kind == "fn":
-                function = names.get(number, "")
-            continue
-        if line.startswith("calls="):
-            # The next cost line is the call's inclusive cost, not this function's own.
-            after_calls = True
-            continue
-        if not line or line[0] not in "0123456789+-*":
-            continue
-        fields = line.split()
-        position = fields[0]
+    for cost in cost_lines(out):
+        position = cost.fields[0]
         if position.startswith("0x"):
             address = int(position, 16)
         elif position.startswith("+"):
             address += int(position[1:])
         elif position.startswith("-"):
             address -= int(position[1:])
-        if after_calls:
-            after_calls = False
-            continue
-        if function and symbol in function and len(fields) >= 3:
-            counts[address] += int(fields[2])
+        if not cost.is_call and symbol in cost.function:
+            counts[address] += cost.instructions
     print(f"self instructions of functions matching {symbol!r}: {sum(counts.values()):,}")
     listing = subprocess.run(
         ["objdump", "-d", "--no-show-raw-insn", "-C", binary],

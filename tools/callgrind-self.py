@@ -10,40 +10,16 @@ code, this sums by the compiled function, so that a change in what the inliner d
 one function losing what another gains.
 """
 import collections
-import re
 import sys
+
+from callgrind_profile import cost_lines
 
 
 def self_costs(path):
-    names = {}
-    function = None
-    after_calls = False
-    cost_column = 1
     costs = collections.Counter()
-    for line in open(path):
-        line = line.rstrip("\n")
-        if line.startswith("positions:"):
-            cost_column = len(line.split()) - 1
-            continue
-        named = re.match(r"(c?fn)=\((\d+)\)(?: (.*))?", line)
-        if named:
-            kind, number, name = named.groups()
-            if name:
-                names[number] = name
-            if kind == "fn":
-                function = names.get(number, "")
-            continue
-        if line.startswith("calls="):
-            after_calls = True
-            continue
-        if not line or line[0] not in "0123456789+-*":
-            continue
-        if after_calls:
-            after_calls = False
-            continue
-        fields = line.split()
-        if function is not None and len(fields) > cost_column:
-            costs[function] += int(fields[cost_column])
+    for cost in cost_lines(path):
+        if not cost.is_call:
+            costs[cost.function] += cost.instructions
     return costs
 
 
