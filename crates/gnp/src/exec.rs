@@ -155,9 +155,8 @@ fn greedy<const M: usize>(qs: &[f64], rng: &mut GnpRng) -> usize {
 /// draw when there are any.
 #[inline(always)]
 fn greedy_among(qs: &[f64], rng: &mut GnpRng) -> usize {
-    // Branch-light: the maximum, then a bit mask of the subnodes that reach it. The ties are
-    // counted in the same pass: `count_ones` is a dozen instructions on baseline x86-64, which
-    // has no `popcnt`. `if q > best` ignores a NaN as `f64::max` would, in one `maxsd`.
+    // Branch-light: the maximum, then a bit mask of the subnodes that reach it. `if q > best`
+    // ignores a NaN as `f64::max` would, in one `maxsd`.
     let mut best = f64::NEG_INFINITY;
     for &q in qs {
         if q > best {
@@ -165,13 +164,13 @@ fn greedy_among(qs: &[f64], rng: &mut GnpRng) -> usize {
         }
     }
     let mut maxima = 0u64;
-    let mut ties = 0u32;
     for (p, &q) in qs.iter().enumerate() {
-        let top = q == best;
-        maxima |= u64::from(top) << p;
-        ties += u32::from(top);
+        maxima |= u64::from(q == best) << p;
     }
-    if ties > 1 {
+    // More than one maximum when clearing the lowest bit leaves one. The ties are counted only
+    // then: `count_ones` is a dozen instructions on baseline x86-64, which has no `popcnt`.
+    if maxima & maxima.wrapping_sub(1) != 0 {
+        let ties = maxima.count_ones();
         // Drop a uniformly random number of the lowest maxima: the next one is the pick.
         for _ in 0..rng.random_range(0..ties) {
             maxima &= maxima - 1;
