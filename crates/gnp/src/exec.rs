@@ -325,61 +325,84 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
 
     // (total reward, transitions)
     let mut totals = (0.0, 0u64);
-    for step in 0..params.steps {
-        // One copy of the step per paper size of `m`, so that the choice among the Q values is
-        // unrolled and needs no dispatch on every transition.
-        macro_rules! step_for {
+    // One copy of the step per paper size of `m`, so that the choice among the Q values is
+    // unrolled and needs no dispatch on every transition.
+    macro_rules! step_for {
+        ($m:literal, $step:expr) => {
+            one_step::<T, O, $m>(
+                program,
+                task,
+                &mut pointers,
+                rules,
+                active,
+                $step,
+                rng,
+                observer,
+                &mut totals,
+            )
+        };
+    }
+    let Some(detector) = detector.as_mut() else {
+        // `m` never changes: the dispatch on it is made once for the episode, and each copy of
+        // the step loop keeps its state in registers from one step to the next.
+        macro_rules! steps_for {
             ($m:literal) => {
-                one_step::<T, O, $m>(
-                    program,
-                    task,
-                    &mut pointers,
-                    rules,
-                    active,
-                    step,
-                    rng,
-                    observer,
-                    &mut totals,
-                )
+                for step in 0..params.steps {
+                    step_for!($m, step);
+                }
             };
         }
+        match active {
+            1 => steps_for!(1),
+            2 => steps_for!(2),
+            3 => steps_for!(3),
+            4 => steps_for!(4),
+            5 => steps_for!(5),
+            _ => steps_for!(0),
+        }
+        return outcome(task, params, totals);
+    };
+    for step in 0..params.steps {
         let step_reward = match active {
-            1 => step_for!(1),
-            2 => step_for!(2),
-            3 => step_for!(3),
-            4 => step_for!(4),
-            5 => step_for!(5),
-            _ => step_for!(0),
+            1 => step_for!(1, step),
+            2 => step_for!(2, step),
+            3 => step_for!(3, step),
+            4 => step_for!(4, step),
+            5 => step_for!(5, step),
+            _ => step_for!(0, step),
         };
-        if let Some(detector) = detector.as_mut() {
-            if boost_left > 0 {
-                boost_left -= 1;
-                if boost_left == 0 {
-                    rules.exploration = base_exploration;
+        if boost_left > 0 {
+            boost_left -= 1;
+            if boost_left == 0 {
+                rules.exploration = base_exploration;
+            }
+        }
+        match detector.observe(step_reward) {
+            Signal::Steady => {}
+            Signal::Trouble => {
+                program.make_alternatives_selectable(active as u32);
+                active = all;
+                boost_left = adaptive.boost_steps;
+                if boost_left > 0 {
+                    rules.exploration = Exploration::new(adaptive.epsilon_boost);
                 }
             }
-            match detector.observe(step_reward) {
-                Signal::Steady => {}
-                Signal::Trouble => {
-                    program.make_alternatives_selectable(active as u32);
-                    active = all;
-                    boost_left = adaptive.boost_steps;
-                    if boost_left > 0 {
-                        rules.exploration = Exploration::new(adaptive.epsilon_boost);
-                    }
+            Signal::Recovered => {
+                let moved = program.order_subnodes_by_q();
+                for pointer in &mut pointers {
+                    pointer.sub = moved[pointer.sub];
                 }
-                Signal::Recovered => {
-                    let moved = program.order_subnodes_by_q();
-                    for pointer in &mut pointers {
-                        pointer.sub = moved[pointer.sub];
-                    }
-                    active = (adaptive.base_subnodes as usize).clamp(1, all);
-                    boost_left = 0;
-                    rules.exploration = base_exploration;
-                }
+                active = (adaptive.base_subnodes as usize).clamp(1, all);
+                boost_left = 0;
+                rules.exploration = base_exploration;
             }
         }
     }
+    outcome(task, params, totals)
+}
+
+/// The episode's outcome from its (total reward, transitions).
+fn outcome<T: Task + ?Sized>(task: &T, params: &ExecParams, totals: (f64, u64)) -> EpisodeOutcome {
     let (total_reward, transitions) = totals;
     EpisodeOutcome {
         fitness: task.fitness(total_reward, params.steps),
