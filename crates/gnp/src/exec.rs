@@ -88,28 +88,41 @@ struct Pointer {
     sub: usize,
 }
 
-/// ε as a threshold on a uniform `u64`: `draw < threshold` has probability ε (1 is "always").
+/// ε as a threshold on a uniform `u64`: `draw < threshold` has probability ε. ε = 0 and ε = 1
+/// draw nothing (`fixed` gives the answer); every other ε draws once per choice.
 #[derive(Clone, Copy)]
-struct Exploration(Option<u64>);
+struct Exploration {
+    threshold: u64,
+    /// `Some(explore)` when ε decides without a draw: one test on the common path.
+    fixed: Option<bool>,
+}
 
 impl Exploration {
     fn new(epsilon: f64) -> Self {
         if epsilon >= 1.0 {
-            Exploration(Some(u64::MAX))
+            Exploration {
+                threshold: u64::MAX,
+                fixed: Some(true),
+            }
         } else if epsilon > 0.0 {
             // 2^64 · ε, exact to within one part in 2^53, the resolution of ε itself.
-            Exploration(Some((epsilon * 18_446_744_073_709_551_616.0) as u64))
+            Exploration {
+                threshold: (epsilon * 18_446_744_073_709_551_616.0) as u64,
+                fixed: None,
+            }
         } else {
-            Exploration(None)
+            Exploration {
+                threshold: 0,
+                fixed: Some(false),
+            }
         }
     }
 
     #[inline]
     fn explore(self, rng: &mut GnpRng) -> bool {
-        match self.0 {
-            None => false,
-            Some(u64::MAX) => true,
-            Some(threshold) => rng.next_u64() < threshold,
+        match self.fixed {
+            None => rng.next_u64() < self.threshold,
+            Some(explore) => explore,
         }
     }
 }

@@ -2,6 +2,7 @@
 
 use super::{Event, Script};
 use gnp::{ExecParams, GnpConfig, NodeId, Program, ProgramConfig, StepRecord, run_episode, seed};
+use rand::{Rng, RngExt};
 
 fn shape(judgment_nodes: u32, processing_nodes: u32, subnodes: u32) -> ProgramConfig {
     ProgramConfig {
@@ -135,9 +136,10 @@ fn judgment_branch_selects_the_connection() {
     }));
 }
 
-/// Counts how often each subnode of node 1 runs, over `steps` steps of P1 <-> P2 with frozen Q.
-fn choice_counts(q: [f64; 4], epsilon: f64, steps: u32) -> [usize; 4] {
-    let mut task = Script::new(1, 4, 2);
+/// P1 <-> P2 with four subnodes each; subnode `s` of P1 runs function `s` and has Q `q[s]`, every
+/// subnode of P2 runs function 0 with Q 0.
+fn four_choices(q: [f64; 4]) -> (Script, Program) {
+    let task = Script::new(1, 4, 2);
     let mut p = Program::blank(&shape(0, 2, 4), &task.library);
     for s in 0..4 {
         p.set_subnode(NodeId(1), s, s, 0, &[NodeId(2)]);
@@ -145,15 +147,68 @@ fn choice_counts(q: [f64; 4], epsilon: f64, steps: u32) -> [usize; 4] {
         p.set_q(NodeId(1), s, q[s as usize]);
     }
     p.set_start_next(NodeId(1));
+    (task, p)
+}
+
+/// The subnode of P1 each step ran: every step runs P1 then P2, so its first processing is P1's.
+fn p1_choices(task: &Script) -> Vec<usize> {
+    task.steps_log()
+        .iter()
+        .filter(|step| !step.is_empty())
+        .map(|step| match step.first() {
+            Some(Event::Process { function, .. }) => *function,
+            other => panic!("a step began with {other:?}"),
+        })
+        .collect()
+}
+
+/// Counts how often each subnode of node 1 runs, over `steps` steps of P1 <-> P2 with frozen Q.
+fn choice_counts(q: [f64; 4], epsilon: f64, steps: u32) -> [usize; 4] {
+    let (mut task, mut p) = four_choices(q);
     run(&mut p, &mut task, &params(steps, 0.9, 0.3, epsilon, false));
     let mut counts = [0; 4];
-    // Every step runs P1 then P2 (two processings); the first processing of each step is P1's.
-    for step in task.steps_log() {
-        if let Some(Event::Process { function, .. }) = step.first() {
-            counts[*function] += 1;
-        }
+    for s in p1_choices(&task) {
+        counts[s] += 1;
     }
     counts
+}
+
+#[test]
+fn epsilon_zero_and_one_make_no_exploration_draw() {
+    // ε = 0 without ties draws nothing at all: the generator is untouched after the episode.
+    let (mut task, mut p) = four_choices([1.0, 3.0, 2.0, 0.0]);
+    for s in 0..4 {
+        p.set_q(NodeId(2), s, f64::from(s));
+    }
+    let mut rng = seed::rng(7);
+    run_episode(
+        &mut p,
+        &mut task,
+        &params(50, 0.9, 0.3, 0.0, false),
+        &mut rng,
+        &mut (),
+    );
+    assert_eq!(rng.next_u64(), seed::rng(7).next_u64());
+    // ε = 1 draws only the uniform pick: P1's choices are every other draw of the stream (the
+    // draws in between choose at P2), with no ε draw between them.
+    let (mut task, mut p) = four_choices([1.0, 3.0, 2.0, 0.0]);
+    let mut rng = seed::rng(7);
+    run_episode(
+        &mut p,
+        &mut task,
+        &params(50, 0.9, 0.3, 1.0, false),
+        &mut rng,
+        &mut (),
+    );
+    let mut stream = seed::rng(7);
+    let expected: Vec<usize> = (0..50)
+        .map(|_| {
+            let at_p1 = stream.random_range(0..4);
+            let _at_p2: usize = stream.random_range(0..4);
+            at_p1
+        })
+        .collect();
+    assert_eq!(p1_choices(&task), expected);
 }
 
 #[test]
