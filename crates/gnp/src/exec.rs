@@ -180,8 +180,9 @@ fn greedy_among(qs: &[f64], rng: &mut GnpRng) -> usize {
     for (p, &q) in qs.iter().enumerate() {
         maxima |= u64::from(q == best) << p;
     }
-    // There is more than one maximum when clearing the lowest bit leaves a bit set. The ties are
-    // counted only then: `count_ones` is a dozen instructions on baseline x86-64, which has no `popcnt`.
+    // There is more than one maximum when clearing the lowest bit leaves a bit set. The ties
+    // are counted only then: `count_ones` is a dozen instructions on baseline x86-64, which has
+    // no `popcnt`.
     if maxima & maxima.wrapping_sub(1) != 0 {
         let ties = maxima.count_ones();
         // Drop a uniformly random number of the lowest maxima: the next one is the pick.
