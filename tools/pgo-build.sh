@@ -16,7 +16,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
-profdata=$(find "$(rustc --print sysroot)/lib/rustlib" -name llvm-profdata -type f 2>/dev/null | head -n 1)
+profdata=$(find "$(rustc --print sysroot)/lib/rustlib" -name llvm-profdata -type f 2>/dev/null |
+    head -n 1)
 if [ -z "$profdata" ]; then
     echo "pgo-build: llvm-profdata not found in the toolchain; install it with" >&2
     echo "    rustup component add llvm-tools" >&2
@@ -31,7 +32,7 @@ RUSTFLAGS="-Cprofile-generate=$work/profiles" \
     cargo build --release --quiet --target-dir target/pgo/instrumented
 instrumented=target/pgo/instrumented/release/gnprl
 
-echo "pgo-build: 2/4 recording the profile: training at m = 1, 2, 5 and adaptive, the tiny preset" >&2
+echo "pgo-build: 2/4 recording the profile: training (m = 1, 2, 5, adaptive), the tiny preset" >&2
 # Programs late in a run spend more of their steps beside walls than early ones do, so the sizes
 # that dominate the paper's time train longer: this profile gave fewer instructions per late step
 # than one of 100 generations each (docs/PERFORMANCE.md).
