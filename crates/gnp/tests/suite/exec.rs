@@ -1,7 +1,9 @@
 //! The step rule, ε-greedy and Sarsa on hand-built programs (SPEC §1-2).
 
 use super::{Event, Script};
-use gnp::{ExecParams, GnpConfig, NodeId, Program, ProgramConfig, StepRecord, run_episode, seed};
+use gnp::{
+    ExecParams, GnpConfig, GnpRng, NodeId, Program, ProgramConfig, StepRecord, run_episode, seed,
+};
 use rand::{Rng, RngExt};
 
 fn shape(judgment_nodes: u32, processing_nodes: u32, subnodes: u32) -> ProgramConfig {
@@ -173,6 +175,14 @@ fn choice_counts(q: [f64; 4], epsilon: f64, steps: u32) -> [usize; 4] {
     counts
 }
 
+/// The generator seeded 7 after a 50-step episode of `program` at ε = `epsilon`, without learning.
+fn generator_after(program: &mut Program, task: &mut Script, epsilon: f64) -> GnpRng {
+    let mut rng = seed::rng(7);
+    let params = params(50, 0.9, 0.3, epsilon, false);
+    run_episode(program, task, &params, &mut rng, &mut ());
+    rng
+}
+
 #[test]
 fn epsilon_zero_and_one_make_no_exploration_draw() {
     // ε = 0 without ties draws nothing at all: the generator is untouched after the episode.
@@ -180,26 +190,12 @@ fn epsilon_zero_and_one_make_no_exploration_draw() {
     for s in 0..4 {
         p.set_q(NodeId(2), s, f64::from(s));
     }
-    let mut rng = seed::rng(7);
-    run_episode(
-        &mut p,
-        &mut task,
-        &params(50, 0.9, 0.3, 0.0, false),
-        &mut rng,
-        &mut (),
-    );
+    let mut rng = generator_after(&mut p, &mut task, 0.0);
     assert_eq!(rng.next_u64(), seed::rng(7).next_u64());
     // ε = 1 draws only the uniform pick: P1's choices are every other draw of the stream (the
     // draws in between choose at P2), with no ε draw between them.
     let (mut task, mut p) = four_choices([1.0, 3.0, 2.0, 0.0]);
-    let mut rng = seed::rng(7);
-    run_episode(
-        &mut p,
-        &mut task,
-        &params(50, 0.9, 0.3, 1.0, false),
-        &mut rng,
-        &mut (),
-    );
+    generator_after(&mut p, &mut task, 1.0);
     let mut stream = seed::rng(7);
     let expected: Vec<usize> = (0..50)
         .map(|_| {
