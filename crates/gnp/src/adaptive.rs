@@ -204,7 +204,7 @@ impl TroubleDetector {
         } else {
             self.recovered_for = 0;
         }
-        if self.trouble_steps % c.patience == 0 {
+        if self.trouble_steps.is_multiple_of(c.patience) {
             // A lasting change: judge recovery against the level reached since.
             self.reference = self.slow;
         }

@@ -18,6 +18,7 @@ use crate::program::Program;
 use crate::seed::GnpRng;
 use crate::task::Task;
 use rand::{Rng, RngExt};
+use wide::f64x2;
 
 /// What one episode needs from the configuration.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -157,19 +158,26 @@ fn choose(
     }
 }
 
-/// [`greedy_among`] for `qs.len() == M`.
+/// [`greedy_among`] for `qs.len() == M`, with the mask of the maxima from
+/// [`maxima_mask_packed`] where the target has it.
 #[inline(always)]
 fn greedy<const M: usize>(qs: &[f64], rng: &mut GnpRng) -> usize {
     let qs: &[f64; M] = qs.try_into().expect("M Q values");
-    greedy_among(qs, rng)
+    pick_among_maxima(maxima_mask_packed(qs), rng)
 }
 
 /// The position of a largest of `qs` (at most 64), ties broken uniformly at random with one
 /// draw when there are any.
 #[inline(always)]
 fn greedy_among(qs: &[f64], rng: &mut GnpRng) -> usize {
-    // Branch-light: the maximum, then a bit mask of the subnodes that reach it. `if q > best`
-    // ignores a NaN as `f64::max` would, in one `maxsd`.
+    pick_among_maxima(maxima_mask(qs), rng)
+}
+
+/// Bit `p` set when `qs[p]` is a largest of `qs` (at most 64 values, none NaN: Q values are
+/// finite). Branch-light: the maximum, then one comparison per value. `if q > best` is one
+/// `maxsd`.
+#[inline(always)]
+fn maxima_mask(qs: &[f64]) -> u64 {
     let mut best = f64::NEG_INFINITY;
     for &q in qs {
         if q > best {
@@ -180,6 +188,50 @@ fn greedy_among(qs: &[f64], rng: &mut GnpRng) -> usize {
     for (p, &q) in qs.iter().enumerate() {
         maxima |= u64::from(q == best) << p;
     }
+    maxima
+}
+
+/// [`maxima_mask`] for the paper's sizes 2-5, two Q values per instruction (SSE2's `maxpd`,
+/// `cmpeqpd` and `movmskpd` on x86-64): under half the scalar code's instructions, and the same
+/// mask. The maximum is exact in any order (`fast_max` differs from `f64::max` only for NaN),
+/// and `==` does not tell -0 from +0, so which zero the maximum is does not matter.
+#[inline(always)]
+fn maxima_mask_packed<const M: usize>(qs: &[f64; M]) -> u64 {
+    let pair = |i: usize| f64x2::from_array([qs[i], qs[i + 1]]);
+    // Both lanes the larger of the two.
+    let spread = |m: f64x2| {
+        let [x, y] = m.to_array();
+        m.fast_max(f64x2::from_array([y, x]))
+    };
+    let mask = |v: f64x2, best: f64x2| v.simd_eq(best).to_bitmask() as u64;
+    match M {
+        2 => {
+            let a = pair(0);
+            mask(a, spread(a))
+        }
+        3 => {
+            let (a, c) = (pair(0), f64x2::splat(qs[2]));
+            let best = spread(a.fast_max(c));
+            mask(a, best) | (mask(c, best) & 1) << 2
+        }
+        4 => {
+            let (a, b) = (pair(0), pair(2));
+            let best = spread(a.fast_max(b));
+            mask(a, best) | mask(b, best) << 2
+        }
+        5 => {
+            let (a, b, c) = (pair(0), pair(2), f64x2::splat(qs[4]));
+            let best = spread(a.fast_max(b).fast_max(c));
+            mask(a, best) | mask(b, best) << 2 | (mask(c, best) & 1) << 4
+        }
+        _ => maxima_mask(qs),
+    }
+}
+
+/// One position among the set bits of `maxima` (not 0): the only one, or a uniformly random
+/// one with one draw.
+#[inline(always)]
+fn pick_among_maxima(mut maxima: u64, rng: &mut GnpRng) -> usize {
     // There is more than one maximum when clearing the lowest bit leaves a bit set. The ties
     // are counted only then: `count_ones` is a dozen instructions on baseline x86-64, which has
     // no `popcnt`.
@@ -423,5 +475,65 @@ fn outcome<T: Task + ?Sized>(task: &T, params: &ExecParams, totals: (f64, u64)) 
         total_reward,
         steps: params.steps,
         transitions,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Q values drawn from a few, so that ties (and -0 against +0) are common, or from any
+    /// finite value.
+    fn q_value() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            prop::sample::select(vec![-1.0, -0.0, 0.0, 0.25, 1.0]),
+            -1e6..1e6f64,
+        ]
+    }
+
+    fn packed_matches_scalar<const M: usize>(qs: [f64; M]) -> Result<(), TestCaseError> {
+        let packed = maxima_mask_packed(&qs);
+        prop_assert_eq!(packed, maxima_mask(&qs), "Q values {:?}", qs);
+        // And the scalar mask is what it says: the positions of the largest values.
+        let best = qs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        for (p, &q) in qs.iter().enumerate() {
+            prop_assert_eq!(
+                packed >> p & 1 == 1,
+                q == best,
+                "position {} of {:?}",
+                p,
+                qs
+            );
+        }
+        Ok(())
+    }
+
+    proptest! {
+        #[test]
+        fn packed_maxima_mask_matches_the_scalar_one(
+            two in prop::array::uniform2(q_value()),
+            three in prop::array::uniform3(q_value()),
+            four in prop::array::uniform4(q_value()),
+            five in prop::array::uniform5(q_value()),
+        ) {
+            packed_matches_scalar(two)?;
+            packed_matches_scalar(three)?;
+            packed_matches_scalar(four)?;
+            packed_matches_scalar(five)?;
+        }
+    }
+
+    #[test]
+    fn packed_maxima_mask_finds_every_tie() {
+        assert_eq!(maxima_mask_packed(&[0.0, 0.0]), 0b11);
+        assert_eq!(maxima_mask_packed(&[-0.0, 0.0, -1.0]), 0b011);
+        assert_eq!(maxima_mask_packed(&[0.5, 1.0, 1.0, 0.5]), 0b0110);
+        assert_eq!(maxima_mask_packed(&[2.0, 1.0, 2.0, 1.0, 2.0]), 0b10101);
+        assert_eq!(maxima_mask_packed(&[-3.0, -2.0, -5.0, -4.0, -1.0]), 0b10000);
+        assert_eq!(
+            maxima_mask_packed(&[7.0, 1.0, 2.0, 3.0, 4.0, 5.0]),
+            0b000001
+        );
     }
 }

@@ -329,7 +329,7 @@ pub fn train(
             mean: s.mean,
         });
         let done = state.run.generation();
-        if done % config.run.checkpoint_every == 0 || done == generations {
+        if done.is_multiple_of(config.run.checkpoint_every) || done == generations {
             save(out, &config_toml, &state)?;
         }
     }

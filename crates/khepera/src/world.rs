@@ -320,7 +320,7 @@ impl<'a> World<'a> {
         }
         self.steps += 1;
         self.noise_key = step_key_of_seed_key(self.seed_key, self.steps);
-        if self.steps % RESYNC_PERIOD == 0 {
+        if self.steps.is_multiple_of(RESYNC_PERIOD) {
             self.motion.resync();
         }
         self.invalidate();

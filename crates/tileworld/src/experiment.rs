@@ -350,7 +350,7 @@ pub fn experiment(
                     report.generation, s.best, s.mean, s.median, s.worst
                 ));
                 best_per_generation.push(s.best);
-                if (report.generation + 1) % 10 == 0 {
+                if (report.generation + 1).is_multiple_of(10) {
                     progress(&format!(
                         "{name} run {}/{}: generation {}/{} best {:.1} mean {:.1}",
                         run + 1,

@@ -33,7 +33,7 @@ fn repeat(value: f64, n: usize) -> impl Iterator<Item = f64> {
 #[test]
 fn steady_rewards_never_signal_trouble() {
     assert_eq!(signals(repeat(0.5, 3000), config()), vec![]);
-    let noisy = (0..3000).map(|i| if i % 2 == 0 { 0.35 } else { 0.65 });
+    let noisy = (0..3000u32).map(|i| if i.is_multiple_of(2) { 0.35 } else { 0.65 });
     assert_eq!(signals(noisy, config()), vec![]);
     // Slow drift is not trouble either: 0.5 down to 0.4 over 3000 steps.
     let drift = (0..3000).map(|i| 0.5 - 0.1 * f64::from(i) / 3000.0);
