@@ -91,13 +91,13 @@ struct Overrides {
     /// Seed of the run [default: 1]
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
-    /// Generations [default: 500]
+    /// Generations [default: 500; reproduce: the preset's]
     #[arg(long, value_name = "G")]
     generations: Option<u32>,
-    /// Population size N; the split stays 1 elite, 40% crossover, the rest mutation [default: 600]
+    /// Population size N; the split stays 1 elite, 40% crossover, the rest mutation [default: 600; reproduce: the preset's]
     #[arg(long, value_name = "N")]
     population: Option<u32>,
-    /// Steps per training episode T [default: 1000]
+    /// Steps per training episode T [default: 1000; reproduce: the preset's]
     #[arg(long, value_name = "T")]
     steps: Option<u32>,
 }

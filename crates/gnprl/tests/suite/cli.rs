@@ -389,6 +389,18 @@ fn bad_input_exits_with_code_2_and_a_clear_message() {
 }
 
 #[test]
+fn reproduce_help_names_the_presets_sizes_as_the_defaults() {
+    // The size flags are shared with `train`, whose defaults are the paper's; in `reproduce`
+    // the preset decides (quick: 150 generations of 200), and the help must not say 500.
+    let (code, out, err) = gnprl(&["reproduce", "--help"]);
+    assert_eq!(code, 0, "{err}");
+    for flag in ["--generations", "--population", "--steps"] {
+        let line = out.lines().find(|l| l.contains(flag)).expect(flag);
+        assert!(line.contains("reproduce: the preset's"), "{line}");
+    }
+}
+
+#[test]
 fn arena_check_accepts_a_shipped_file_and_list_names_them() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../khepera/arenas/maze.toml");
     let (code, out, err) = gnprl(&["arena", "check", path]);
