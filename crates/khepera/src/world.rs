@@ -49,6 +49,10 @@ use crate::kinematics::{Motion, Pose, body_speeds};
 use crate::noise::{MAX_ABS_NORMAL, seed_key, standard_normal, step_key_of_seed_key};
 use crate::sensors::{SENSOR_MOUNTS, SensorSet, quantise, response};
 use crate::{BODY_RADIUS, MAX_READING, MAX_WHEEL_SPEED, SENSOR_COUNT};
+use wide::f64x2;
+
+/// Sensors in pairs, for the two-lane bounds.
+const PAIRS: usize = SENSOR_COUNT / 2;
 
 /// The near list always reaches at least this far beyond the body (metres), so that it also covers
 /// every shape the robot can touch within a step or two even when the sensor range is tiny.
@@ -504,33 +508,64 @@ impl<'a> World<'a> {
         if self.reading_bound(whole_body) < 1.0 {
             return [0.0; SENSOR_COUNT];
         }
-        let mut nearest = [off_list; SENSOR_COUNT];
+        // Two sensors per lane pair, by hand: the compiler's own vectorisation of the eight-wide
+        // loops spent most of its instructions shuffling lanes. Each lane computes exactly the
+        // scalar expression (same operations, same order), so the bounds are bit for bit the
+        // same.
+        let pairs = |v: &[f64; SENSOR_COUNT]| -> [f64x2; PAIRS] {
+            std::array::from_fn(|k| f64x2::from_array([v[2 * k], v[2 * k + 1]]))
+        };
+        let (xs, ys) = (pairs(&self.origin_x), pairs(&self.origin_y));
+        let mut nearest = [f64x2::splat(off_list); PAIRS];
         let p = self.centre();
         let (c, s) = (self.motion.cos, self.motion.sin);
         // Into the robot frame with the transpose of the rays' rotation, so that the origins
         // need no turning; an imperfect (c, s) moves the bounds by far less than SEEN_MARGIN.
         let to_robot = |v: Vec2| Vec2::new(c * v.x + s * v.y, c * v.y - s * v.x);
-        let (xs, ys) = (&self.origin_x, &self.origin_y);
         for shape in &self.near {
             let from_core = p - shape.a;
-            let r = shape.radius;
+            let r = f64x2::splat(shape.radius);
             if shape.len == 0.0 {
                 let q = to_robot(from_core);
-                for i in 0..SENSOR_COUNT {
-                    let (dx, dy) = (q.x + xs[i], q.y + ys[i]);
+                let (qx, qy) = (f64x2::splat(q.x), f64x2::splat(q.y));
+                for k in 0..PAIRS {
+                    let (dx, dy) = (qx + xs[k], qy + ys[k]);
                     let d = (dx * dx + dy * dy).sqrt() - r;
-                    nearest[i] = if d < nearest[i] { d } else { nearest[i] };
+                    // `fast_min` is `if d < nearest { d } else { nearest }`, lane by lane.
+                    nearest[k] = d.fast_min(nearest[k]);
                 }
             } else {
-                let h = from_core.dot(shape.n);
+                let h = f64x2::splat(from_core.dot(shape.n));
                 let n = to_robot(shape.n);
-                for i in 0..SENSOR_COUNT {
-                    let d = (h + (xs[i] * n.x + ys[i] * n.y)).abs() - r;
-                    nearest[i] = if d < nearest[i] { d } else { nearest[i] };
+                let (nx, ny) = (f64x2::splat(n.x), f64x2::splat(n.y));
+                for k in 0..PAIRS {
+                    let d = (h + (xs[k] * nx + ys[k] * ny)).abs() - r;
+                    nearest[k] = d.fast_min(nearest[k]);
                 }
             }
         }
-        nearest.map(|d| self.reading_bound(d))
+        let mut bounds = [0.0; SENSOR_COUNT];
+        for (k, &d) in nearest.iter().enumerate() {
+            let [a, b] = self.reading_bound_pair(d).to_array();
+            bounds[2 * k] = a;
+            bounds[2 * k + 1] = b;
+        }
+        bounds
+    }
+
+    /// [`World::reading_bound`] of two distances at once, lane by lane the same operations in
+    /// the same order. `fast_min` stands for `f64::min`: they differ only for NaN (no distance
+    /// here is NaN) and in which zero two zeros give (no minimum here has two zero operands).
+    #[inline(always)]
+    fn reading_bound_pair(&self, nearest_hit: f64x2) -> f64x2 {
+        let one = f64x2::splat(1.0);
+        let max_reading = f64x2::splat(f64::from(MAX_READING));
+        let f = ((nearest_hit - f64x2::splat(SEEN_MARGIN))
+            * f64x2::splat(self.params.inverse_range))
+        .fast_min(one);
+        let value = max_reading * (one - f)
+            + f64x2::splat(self.params.noise_bound) * (one - f).fast_min(f64x2::splat(0.25));
+        (value + f64x2::splat(0.5) + f64x2::splat(1e-6)).fast_min(max_reading)
     }
 
     /// The eight true readings computed against every shape of the arena, without the grid: the
@@ -757,10 +792,63 @@ fn nearest_hit(shapes: &[Shape], o: Vec2, u: Vec2, range: f64) -> f64 {
 mod tests {
     use super::*;
 
+    use proptest::prelude::*;
+
     fn assert_send<T: Send>() {}
 
     #[test]
     fn world_is_send() {
         assert_send::<World<'static>>();
+    }
+
+    /// The per-sensor bounds computed one sensor at a time in scalar code: the reference the
+    /// two-lane [`World::compute_reading_bounds`] must equal bit for bit.
+    fn scalar_reading_bounds(world: &mut World) -> [f64; SENSOR_COUNT] {
+        let moved = world.ensure_near();
+        let start = world.params.ray_start;
+        let off_list = world.params.near_reach + NEAR_SLACK - moved - start;
+        let whole_body = (world.nearest_surface - moved - start).min(off_list);
+        if world.reading_bound(whole_body) < 1.0 {
+            return [0.0; SENSOR_COUNT];
+        }
+        let mut nearest = [off_list; SENSOR_COUNT];
+        let p = world.centre();
+        let (c, s) = (world.motion.cos, world.motion.sin);
+        let to_robot = |v: Vec2| Vec2::new(c * v.x + s * v.y, c * v.y - s * v.x);
+        let (xs, ys) = (&world.origin_x, &world.origin_y);
+        for shape in &world.near {
+            let from_core = p - shape.a;
+            for i in 0..SENSOR_COUNT {
+                let d = if shape.len == 0.0 {
+                    let q = to_robot(from_core);
+                    let (dx, dy) = (q.x + xs[i], q.y + ys[i]);
+                    (dx * dx + dy * dy).sqrt() - shape.radius
+                } else {
+                    let n = to_robot(shape.n);
+                    (from_core.dot(shape.n) + (xs[i] * n.x + ys[i] * n.y)).abs() - shape.radius
+                };
+                nearest[i] = if d < nearest[i] { d } else { nearest[i] };
+            }
+        }
+        nearest.map(|d| world.reading_bound(d))
+    }
+
+    proptest! {
+        #[test]
+        fn two_lane_bounds_equal_the_scalar_ones(
+            x in -0.1..1.1f64,
+            y in -0.1..1.1f64,
+            theta in -4.0..4.0f64,
+            noise in any::<bool>(),
+            arena in prop::sample::select(vec!["default", "maze", "square"]),
+        ) {
+            let arena = Arena::builtin(arena).expect("a built-in arena");
+            let config = SimConfig { sensor_noise: noise, ..SimConfig::default() };
+            let mut world = World::new(&arena, &config, 1);
+            world.set_pose(Pose { x, y, theta });
+            let reference = scalar_reading_bounds(&mut world);
+            let packed = world.compute_reading_bounds();
+            prop_assert_eq!(packed.map(f64::to_bits), reference.map(f64::to_bits));
+        }
     }
 }
