@@ -141,8 +141,8 @@ pub struct World<'a> {
     faults: SensorSet,
     /// Ray origin and direction of each sensor, robot frame.
     rays: [(Vec2, Vec2); SENSOR_COUNT],
-    /// The rays' origins again as x and y arrays, the layout in which the eight-wide loops of
-    /// [`World::true_reading_bounds`] vectorise without shuffles.
+    /// The rays' origins again as x and y arrays, which [`World::true_reading_bounds`] loads two
+    /// sensors at a time.
     origin_x: [f64; SENSOR_COUNT],
     origin_y: [f64; SENSOR_COUNT],
     near: Vec<Shape>,
