@@ -159,7 +159,7 @@ fn choose(
 }
 
 /// [`greedy_among`] for `qs.len() == M`, with the mask of the maxima from
-/// [`maxima_mask_packed`] where the target has it.
+/// [`maxima_mask_packed`].
 #[inline(always)]
 fn greedy<const M: usize>(qs: &[f64], rng: &mut GnpRng) -> usize {
     let qs: &[f64; M] = qs.try_into().expect("M Q values");

@@ -499,15 +499,23 @@ impl<'a> World<'a> {
         self.bounds
     }
 
-    fn compute_reading_bounds(&mut self) -> [f64; SENSOR_COUNT] {
+    /// What every per-sensor bound starts from: `None` when the whole body's bound already
+    /// proves every reading 0, else the distance beyond which the near list leaves no shape
+    /// (from every ray origin).
+    #[inline(always)]
+    fn bounds_start(&mut self) -> Option<f64> {
         let moved = self.ensure_near();
         let start = self.params.ray_start;
         // Shapes off the near list are farther than this from every ray origin.
         let off_list = self.params.near_reach + NEAR_SLACK - moved - start;
         let whole_body = (self.nearest_surface - moved - start).min(off_list);
-        if self.reading_bound(whole_body) < 1.0 {
+        (self.reading_bound(whole_body) >= 1.0).then_some(off_list)
+    }
+
+    fn compute_reading_bounds(&mut self) -> [f64; SENSOR_COUNT] {
+        let Some(off_list) = self.bounds_start() else {
             return [0.0; SENSOR_COUNT];
-        }
+        };
         // Two sensors per lane pair, by hand: the compiler's own vectorisation of the eight-wide
         // loops spent most of its instructions shuffling lanes. Each lane computes exactly the
         // scalar expression (same operations, same order), so the bounds are bit for bit the
@@ -804,13 +812,9 @@ mod tests {
     /// The per-sensor bounds computed one sensor at a time in scalar code: the reference the
     /// two-lane [`World::compute_reading_bounds`] must equal bit for bit.
     fn scalar_reading_bounds(world: &mut World) -> [f64; SENSOR_COUNT] {
-        let moved = world.ensure_near();
-        let start = world.params.ray_start;
-        let off_list = world.params.near_reach + NEAR_SLACK - moved - start;
-        let whole_body = (world.nearest_surface - moved - start).min(off_list);
-        if world.reading_bound(whole_body) < 1.0 {
+        let Some(off_list) = world.bounds_start() else {
             return [0.0; SENSOR_COUNT];
-        }
+        };
         let mut nearest = [off_list; SENSOR_COUNT];
         let p = world.centre();
         let (c, s) = (world.motion.cos, world.motion.sin);
