@@ -10,7 +10,8 @@
 //!   `Q[i][p1] += α (r + γ Q[j][p2] − Q[i][p1])`, where `r` is the step's reward when executing `i`
 //!   ended the step and 0 otherwise.
 //!
-//! Invariant: the hot loop allocates nothing (one small `Vec` of agent pointers per episode).
+//! Invariant: the hot loop allocates nothing (one small `Vec` of agent pointers per episode), but
+//! for the adaptive mode's rare recoveries, which reorder every node's subnodes.
 
 use crate::adaptive::{AdaptiveConfig, Signal, TroubleDetector};
 use crate::config::{GnpConfig, LearningConfig, TimingConfig};

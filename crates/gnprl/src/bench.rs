@@ -1,6 +1,7 @@
 //! `gnprl bench`: the speed figures of the performance issue, one line each.
 //!
-//! (1) simulator steps/s reading all 8 sensors, default arena, one core; (2) GNP-RL episode
+//! (1) simulator steps/s reading all 8 sensors (and 3, as a judgment-heavy step does), in the
+//! `--arena` (the default one unless told), one core; (2) GNP-RL episode
 //! steps/s (program + Sarsa + simulator + reward) for m = 2 and m = 5, one core; (3) seconds per
 //! generation of 600 individuals × 1000 steps on all cores; (4) scaling in population, episode
 //! length and number of walls (far-away walls must cost nothing).

@@ -1,8 +1,8 @@
 //! Flags, their layering over configuration files, progress display and exit codes.
 //!
 //! Configuration is resolved in layers: the defaults (the paper's values, or a preset's), then a
-//! `--config` TOML file (only the keys it names), then the flags. The result is validated before
-//! anything runs.
+//! `--config` TOML file (only the keys it names), then the flags. The result, not the file alone,
+//! is validated before anything runs: a file may hold a value that only a flag makes valid.
 
 use anyhow::{Context, anyhow};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -88,7 +88,7 @@ struct Overrides {
     /// Arena: a built-in name (default, square, maze) or the path of an arena file
     #[arg(long, value_name = "NAME|PATH")]
     arena: Option<String>,
-    /// Seed of the run [default: 1]
+    /// Seed of the run; in reproduce, the master seed each run's seed is derived from [default: 1]
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
     /// Generations [default: 500; reproduce: the preset's]
@@ -115,7 +115,7 @@ struct TrainArgs {
     /// Output directory
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// Continue the run in DIR from its last checkpoint
+    /// Continue the run in DIR from its last checkpoint, with DIR/config.toml as the configuration (flags still override it)
     #[arg(long)]
     resume: bool,
 }
@@ -265,7 +265,13 @@ struct SenseArgs {
 /// Runs the tool and maps the outcome to an exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
-    let _ = ctrlc::set_handler(|| {
+    // Only the commands that read STOP between generations can honour the promise below; for the
+    // others the default action of SIGINT (quit at once) is the truthful one.
+    let saves_on_interrupt = matches!(
+        cli.command,
+        Command::Train(_) | Command::Reproduce(_) | Command::Sweep(sweep::SweepCommand::Run(_))
+    );
+    let _ = saves_on_interrupt.then(|| ctrlc::set_handler(|| {
         if STOP.swap(true, Ordering::SeqCst) {
             eprintln!("\ninterrupted again: exiting without saving");
             std::process::exit(130);
@@ -273,7 +279,7 @@ pub fn main() -> ExitCode {
         eprintln!(
             "\ninterrupt: finishing the current generation and saving a checkpoint (Ctrl-C again to quit at once)"
         );
-    });
+    }));
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -358,10 +364,11 @@ fn use_scheduler_threads() -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `base`, then the keys of `file`, validated.
+/// `base`, then the keys of `file`; not validated yet, because the flags override the file and
+/// the caller validates what it ends with (see [`checked`]).
 fn layered(base: &ExperimentConfig, file: Option<&Path>) -> Result<ExperimentConfig, Error> {
     match file {
-        Some(path) => base.overlaid_with_file(path),
+        Some(path) => base.overlaid_with_file_unvalidated(path),
         None => Ok(base.clone()),
     }
 }
@@ -392,10 +399,14 @@ fn checked(config: ExperimentConfig, flag_hint: &str) -> Result<ExperimentConfig
 }
 
 fn train_command(args: TrainArgs) -> anyhow::Result<()> {
-    let mut config = layered(
-        &ExperimentConfig::default(),
-        args.overrides.config.as_deref(),
-    )?;
+    // Resuming, the run's own config.toml is the base, so that `train --out DIR --resume`
+    // continues it without its flags retyped (flags still override; a changed result is refused).
+    let own_config = args
+        .resume
+        .then(|| args.out.join("config.toml"))
+        .filter(|p| args.overrides.config.is_none() && p.is_file());
+    let file = args.overrides.config.clone().or(own_config);
+    let mut config = layered(&ExperimentConfig::default(), file.as_deref())?;
     apply(&mut config, &args.overrides);
     if let Some(m) = args.subnodes {
         reproduce::set_subnodes(&mut config, m);
@@ -403,7 +414,13 @@ fn train_command(args: TrainArgs) -> anyhow::Result<()> {
     if let Some(k) = args.checkpoint_every {
         config.run.checkpoint_every = k;
     }
-    let config = checked(config, "from the flags and configuration")?;
+    let hint = match &file {
+        Some(path) => format!("from the flags and {}", path.display()),
+        None => "from the flags".to_string(),
+    };
+    let mut config = checked(config, &hint)?;
+    // A relative arena path would be read against the directory a later `test` runs in.
+    gnprl::resolve_arena(&mut config, Path::new("."))?;
     let arena = load_arena(&config.task.arena)?;
     let generations = config.evolution.generations;
     let bar = progress_bar(
@@ -436,7 +453,7 @@ fn train_command(args: TrainArgs) -> anyhow::Result<()> {
     );
     let outcome = finished(bar, result, || {
         format!(
-            "stopped: checkpoint saved in {}. Resume with: gnprl train --out {} --resume (and the same settings)",
+            "stopped: checkpoint saved in {}. Resume with: gnprl train --out {} --resume",
             args.out.display(),
             args.out.display()
         )
@@ -476,7 +493,11 @@ fn test_config(
     if let Some(a) = arena {
         c.task.arena = a.clone();
     }
-    checked(c, "test configuration")
+    let hint = match &file {
+        Some(path) => format!("the test configuration {}", path.display()),
+        None => "the test configuration".to_string(),
+    };
+    checked(c, &hint)
 }
 
 fn scenario_of(
@@ -545,6 +566,7 @@ fn test_command(args: TestArgs) -> anyhow::Result<()> {
 }
 
 fn trajectory_command(args: TrajectoryArgs) -> anyhow::Result<()> {
+    gnprl_plot::check_picture_path(&args.out).map_err(Error::from)?;
     let (program, arena, result) = args.episode.run()?;
     let episode = result
         .episodes
@@ -696,6 +718,7 @@ fn parse_pose(text: &str) -> Result<Pose, Error> {
 fn arena_command(cmd: ArenaCommand) -> anyhow::Result<()> {
     match cmd {
         ArenaCommand::Render { arena, out, pose } => {
+            gnprl_plot::check_picture_path(&out).map_err(Error::from)?;
             let arena = load_arena(&arena)?;
             let pose = match pose {
                 Some(p) => parse_pose(&p)?,

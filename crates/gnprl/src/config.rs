@@ -2,7 +2,8 @@
 //!
 //! Sections `[program] [timing] [learning] [evolution] [episode]` are the algorithm's
 //! ([`gnp::GnpConfig`]) and `[adaptive]` the automatic number of subnodes (docs/ADAPTIVE.md), `[task]` the wall-following task's, `[sim]` the simulator's
-//! ([`khepera::SimConfig`]) and `[run]` the run's own (seed, checkpoints). Missing keys take the
+//! ([`khepera::SimConfig`]), `[test]` Simulation I and II's sizes and `[run]` the run's own (seed,
+//! checkpoints). Missing keys take the
 //! paper's defaults; unknown keys are errors. Invariant: an [`ExperimentConfig`] handed to a run has
 //! passed [`ExperimentConfig::validate`], and [`ExperimentConfig::to_toml`] writes it back exactly.
 
@@ -197,17 +198,40 @@ impl ExperimentConfig {
     /// This configuration with the keys of `overlay` (a partial configuration, table by table)
     /// in place of its own, validated; `origin` names the overlay in errors.
     pub fn overlaid(&self, overlay: toml::Table, origin: &str) -> Result<Self, Error> {
+        let config = self.merged(overlay, origin)?;
+        config.validate().map_err(|e| e.in_file(origin))?;
+        Ok(config)
+    }
+
+    /// [`overlaid`](Self::overlaid) without the validation, for a caller that changes the
+    /// result further (command-line flags) and validates what it ends with: a file may set a
+    /// value that is only valid together with a flag.
+    fn merged(&self, overlay: toml::Table, origin: &str) -> Result<Self, Error> {
         let mut table: toml::Table =
             toml::from_str(&self.to_toml()).expect("a configuration reads back");
         merge_tables(&mut table, overlay);
-        Self::from_toml_str(
-            &toml::to_string(&table).expect("a table serialises"),
-            origin,
-        )
+        toml::from_str(&toml::to_string(&table).expect("a table serialises")).map_err(|e| {
+            Error::Toml {
+                path: origin.to_string(),
+                message: e.to_string(),
+            }
+        })
     }
 
-    /// This configuration with the keys of the TOML file at `path` in place of its own.
+    /// This configuration with the keys of the TOML file at `path` in place of its own,
+    /// validated.
     pub fn overlaid_with_file(&self, path: &Path) -> Result<Self, Error> {
+        let config = self.overlaid_with_file_unvalidated(path)?;
+        config
+            .validate()
+            .map_err(|e| e.in_file(&path.display().to_string()))?;
+        Ok(config)
+    }
+
+    /// This configuration with the keys of the TOML file at `path` in place of its own, not yet
+    /// validated: the caller validates once it has applied its own changes (the flags, which
+    /// override the file).
+    pub fn overlaid_with_file_unvalidated(&self, path: &Path) -> Result<Self, Error> {
         let text = crate::io::read_text(path)?;
         let shown = path.display().to_string();
         // Read the file on its own first, so that syntax errors and unknown keys point at its
@@ -220,7 +244,7 @@ impl ExperimentConfig {
             path: shown.clone(),
             message: e.to_string(),
         })?;
-        self.overlaid(overlay, &shown)
+        self.merged(overlay, &shown)
     }
 
     /// Whether `text` (a `config.toml` written by this or an earlier version) describes this same

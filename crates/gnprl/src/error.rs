@@ -31,6 +31,10 @@ pub enum Error {
     },
     #[error("{0}")]
     Plot(#[from] gnprl_plot::PlotError),
+    /// Runs of an experiment failed after their input was checked (each run's `error.txt` says
+    /// why): the machine's fault, not the input's.
+    #[error("{0}")]
+    RunsFailed(String),
     #[error("interrupted")]
     Interrupted,
 }
@@ -52,7 +56,13 @@ impl Error {
             | Error::InFile { .. }
             | Error::Arena { .. }
             | Error::Program { .. } => true,
-            Error::Plot(_) | Error::Interrupted => false,
+            // The picture's path or size is what the user asked for; a failed write is not.
+            Error::Plot(
+                gnprl_plot::PlotError::UnsupportedExtension { .. }
+                | gnprl_plot::PlotError::InvalidSize { .. }
+                | gnprl_plot::PlotError::NoColumns { .. },
+            ) => true,
+            Error::Plot(_) | Error::RunsFailed(_) | Error::Interrupted => false,
         }
     }
 

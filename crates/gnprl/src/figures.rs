@@ -1,6 +1,7 @@
 //! The experiment's figures (paper Figs. 8-10) and the trajectory picture, as SVG and PNG.
 //!
-//! Only turns numbers into [`gnprl_plot`] charts; the numbers come from [`crate::report`].
+//! Only turns numbers into [`gnprl_plot`] charts; the numbers come from [`crate::report`] (the
+//! experiment's figures) and [`crate::sweep`] (a sweep's plots).
 
 use crate::error::Result;
 use crate::report::{ConfigSummary, ExperimentSummary, config_name, moving_average, windows};

@@ -8,7 +8,8 @@
 //! * [`wall`] — the task: judgments on IR sensors, wheel-speed processing, Eq. 1 reward, faults.
 //! * [`train`] — one training run with checkpoints and byte-identical resume.
 //! * [`scenario`] — Simulation I and II and custom fault schedules on a trained individual.
-//! * [`reproduce`] — the whole experiment: five configurations × R runs, tables, figures, report.
+//! * [`reproduce`] — the whole experiment: the paper's five configurations and the adaptive one ×
+//!   R runs, tables, figures, report.
 //! * [`sweep`] — parameter grids × runs as independent runs a scheduler can spread; `reproduce`
 //!   is one predefined sweep.
 //! * [`config`] — every parameter in one TOML file.
@@ -32,6 +33,21 @@ pub mod wall;
 
 pub use config::ExperimentConfig;
 pub use error::{Error, Result};
+
+/// Checks that the configuration's arena loads; a relative path becomes absolute (relative to
+/// `base`), so that a `config.toml` written with it names the same file from any directory.
+pub fn resolve_arena(config: &mut ExperimentConfig, base: &std::path::Path) -> Result<()> {
+    let spec = config.task.arena.clone();
+    if khepera::Arena::builtin(&spec).is_none() {
+        let path = base.join(&spec);
+        let absolute = std::fs::canonicalize(&path).map_err(|e| Error::Arena {
+            spec: spec.clone(),
+            source: khepera::ArenaError::Io { path, source: e },
+        })?;
+        config.task.arena = absolute.display().to_string();
+    }
+    load_arena(&config.task.arena).map(|_| ())
+}
 
 /// Resolves an arena name or path into an [`khepera::Arena`], with the spec in the error.
 pub fn load_arena(spec: &str) -> Result<khepera::Arena> {

@@ -720,6 +720,54 @@ pub fn windows(plan: &Plan) -> (usize, usize) {
     )
 }
 
+/// A command that runs `plan` again: the preset and the sizes, then every flag that differs
+/// from the preset, and `--config config.toml` (the resolved configuration written beside the
+/// report) when a configuration file changed keys that no flag sets.
+pub fn command_line(plan: &Plan) -> String {
+    let preset = Plan::new(plan.preset);
+    let c = &plan.config;
+    let mut command = format!(
+        "gnprl reproduce --preset {} --runs {} --population {} --generations {}",
+        plan.preset.name(),
+        plan.runs,
+        c.evolution.population,
+        c.evolution.generations
+    );
+    if plan.subnodes != preset.subnodes {
+        let list: Vec<String> = plan
+            .subnodes
+            .iter()
+            .map(|&m| match m {
+                crate::reproduce::ADAPTIVE => "adaptive".to_string(),
+                m => m.to_string(),
+            })
+            .collect();
+        command.push_str(&format!(" --subnodes {}", list.join(",")));
+    }
+    let mut by_flags = preset.config.clone();
+    // Each configuration sets its own number of subnodes (`plan.config` may be any one's).
+    by_flags.program.subnodes = c.program.subnodes;
+    by_flags.adaptive.enabled = c.adaptive.enabled;
+    crate::reproduce::set_population(&mut by_flags, c.evolution.population);
+    by_flags.evolution.generations = c.evolution.generations;
+    if c.episode.steps != by_flags.episode.steps {
+        command.push_str(&format!(" --steps {}", c.episode.steps));
+        by_flags.episode.steps = c.episode.steps;
+    }
+    if c.run.seed != by_flags.run.seed {
+        command.push_str(&format!(" --seed {}", c.run.seed));
+        by_flags.run.seed = c.run.seed;
+    }
+    if c.task.arena != by_flags.task.arena {
+        command.push_str(&format!(" --arena {}", c.task.arena));
+        by_flags.task.arena = c.task.arena.clone();
+    }
+    if &by_flags != c {
+        command.push_str(" --config config.toml");
+    }
+    command
+}
+
 /// Writes every result file of the experiment into `out`.
 pub fn write_all(
     out: &Path,
@@ -728,10 +776,7 @@ pub fn write_all(
     _results: &[RunResult],
 ) -> Result<()> {
     let claims = claims(summary);
-    let command = format!(
-        "gnprl reproduce --preset {} --runs {} --population {} --generations {}",
-        summary.preset, summary.runs, summary.population, summary.generations
-    );
+    let command = command_line(plan);
     io::write_atomic(&out.join("table3.md"), table3(summary).as_bytes())?;
     io::write_atomic(&out.join("table4.md"), table4(summary).as_bytes())?;
     io::write_atomic(

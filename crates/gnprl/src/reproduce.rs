@@ -1,5 +1,6 @@
-//! The paper's experiment in one call: SGNP and GNP-RL with 2..=5 subnodes, R runs each, trained
-//! and then tested in Simulation I and II; tables, figures and a claim-by-claim report.
+//! The paper's experiment in one call: SGNP and GNP-RL with 2..=5 subnodes, and beyond the paper
+//! GNP-RL with an adaptive number of subnodes, R runs each, trained and then tested in Simulation
+//! I and II; tables, figures and a claim-by-claim report.
 //!
 //! The experiment is one predefined sweep ([`SweepSpec::paper`]) run on the machinery of
 //! [`crate::sweep`], so the output directory is a sweep directory (`gnprl sweep status|merge`
@@ -173,6 +174,20 @@ impl Plan {
                 crate::report::config_name(dup)
             )));
         }
+        // Each configuration checked here first, so that an error names what the user set
+        // (a flag, or a key of --config) rather than the sweep that runs it.
+        let mut arena_checked = self.config.clone();
+        crate::resolve_arena(&mut arena_checked, Path::new("."))?;
+        for &m in &self.subnodes {
+            let mut config = self.config.clone();
+            set_subnodes(&mut config, m);
+            config.validate().map_err(|e| {
+                Error::Invalid(format!(
+                    "{e} (configuration {}, from the preset, --config and the flags)",
+                    crate::report::config_name(m)
+                ))
+            })?;
+        }
         self.sweep().plan(&self.config, Path::new(".")).map(|_| ())
     }
 
@@ -231,11 +246,32 @@ impl Default for ReproduceOptions<'_> {
     }
 }
 
+/// Refuses, before anything is written, an `out` that holds a run of this plan made with another
+/// configuration (say a different `--population`): replacing the plan would leave every such
+/// run failing until the original command is given again. Runs the plans share are reused.
+fn refuse_other_runs(plan: &sweep::SweepPlan, out: &Path) -> Result<()> {
+    for index in 0..plan.total_runs() {
+        let job = plan.job(out, index)?;
+        let path = job.dir.join("config.toml");
+        if path.is_file() && !job.config.same_as_toml(&io::read_text(&path)?) {
+            return Err(Error::InFile {
+                path: path.display().to_string(),
+                message: format!(
+                    "{} holds this run made with a different configuration; rerun with the same arguments, or choose another --out",
+                    out.display()
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Runs (or finishes) the experiment into `out` and writes every result file.
 pub fn reproduce(plan: &Plan, out: &Path, options: &ReproduceOptions) -> Result<ExperimentSummary> {
     plan.validate()?;
     let mut spec = plan.sweep();
     let sweep_plan = spec.plan(&plan.config, Path::new("."))?;
+    refuse_other_runs(&sweep_plan, out)?;
     let started = Instant::now();
     io::create_dir(out)?;
     io::remove_stale_temps(out)?;
@@ -260,7 +296,7 @@ pub fn reproduce(plan: &Plan, out: &Path, options: &ReproduceOptions) -> Result<
         },
     )?;
     if let Some((index, message)) = report.failed.first() {
-        return Err(Error::Invalid(format!(
+        return Err(Error::RunsFailed(format!(
             "{} of the runs failed; run {index}: {message}",
             report.failed.len()
         )));

@@ -483,7 +483,7 @@ impl SweepSpec {
                         .unwrap_or(0)
                 )));
             }
-            resolve_arena(&mut config, spec_dir)
+            crate::resolve_arena(&mut config, spec_dir)
                 .map_err(|e| Error::Invalid(format!("grid point {name}: {e}")))?;
             points.push(Point {
                 name,
@@ -569,20 +569,6 @@ impl SweepSpec {
 
 /// Longest directory name of a grid point (file systems allow 255 bytes).
 const MAX_NAME: usize = 200;
-
-/// Checks that the arena loads; a relative path becomes absolute (relative to `spec_dir`).
-fn resolve_arena(config: &mut ExperimentConfig, spec_dir: &Path) -> Result<()> {
-    let spec = config.task.arena.clone();
-    if khepera::Arena::builtin(&spec).is_none() {
-        let path = spec_dir.join(&spec);
-        let absolute = std::fs::canonicalize(&path).map_err(|e| Error::Arena {
-            spec: spec.clone(),
-            source: khepera::ArenaError::Io { path, source: e },
-        })?;
-        config.task.arena = absolute.display().to_string();
-    }
-    crate::load_arena(&config.task.arena).map(|_| ())
-}
 
 /// `(dotted key, value)` for every leaf of `table` that is not itself a table.
 fn flatten(prefix: &str, table: &toml::Table, out: &mut Vec<(String, toml::Value)>) {

@@ -119,13 +119,21 @@ fn load_checkpoint(out: &Path, config: &ExperimentConfig) -> Result<Option<Check
     let text = io::read_text(&path)?;
     let shown = path.display().to_string();
     let checkpoint = Checkpoint::parse(&text, &shown)?;
-    if !config.same_as_toml(&checkpoint.config) {
+    if !config.same_as_toml(&checkpoint.config) && !same_but_relative_arena(config, &checkpoint) {
         return Err(Error::InFile {
             path: shown,
             message: "the checkpoint was made with a different configuration; resume with the same settings or choose another output directory".into(),
         });
     }
     Ok(Some(checkpoint))
+}
+
+/// Whether the checkpoint's configuration is `config` but for an arena path relative to this
+/// directory, as runs written before arena paths were made absolute hold.
+fn same_but_relative_arena(config: &ExperimentConfig, checkpoint: &Checkpoint) -> bool {
+    toml::from_str::<ExperimentConfig>(&checkpoint.config).is_ok_and(|mut old| {
+        crate::resolve_arena(&mut old, Path::new(".")).is_ok() && &old == config
+    })
 }
 
 impl Checkpoint {
@@ -153,6 +161,18 @@ impl Checkpoint {
         }
         if checkpoint.population.is_empty() {
             return Err(invalid("the checkpoint holds no individuals".into()));
+        }
+        // Every evaluated generation leaves its best, and a finished run's result is that best.
+        if checkpoint.last_best.is_some() != (checkpoint.generation > 0) {
+            return Err(invalid(format!(
+                "inconsistent checkpoint: generation {} with {} last_best",
+                checkpoint.generation,
+                if checkpoint.last_best.is_some() {
+                    "a"
+                } else {
+                    "no"
+                }
+            )));
         }
         Ok(checkpoint)
     }
@@ -264,6 +284,19 @@ pub fn train(
         Some(checkpoint) => {
             let origin = checkpoint_path(out).display().to_string();
             let population = load_programs(checkpoint.population, &origin)?;
+            let e = &config.evolution;
+            if population.len() != e.population as usize || checkpoint.generation > e.generations {
+                return Err(Error::InFile {
+                    path: origin,
+                    message: format!(
+                        "inconsistent checkpoint: {} individuals at generation {}, but the configuration has population {} and {} generations",
+                        population.len(),
+                        checkpoint.generation,
+                        e.population,
+                        e.generations
+                    ),
+                });
+            }
             let p = &config.program;
             if let Some(i) = population.iter().position(|x| {
                 (x.judgment_nodes(), x.processing_nodes(), x.subnodes())

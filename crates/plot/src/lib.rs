@@ -43,4 +43,5 @@ mod style;
 pub use arena::{ArenaPicture, arena};
 pub use chart::{LineChart, Series, line_chart, panels};
 pub use error::PlotError;
+pub use output::check_picture_path;
 pub use style::{PALETTE, palette_color};

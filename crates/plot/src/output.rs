@@ -51,6 +51,12 @@ enum Format {
     Png,
 }
 
+/// Checks that `path` names a picture format this crate writes (`.svg` or `.png`, any case),
+/// so that a caller can refuse a bad output path before it does the work the picture shows.
+pub fn check_picture_path(path: &Path) -> Result<(), PlotError> {
+    Format::of(path).map(|_| ())
+}
+
 impl Format {
     /// `.svg` or `.png`, case-insensitive.
     fn of(path: &Path) -> Result<Format, PlotError> {

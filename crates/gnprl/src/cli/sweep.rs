@@ -86,7 +86,7 @@ fn plan(spec_path: PathBuf, out: PathBuf) -> anyhow::Result<()> {
     // Slurm's default MaxArraySize is 1001: a larger sweep shares runs among 1000 tasks.
     let tasks = total.min(1000);
     println!(
-        "  Slurm:     sbatch --array=0-{} deploy/slurm/sweep.sbatch {}{}",
+        "  Slurm:     mkdir -p logs && sbatch --array=0-{} deploy/slurm/sweep.sbatch {}{}",
         tasks - 1,
         out.display(),
         if tasks < total {
@@ -189,7 +189,7 @@ fn merge(dir: PathBuf, allow_missing: bool) -> anyhow::Result<()> {
     if !merged.complete() {
         let missing = sweep::ranges(&merged.missing);
         eprintln!(
-            "missing runs: {missing} — finish them with `gnprl sweep run --dir {} --index I` or `sbatch --array={missing} deploy/slurm/sweep.sbatch {}`",
+            "missing runs: {missing} — finish them with `gnprl sweep run --dir {} --index I` or `mkdir -p logs && sbatch --array={missing} deploy/slurm/sweep.sbatch {}`",
             dir.display(),
             dir.display()
         );
@@ -247,7 +247,7 @@ fn status(dir: PathBuf) -> anyhow::Result<()> {
         .collect();
     if !unfinished.is_empty() {
         println!(
-            "to finish: sbatch --array={} deploy/slurm/sweep.sbatch {}",
+            "to finish: mkdir -p logs && sbatch --array={} deploy/slurm/sweep.sbatch {}",
             sweep::ranges(&unfinished),
             dir.display()
         );

@@ -364,6 +364,38 @@ fn bad_input_exits_with_code_2_and_a_clear_message() {
         ],
         "keeps 2 selectable",
     ));
+    // reproduce's errors name what the user set, not the sweep that runs it.
+    for (flags, expected) in [
+        (
+            ["--subnodes", "70"],
+            "program.subnodes = 70: expected 1..=64 (configuration GNP-RL 70sub",
+        ),
+        (
+            ["--arena", "nowhere.toml"],
+            "arena nowhere.toml: cannot read",
+        ),
+    ] {
+        let mut args: Vec<String> = vec!["reproduce".into()];
+        args.extend(flags.iter().map(|f| f.to_string()));
+        args.extend(["--out".to_string(), out.to_string()]);
+        cases.push((args, expected));
+    }
+    // A picture path the plotter cannot write is refused before the work it would show.
+    let jpg = s(&d.join("path.jpg"));
+    cases.push((
+        vec!["arena".into(), "render".into(), "--out".into(), jpg.clone()],
+        "path.jpg: unsupported picture format",
+    ));
+    cases.push((
+        vec![
+            "trajectory".into(),
+            "--individual".into(),
+            ok.clone(),
+            "--out".into(),
+            jpg,
+        ],
+        "path.jpg: unsupported picture format",
+    ));
     assert!(cases.len() >= 20);
     for (mut args, expected) in cases {
         let needs_out =
@@ -413,6 +445,49 @@ fn arena_check_accepts_a_shipped_file_and_list_names_them() {
     }
 }
 
+/// Flags override the file, so a file is validated together with the flags, not before them:
+/// `[adaptive] enabled = true` is only valid with the 4 subnodes `-m adaptive` sets, and a
+/// population of 100 only with the operator counts `--population 100` rescales.
+#[test]
+fn a_config_file_valid_only_with_the_flags_is_accepted() {
+    let dir = tempfile::tempdir().unwrap();
+    let adaptive = file(dir.path(), "a.toml", "[adaptive]\nenabled = true\n");
+    let population = file(dir.path(), "p.toml", "[evolution]\npopulation = 12\n");
+    for (flags, config) in [
+        (["-m", "adaptive"], &adaptive),
+        (["--population", "12"], &population),
+    ] {
+        let run = dir.path().join(format!("run{}", flags[0]));
+        let mut args = vec!["train", "--config", config.to_str().unwrap()];
+        args.extend(flags);
+        args.extend([
+            "--generations",
+            "1",
+            "--steps",
+            "20",
+            "--out",
+            run.to_str().unwrap(),
+        ]);
+        if flags[0] == "-m" {
+            args.extend(["--population", "12"]);
+        }
+        let (code, _, err) = gnprl(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        let written = std::fs::read_to_string(run.join("config.toml")).unwrap();
+        assert!(written.contains("population = 12"), "{written}");
+    }
+    // Without the flag that makes it valid, the same file is still refused, naming its key.
+    let (code, _, err) = gnprl(&[
+        "train",
+        "--config",
+        population.to_str().unwrap(),
+        "--out",
+        dir.path().join("bad").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("= 600"), "{err}");
+}
+
 #[test]
 fn train_then_test_then_trajectory_from_the_command_line() {
     let dir = tempfile::tempdir().unwrap();
@@ -433,6 +508,13 @@ fn train_then_test_then_trajectory_from_the_command_line() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("final best fitness"), "{out}");
+    // The run's own config.toml is the base of a resume: no flag needs retyping, and a flag
+    // that changes the run is refused.
+    let (code, _, err) = gnprl(&["train", "--out", run_s, "--resume"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = gnprl(&["train", "--out", run_s, "--resume", "--steps", "99"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("different configuration"), "{err}");
     let best = run.join("best.json");
     let test_dir = dir.path().join("test");
     let (code, out, err) = gnprl(&[

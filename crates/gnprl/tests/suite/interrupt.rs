@@ -166,3 +166,39 @@ fn interrupted_by(signal: &str) {
     let status = command(TRAIN, dir.path(), true).status().unwrap();
     assert!(status.success());
 }
+
+/// A command that keeps no checkpoint (`bench` measures for minutes) must not promise one: Ctrl-C
+/// stops it at once, by the signal, rather than being caught and ignored until the work is done.
+#[test]
+fn ctrl_c_stops_a_command_without_checkpoints_at_once() {
+    use std::os::unix::process::ExitStatusExt;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gnprl"))
+        .arg("bench")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Long enough for the process to be past its start-up, where a handler would be installed.
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    let mut status = None;
+    for _ in 0..200 {
+        status = child.try_wait().unwrap();
+        if status.is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    let Some(status) = status else {
+        child.kill().unwrap();
+        child.wait().unwrap();
+        panic!("bench went on for 20 s after Ctrl-C");
+    };
+    let mut stderr = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut stderr).unwrap();
+    assert_eq!(status.signal(), Some(2), "{status:?}: {stderr}");
+    assert!(!stderr.contains("checkpoint"), "{stderr}");
+}

@@ -94,6 +94,14 @@ fn a_rerun_skips_finished_runs_and_ends_with_the_same_results() {
         modified
     );
     assert_eq!(snapshot(dir.path(), &is_timing), first);
+    // Other flags for the same directory are refused before anything is written, instead of
+    // replacing the plan under runs that were made with the old one.
+    let mut other = plan.clone();
+    gnprl::reproduce::set_population(&mut other.config, 14);
+    let err = reproduce(&other, dir.path(), &ReproduceOptions::default()).unwrap_err();
+    assert!(err.is_bad_input(), "{err:?}");
+    assert!(err.to_string().contains("different configuration"), "{err}");
+    assert_eq!(snapshot(dir.path(), &is_timing), first);
 }
 
 #[test]
@@ -269,4 +277,35 @@ fn the_adaptive_goals_follow_the_numbers() {
             .filter(|c| !c.beyond_paper)
             .all(|c| c.verdict == Verdict::Agrees)
     );
+}
+
+/// The report's command runs the same experiment again: flags that differ from the preset are
+/// on it, and `--config` when a file changed what no flag sets.
+#[test]
+fn the_reports_command_line_names_what_differs_from_the_preset() {
+    use gnprl::report::command_line;
+    let paper = Plan::new(Preset::Paper);
+    let plain = "gnprl reproduce --preset paper --runs 10 --population 600 --generations 500";
+    assert_eq!(command_line(&paper), plain);
+    // The merged report's plan carries one configuration's subnodes: still no --config.
+    let mut merged = paper.clone();
+    gnprl::reproduce::set_subnodes(&mut merged.config, 1);
+    assert_eq!(command_line(&merged), plain);
+    let committed = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/results/paper/report.md"
+    ))
+    .unwrap();
+    assert!(committed.contains(&format!("Command: `{plain}`")));
+
+    let mut flags = tiny_plan(2, &[1, gnprl::reproduce::ADAPTIVE]);
+    flags.config.episode.steps = 300;
+    flags.config.run.seed = 9;
+    assert_eq!(
+        command_line(&flags),
+        "gnprl reproduce --preset tiny --runs 2 --population 12 --generations 3 --subnodes 1,adaptive --steps 300 --seed 9"
+    );
+    let mut file = Plan::new(Preset::Quick);
+    file.config.learning.alpha = 0.2;
+    assert!(command_line(&file).ends_with("--generations 150 --config config.toml"));
 }

@@ -216,3 +216,37 @@ fn an_existing_run_is_not_overwritten_without_resume() {
     let err = train(&other, &arena, dir.path(), &options).unwrap_err();
     assert!(err.to_string().contains("different configuration"), "{err}");
 }
+
+/// A checkpoint edited into an impossible state is refused with the file named, never a panic:
+/// a finished run without its best, or a population of another size than the configuration's.
+#[test]
+fn an_inconsistent_checkpoint_is_refused_on_resume() {
+    let c = small();
+    let arena = load_arena("default").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    train(&c, &arena, dir.path(), &TrainOptions::default()).unwrap();
+    let path = dir.path().join("checkpoint.json");
+    let original: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let options = TrainOptions {
+        resume: true,
+        ..TrainOptions::default()
+    };
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(&str, Edit); 2] = [
+        ("last_best", |v| v["last_best"] = serde_json::Value::Null),
+        ("population 16", |v| {
+            v["population"].as_array_mut().unwrap().pop();
+        }),
+    ];
+    for (expected, edit) in edits {
+        let mut edited = original.clone();
+        edit(&mut edited);
+        std::fs::write(&path, edited.to_string()).unwrap();
+        let err = train(&c, &arena, dir.path(), &options).unwrap_err();
+        assert!(matches!(err, Error::InFile { .. }), "{err:?}");
+        let message = err.to_string();
+        assert!(message.contains("checkpoint.json"), "{message}");
+        assert!(message.contains(expected), "{message}");
+    }
+}
