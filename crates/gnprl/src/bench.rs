@@ -200,8 +200,11 @@ pub fn generation_figure(arena: &Arena, repeats: u32) -> Figure {
 pub fn arena_with_far_walls(arena: &Arena) -> Arena {
     let mut walls: Vec<Wall> = arena.walls().to_vec();
     let extra = walls.len() * 9;
+    // Beyond everything the arena holds, start pose included (x = 3 m for the built-in ones),
+    // so that they can neither touch the robot nor enter its sensors' range.
+    let x0 = 3.0_f64.max(arena.bounds().1[0] + 1.0);
     for i in 0..extra {
-        let x = 3.0 + (i % 20) as f64 * 0.2;
+        let x = x0 + (i % 20) as f64 * 0.2;
         let y = -2.0 + (i / 20) as f64 * 0.2;
         walls.push(Wall {
             a: [x, y],
@@ -211,12 +214,12 @@ pub fn arena_with_far_walls(arena: &Arena) -> Arena {
     }
     Arena::new(
         &format!("{}-far-walls", arena.name()),
-        "the default arena plus distant walls",
+        &format!("the arena {} plus distant walls", arena.name()),
         arena.start(),
         &walls,
         arena.obstacles(),
     )
-    .expect("distant walls do not touch the start pose")
+    .expect("walls beyond the arena's bounds do not touch its start pose")
 }
 
 /// (4) scaling: seconds per generation against population, episode length and walls.
@@ -266,5 +269,34 @@ pub fn all(arena: &Arena, quick: bool, report: &mut dyn FnMut(&Figure)) {
         for f in scaling(arena) {
             report(&f);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The far walls go beyond whatever arena `--arena` names: here a room whose start pose sits
+    /// where far walls at a fixed x = 3 m would overlap the robot.
+    #[test]
+    fn far_walls_stay_beyond_any_arena() {
+        let room = Arena::from_toml_str(
+            "name = \"east\"\n[start]\nx = 3.5\ny = -2.0\ntheta_deg = 0\n\
+             [[walls]]\na = [3.0, -2.5]\nb = [4.0, -2.5]\nthickness = 0.01\n\
+             [[walls]]\na = [4.0, -2.5]\nb = [4.0, -1.5]\nthickness = 0.01\n\
+             [[walls]]\na = [4.0, -1.5]\nb = [3.0, -1.5]\nthickness = 0.01\n\
+             [[walls]]\na = [3.0, -1.5]\nb = [3.0, -2.5]\nthickness = 0.01\n",
+        )
+        .unwrap();
+        let far = arena_with_far_walls(&room);
+        assert_eq!(far.walls().len(), 40);
+        let room_right = room.bounds().1[0];
+        for wall in &far.walls()[4..] {
+            assert!(wall.a[0].min(wall.b[0]) >= room_right + 1.0, "{wall:?}");
+        }
+        // The built-in arenas keep their far walls where the published scaling figures had them.
+        let default = Arena::builtin("default").unwrap();
+        let walls = arena_with_far_walls(&default);
+        assert_eq!(walls.walls()[default.walls().len()].a, [3.0, -2.0]);
     }
 }
