@@ -167,10 +167,12 @@ fn interrupted_by(signal: &str) {
     assert!(status.success());
 }
 
-/// A command that keeps no checkpoint (`bench` measures for minutes) must not promise one: Ctrl-C
-/// stops it at once, by the signal, rather than being caught and ignored until the work is done.
+/// A command that keeps no checkpoint (`bench` measures for a while) must not promise one: an
+/// interrupt stops it at once, by the signal, rather than being caught and ignored until the work
+/// is done. SIGTERM rather than SIGINT, because a test run started in the background by a
+/// non-interactive shell inherits SIGINT ignored, and the signal's default action is the point.
 #[test]
-fn ctrl_c_stops_a_command_without_checkpoints_at_once() {
+fn an_interrupt_stops_a_command_without_checkpoints_at_once() {
     use std::os::unix::process::ExitStatusExt;
     let mut child = Command::new(env!("CARGO_BIN_EXE_gnprl"))
         .arg("bench")
@@ -181,7 +183,7 @@ fn ctrl_c_stops_a_command_without_checkpoints_at_once() {
     // Long enough for the process to be past its start-up, where a handler would be installed.
     std::thread::sleep(std::time::Duration::from_millis(500));
     Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args(["-TERM", &child.id().to_string()])
         .status()
         .unwrap();
     let mut status = None;
@@ -195,10 +197,10 @@ fn ctrl_c_stops_a_command_without_checkpoints_at_once() {
     let Some(status) = status else {
         child.kill().unwrap();
         child.wait().unwrap();
-        panic!("bench went on for 20 s after Ctrl-C");
+        panic!("bench went on for 20 s after SIGTERM");
     };
     let mut stderr = String::new();
     std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut stderr).unwrap();
-    assert_eq!(status.signal(), Some(2), "{status:?}: {stderr}");
+    assert_eq!(status.signal(), Some(15), "{status:?}: {stderr}");
     assert!(!stderr.contains("checkpoint"), "{stderr}");
 }
