@@ -447,7 +447,7 @@ fn arena_check_accepts_a_shipped_file_and_list_names_them() {
 
 /// Flags override the file, so a file is validated together with the flags, not before them:
 /// `[adaptive] enabled = true` is only valid with the 4 subnodes `-m adaptive` sets, and a
-/// population of 100 only with the operator counts `--population 100` rescales.
+/// population of 12 only with the operator counts `--population 12` rescales.
 #[test]
 fn a_config_file_valid_only_with_the_flags_is_accepted() {
     let dir = tempfile::tempdir().unwrap();
