@@ -59,8 +59,7 @@ impl Error {
             // The picture's path or size is what the user asked for; a failed write is not.
             Error::Plot(
                 gnprl_plot::PlotError::UnsupportedExtension { .. }
-                | gnprl_plot::PlotError::InvalidSize { .. }
-                | gnprl_plot::PlotError::NoColumns { .. },
+                | gnprl_plot::PlotError::InvalidSize { .. },
             ) => true,
             Error::Plot(_) | Error::RunsFailed(_) | Error::Interrupted => false,
         }
