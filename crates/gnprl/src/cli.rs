@@ -420,8 +420,7 @@ fn train_command(args: TrainArgs) -> anyhow::Result<()> {
     };
     let mut config = checked(config, &hint)?;
     // A relative arena path would be read against the directory a later `test` runs in.
-    gnprl::resolve_arena(&mut config, Path::new("."))?;
-    let arena = load_arena(&config.task.arena)?;
+    let arena = gnprl::resolve_arena(&mut config, Path::new("."))?;
     let generations = config.evolution.generations;
     let bar = progress_bar(
         u64::from(generations),

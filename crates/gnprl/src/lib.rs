@@ -36,7 +36,11 @@ pub use error::{Error, Result};
 
 /// Checks that the configuration's arena loads; a relative path becomes absolute (relative to
 /// `base`), so that a `config.toml` written with it names the same file from any directory.
-pub fn resolve_arena(config: &mut ExperimentConfig, base: &std::path::Path) -> Result<()> {
+/// Returns the loaded arena.
+pub fn resolve_arena(
+    config: &mut ExperimentConfig,
+    base: &std::path::Path,
+) -> Result<khepera::Arena> {
     let spec = config.task.arena.clone();
     if khepera::Arena::builtin(&spec).is_none() {
         let path = base.join(&spec);
@@ -46,7 +50,7 @@ pub fn resolve_arena(config: &mut ExperimentConfig, base: &std::path::Path) -> R
         })?;
         config.task.arena = absolute.display().to_string();
     }
-    load_arena(&config.task.arena).map(|_| ())
+    load_arena(&config.task.arena)
 }
 
 /// Resolves an arena name or path into an [`khepera::Arena`], with the spec in the error.

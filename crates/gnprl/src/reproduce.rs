@@ -252,15 +252,8 @@ impl Default for ReproduceOptions<'_> {
 fn refuse_other_runs(plan: &sweep::SweepPlan, out: &Path) -> Result<()> {
     for index in 0..plan.total_runs() {
         let job = plan.job(out, index)?;
-        let path = job.dir.join("config.toml");
-        if path.is_file() && !job.config.same_as_toml(&io::read_text(&path)?) {
-            return Err(Error::InFile {
-                path: path.display().to_string(),
-                message: format!(
-                    "{} holds this run made with a different configuration; rerun with the same arguments, or choose another --out",
-                    out.display()
-                ),
-            });
+        if job.config_file().is_file() {
+            job.check_config_file()?;
         }
     }
     Ok(())

@@ -985,14 +985,28 @@ fn finished_result(job: &Job) -> Result<Option<RunResult>> {
         path: result_path.display().to_string(),
         message: format!("not a valid run result: {e}"),
     })?;
-    let config_path = job.dir.join("config.toml");
-    if !job.config.same_as_toml(&io::read_text(&config_path)?) {
-        return Err(Error::InFile {
-            path: config_path.display().to_string(),
-            message: "this run was made with a different configuration; rerun with the same arguments or choose another output directory".into(),
-        });
-    }
+    job.check_config_file()?;
     Ok(Some(result))
+}
+
+impl Job {
+    /// `config.toml` in the run directory.
+    pub fn config_file(&self) -> PathBuf {
+        self.dir.join("config.toml")
+    }
+
+    /// Refuses a run directory whose `config.toml` holds another configuration than this job's
+    /// (its files belong to another experiment), or has none.
+    pub fn check_config_file(&self) -> Result<()> {
+        let path = self.config_file();
+        if !self.config.same_as_toml(&io::read_text(&path)?) {
+            return Err(Error::InFile {
+                path: path.display().to_string(),
+                message: "this run was made with a different configuration; rerun with the same arguments or choose another output directory".into(),
+            });
+        }
+        Ok(())
+    }
 }
 
 /// Trains and tests one run, or loads it if it already finished. Returns the result and

@@ -119,7 +119,7 @@ fn load_checkpoint(out: &Path, config: &ExperimentConfig) -> Result<Option<Check
     let text = io::read_text(&path)?;
     let shown = path.display().to_string();
     let checkpoint = Checkpoint::parse(&text, &shown)?;
-    if !config.same_as_toml(&checkpoint.config) && !same_but_relative_arena(config, &checkpoint) {
+    if !made_with(config, &checkpoint) {
         return Err(Error::InFile {
             path: shown,
             message: "the checkpoint was made with a different configuration; resume with the same settings or choose another output directory".into(),
@@ -128,12 +128,17 @@ fn load_checkpoint(out: &Path, config: &ExperimentConfig) -> Result<Option<Check
     Ok(Some(checkpoint))
 }
 
-/// Whether the checkpoint's configuration is `config` but for an arena path relative to this
-/// directory, as runs written before arena paths were made absolute hold.
-fn same_but_relative_arena(config: &ExperimentConfig, checkpoint: &Checkpoint) -> bool {
-    toml::from_str::<ExperimentConfig>(&checkpoint.config).is_ok_and(|mut old| {
-        crate::resolve_arena(&mut old, Path::new(".")).is_ok() && &old == config
-    })
+/// Whether the checkpoint was made with `config` (compared as values, see
+/// [`ExperimentConfig::same_as_toml`]), allowing an arena path relative to this directory, as
+/// runs written before arena paths were made absolute hold.
+fn made_with(config: &ExperimentConfig, checkpoint: &Checkpoint) -> bool {
+    let Ok(mut old) = toml::from_str::<ExperimentConfig>(&checkpoint.config) else {
+        return false;
+    };
+    if &old == config {
+        return true;
+    }
+    crate::resolve_arena(&mut old, Path::new(".")).is_ok() && &old == config
 }
 
 impl Checkpoint {
