@@ -244,15 +244,17 @@ fn status(dir: PathBuf, lease: Duration) -> anyhow::Result<()> {
     let running = pick(&|s| matches!(s, RunState::Running(_)));
     let failed = pick(&|s| matches!(s, RunState::Failed(_)));
     let partial = pick(&|s| matches!(s, RunState::Partial(_)));
+    let trained = pick(&|s| *s == RunState::Trained);
     let abandoned = pick(&|s| matches!(s, RunState::Abandoned(..)));
     let missing = pick(&|s| *s == RunState::Missing);
     println!(
-        "{}: {} runs — done {}, running {}, failed {}, stopped part-way {}, abandoned {}, not started {}",
+        "{}: {} runs — done {}, running {}, failed {}, trained but not tested {}, stopped part-way {}, abandoned {}, not started {}",
         dir.display(),
         plan.total_runs(),
         done.len(),
         running.len(),
         failed.len(),
+        trained.len(),
         partial.len(),
         abandoned.len(),
         missing.len()
@@ -272,6 +274,9 @@ fn status(dir: PathBuf, lease: Duration) -> anyhow::Result<()> {
             RunState::Failed(message) => format!("failed: {message}"),
             RunState::Partial(g) => {
                 format!("stopped at generation {g} (resumes from its checkpoint)")
+            }
+            RunState::Trained => {
+                "trained, not tested yet (`sweep merge` or `sweep run` tests it)".to_string()
             }
             RunState::Missing => "not started".to_string(),
         };

@@ -3,15 +3,19 @@
 //!
 //! Invariants: the merged files depend only on the finished runs' `result.json`, never on which
 //! process, shard or thread count produced them; missing runs are listed, not guessed — the
-//! summaries hold the finished runs only. What a report of its own adds over a sweep (the
-//! paper's tables, figures and claims) is written by its layer on top of [`merge`].
+//! summaries hold the finished runs only. A run whose training finished but whose tests did not
+//! (its committed form: `config.toml`, `generations.csv`, `best.json`, `summary.json`) is tested
+//! first, under its claim, so that a directory of trained programs merges by itself. What a
+//! report of its own adds over a sweep (the paper's tables, figures and claims) is written by its
+//! layer on top of [`merge`].
 
+use super::claim::{Attempt, DEFAULT_LEASE, Holder, try_claim};
 use super::plan::SweepPlan;
 use super::plots::sweep_plots;
-use super::run::{RunResult, finished_result};
+use super::run::{RunResult, execute, finished_result};
 use super::select::ranges;
 use super::status::{RunState, status};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::scenario::Scenario;
 use gnprl_stats::MeanSd;
 use std::fmt::Write as _;
@@ -101,8 +105,17 @@ pub fn merge(dir: &Path) -> Result<Merged> {
     let mut results = Vec::new();
     let mut missing = Vec::new();
     let mut failed = Vec::new();
+    let me = Holder::this_worker();
     for (i, state) in states.iter().enumerate() {
         match state {
+            RunState::Trained => match test_trained(&plan, dir, i, &me) {
+                Ok(Some(result)) => results.push((i, result)),
+                Ok(None) => missing.push(i),
+                Err(e) => {
+                    failed.push((i, e.to_string()));
+                    missing.push(i);
+                }
+            },
             RunState::Done => match plan.job(dir, i).and_then(|job| finished_result(&job)) {
                 Ok(Some(result)) => results.push((i, result)),
                 Ok(None) => missing.push(i),
@@ -126,6 +139,23 @@ pub fn merge(dir: &Path) -> Result<Merged> {
     };
     write_merged(dir, &merged)?;
     Ok(merged)
+}
+
+/// Tests a run whose training finished, under its claim (`None` if another worker holds it).
+fn test_trained(
+    plan: &SweepPlan,
+    dir: &Path,
+    index: usize,
+    me: &Holder,
+) -> Result<Option<RunResult>> {
+    let job = plan.job(dir, index)?;
+    let claim = match try_claim(&job.dir, me, DEFAULT_LEASE).map_err(|e| Error::io(&job.dir, e))? {
+        Attempt::Claimed { claim, .. } => claim,
+        Attempt::Held(_) => return Ok(None),
+    };
+    let outcome = execute(&job, &plan.tests, None, &|| {});
+    claim.release();
+    outcome.map(|(result, _)| Some(result))
 }
 
 /// Per point and metric: (finished runs, mean ± sd over them).

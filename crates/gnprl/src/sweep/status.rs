@@ -1,6 +1,7 @@
 //! The state of every run of a sweep, read from the run directories alone: done (`result.json`),
-//! running (a live claim), failed (`error.txt`), abandoned (a claim whose holder is gone),
-//! stopped part-way (a checkpoint), or not started.
+//! running (a live claim), failed (`error.txt`), trained but not tested (`summary.json` without
+//! `result.json`), abandoned (a claim whose holder is gone), stopped part-way (a checkpoint), or
+//! not started.
 
 use super::claim::{Found, Standing};
 use super::plan::SweepPlan;
@@ -17,6 +18,9 @@ pub enum RunState {
     /// A live worker holds the run's claim.
     Running(Found),
     Failed(String),
+    /// Training finished (`summary.json`) but the tests did not (no `result.json`): a run in its
+    /// committed form, or one stopped during its tests. `merge` (or `run`) tests it.
+    Trained,
     /// Started but stopped: resumes from the checkpoint at this generation.
     Partial(u32),
     /// Claimed by a worker that is gone (a dead process here, or another host silent past the
@@ -42,6 +46,8 @@ pub fn status(dir: &Path, lease: Duration) -> Result<(SweepPlan, Vec<RunState>)>
                 RunState::Running(found)
             } else if let Ok(message) = std::fs::read_to_string(job.dir.join(ERROR_FILE)) {
                 RunState::Failed(message.trim().to_string())
+            } else if claim.is_none() && job.dir.join("summary.json").is_file() {
+                RunState::Trained
             } else if let Some(found) = claim {
                 RunState::Abandoned(found, checkpoint_generation(&job.dir))
             } else if let Some(g) = checkpoint_generation(&job.dir) {

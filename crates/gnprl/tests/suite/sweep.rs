@@ -224,3 +224,47 @@ fn the_shipped_paper_sweep_is_the_reproduction() {
     // The commented example plans too.
     assert_eq!(load("subnodes-epsilon.toml").total_runs(), 45);
 }
+
+/// A sweep directory of trained programs in their committed form (no checkpoint, no
+/// `result.json`) merges by itself: `status` calls its runs trained, `merge` tests them and
+/// writes the same files as the merge of the runs that were tested when they were trained.
+#[test]
+fn a_directory_of_trained_programs_is_tested_by_merge() {
+    use gnprl::sweep::{RunOptions, RunState, Selection, merge, run, status};
+    let s = spec(
+        "[set]\n\"evolution.generations\" = 2\n[grid]\nsubnodes = [1, 2]\n[[custom]]\nname = \"late\"\nfaults = \"50:3\"\nsteps = 100\n",
+    );
+    let plan = s
+        .plan(&s.base_config(Path::new(".")).unwrap(), Path::new("."))
+        .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    plan.write(dir.path(), None, false).unwrap();
+    run(dir.path(), Selection::ALL, &RunOptions::default()).unwrap();
+    merge(dir.path()).unwrap();
+    let merged = |d: &Path| {
+        ["runs.csv", "summary.csv", "summary.md"].map(|f| std::fs::read(d.join(f)).unwrap())
+    };
+    let first = merged(dir.path());
+    for i in 0..plan.total_runs() {
+        let job = plan.job(dir.path(), i).unwrap();
+        for f in [
+            "result.json",
+            "rewards.csv",
+            "checkpoint.json",
+            "timing.csv",
+            "runs.csv",
+        ] {
+            let _ = std::fs::remove_file(job.dir.join(f));
+        }
+    }
+    for f in ["runs.csv", "summary.csv", "summary.md"] {
+        std::fs::remove_file(dir.path().join(f)).unwrap();
+    }
+    let (_, states) = status(dir.path(), gnprl::sweep::DEFAULT_LEASE).unwrap();
+    assert!(states.iter().all(|s| *s == RunState::Trained), "{states:?}");
+    let again = merge(dir.path()).unwrap();
+    assert!(again.complete() && again.failed.is_empty());
+    assert_eq!(merged(dir.path()), first);
+    let (_, states) = status(dir.path(), gnprl::sweep::DEFAULT_LEASE).unwrap();
+    assert!(states.iter().all(|s| *s == RunState::Done));
+}
