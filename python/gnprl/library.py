@@ -30,6 +30,7 @@ def test(
     config: Optional[PathLike] = None,
     arena: Optional[str] = None,
     seed: int = 1,
+    fault_order: str = "paper",
     rewards: bool = False,
 ) -> Any:
     """Tests a trained program as ``gnprl test --individual PATH --scenario SCENARIO`` does.
@@ -44,6 +45,10 @@ def test(
         scenario: ``"sim1"`` (Simulation I, Table 3) or ``"sim2"`` (Simulation II, Table 4).
         faults: a custom schedule instead (``"1000:2,2000:5"``), over ``length`` steps (default
             1000 after the last failure).
+        fault_order: the order in which ``sim1`` and ``sim2`` fail their five sensors, as
+            ``gnprl test --fault-order``: ``"paper"`` (2, 5, 6, 4, 7), ``"mirror"`` (3, 0, 7, 1, 6),
+            ``"matched"`` (paper or mirror by the wall side the program follows without faults)
+            or ``"usage"`` (the five sensors its judgments read most); a custom schedule has its own.
         rewards: also return each episode's per-step rewards: ``(rows, episodes)`` with
             ``episodes`` a list of ``(k, rewards)``, ``k`` being Simulation II's number of
             faulty sensors (0 for the others) and ``rewards`` a float64 array.
@@ -56,6 +61,8 @@ def test(
         raise ValueError(f"length: {length!r} is not a whole number of steps")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2**64:
         raise ValueError(f"seed: {seed!r} is not a whole number in 0..2**64")
+    if not isinstance(fault_order, str):
+        raise TypeError(f"fault_order: {fault_order!r} is not 'paper', 'mirror', 'matched' or 'usage'")
     if arena is not None and not isinstance(arena, (str, os.PathLike)):
         raise TypeError(f"arena: {arena!r} is not an arena name or path")
     rows, episodes = _gnprl.test(
@@ -67,6 +74,7 @@ def test(
         None if config is None else _path(config, "config"),
         None if arena is None else os.fspath(arena),
         int(seed),
+        fault_order,
     )
     return (rows, episodes) if rewards else rows
 

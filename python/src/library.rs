@@ -8,6 +8,7 @@ use crate::errors::{bad, from_library};
 use gnp::Task;
 use gnprl::config::{ExperimentConfig, Preset, keys};
 use gnprl::faults::FaultSchedule;
+use gnprl::faults::FaultOrder;
 use gnprl::scenario::{Scenario, TestSetup};
 use gnprl::train::{Progress, TrainOptions, load_individual, train as train_run};
 use gnprl::wall::{self, WallTask};
@@ -38,7 +39,7 @@ type TestOutput<'py> = (
 /// `{label, faulty, mean_reward}`) and each episode's per-step rewards (`rewards.csv`), as
 /// `(rows, [(k, rewards), ...])`.
 #[pyfunction]
-#[pyo3(signature = (path, scenario, faults, length, learning, config, arena, seed))]
+#[pyo3(signature = (path, scenario, faults, length, learning, config, arena, seed, fault_order))]
 #[allow(clippy::too_many_arguments)]
 pub fn test<'py>(
     py: Python<'py>,
@@ -50,7 +51,9 @@ pub fn test<'py>(
     config: Option<PathBuf>,
     arena: Option<&str>,
     seed: u64,
+    fault_order: &str,
 ) -> PyResult<TestOutput<'py>> {
+    let order: FaultOrder = fault_order.parse().map_err(|e| bad("fault_order", e))?;
     let scenario = match faults {
         Some(text) => {
             let schedule: FaultSchedule = text.parse().map_err(|e| bad("faults", e))?;
@@ -71,7 +74,10 @@ pub fn test<'py>(
     };
     let setup = TestSetup::load(&path, config.as_deref(), arena)
         .map_err(|e| from_library(blame(&e, config.as_deref(), arena.is_some()), e))?;
-    let options = gnprl::scenario::TestOptions::learning(learning);
+    let options = gnprl::scenario::TestOptions {
+        order,
+        ..gnprl::scenario::TestOptions::learning(learning)
+    };
     let result = py.detach(|| setup.run(&scenario, &options, seed));
     let rows = result
         .rows

@@ -34,6 +34,9 @@ def test_a_custom_schedule_gives_the_command_lines_rows():
         (["--scenario", "sim1"], {"scenario": "sim1"}),
         (["--scenario", "sim2", "--seed", "7", "--no-learning"], {"scenario": "sim2", "seed": 7, "learning": False}),
         (["--faults", "200:3", "--length", "500", "--arena", "square"], {"faults": "200:3", "length": 500, "arena": "square"}),
+        (["--scenario", "sim1", "--fault-order", "mirror"], {"scenario": "sim1", "fault_order": "mirror"}),
+        (["--scenario", "sim2", "--fault-order", "matched"], {"scenario": "sim2", "fault_order": "matched"}),
+        (["--scenario", "sim1", "--fault-order", "usage"], {"scenario": "sim1", "fault_order": "usage"}),
     ],
 )
 def test_test_equals_the_command_line_run_now(tmp_path, flags, kwargs):
@@ -152,6 +155,8 @@ def test_an_exception_in_progress_stops_training_with_a_checkpoint(tmp_path):
         (lambda t: gnprl.test(RUN02 / "best.json", arena="nowhere"), "arena"),
         (lambda t: gnprl.test(RUN02 / "best.json", config=t / "none.toml"), "config"),
         (lambda t: gnprl.test(RUN02 / "best.json", seed=-1), "seed"),
+        (lambda t: gnprl.test(RUN02 / "best.json", fault_order="left"), "fault_order"),
+        (lambda t: gnprl.test(RUN02 / "best.json", fault_order=2), "fault_order"),
         (lambda t: gnprl.test(3), "path"),
         (lambda t: gnprl.load(t / "missing.json"), "path"),
         (lambda t: gnprl.load(None), "path"),
