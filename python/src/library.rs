@@ -7,8 +7,8 @@
 use crate::errors::{bad, from_library};
 use gnp::Task;
 use gnprl::config::{ExperimentConfig, Preset, keys};
-use gnprl::faults::FaultSchedule;
 use gnprl::faults::FaultOrder;
+use gnprl::faults::FaultSchedule;
 use gnprl::scenario::{Scenario, TestSetup};
 use gnprl::train::{Progress, TrainOptions, load_individual, train as train_run};
 use gnprl::wall::{self, WallTask};

@@ -4,47 +4,16 @@
 //! the figure measures the executor itself: ε-greedy choice, Sarsa update, branch following.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use gnp::{
-    ExecParams, GnpConfig, Library, ParamRange, Program, Task, evolution, run_episode, seed,
-};
+use gnp::{ExecParams, GnpConfig, Program, Task, evolution, run_episode, seed};
 use std::hint::black_box;
 
-/// A task whose judgments look at a counter and whose processings set it.
-#[derive(Clone)]
-struct Trivial {
-    library: Library,
-    state: i32,
-}
+#[path = "trivial/mod.rs"]
+mod trivial;
 
-impl Task for Trivial {
-    fn library(&self) -> &Library {
-        &self.library
-    }
-    fn reset(&mut self, seed: u64) {
-        self.state = seed as i32 & 0xff;
-    }
-    #[inline]
-    fn judge(&mut self, _agent: usize, function: usize, param: i32) -> usize {
-        self.state = self.state.wrapping_mul(1_103_515_245).wrapping_add(12_345);
-        usize::from(((self.state >> 16) & 0x3ff) + function as i32 >= param)
-    }
-    #[inline]
-    fn process(&mut self, _agent: usize, function: usize, param: i32) {
-        self.state ^= param << function;
-    }
-    #[inline]
-    fn end_step(&mut self, _agent: usize) -> f64 {
-        f64::from(self.state & 1)
-    }
-}
+use trivial::Trivial;
 
 fn bench(c: &mut Criterion) {
-    let library = Library::new(
-        vec![ParamRange::new(0, 1023); 8],
-        vec![ParamRange::new(-10, 10); 2],
-        2,
-    )
-    .unwrap();
+    let library = Trivial::new().library;
     let template = Trivial {
         library: library.clone(),
         state: 0,

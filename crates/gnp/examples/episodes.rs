@@ -6,37 +6,13 @@
 //! results alone. Run with `cargo run --release -p gnp --example episodes [EPISODES]` (default
 //! 100 per m, for m = 1, 2 and 5).
 
-use gnp::{ExecParams, GnpConfig, Library, ParamRange, Program, Task, run_episode, seed};
+use gnp::{ExecParams, GnpConfig, Program, Task, run_episode, seed};
 use std::hash::{DefaultHasher, Hash, Hasher};
 
-/// The benchmark's task: judgments look at a counter, processings set it.
-#[derive(Clone)]
-struct Trivial {
-    library: Library,
-    state: i32,
-}
+#[path = "../benches/trivial/mod.rs"]
+mod trivial;
 
-impl Task for Trivial {
-    fn library(&self) -> &Library {
-        &self.library
-    }
-    fn reset(&mut self, seed: u64) {
-        self.state = seed as i32 & 0xff;
-    }
-    #[inline]
-    fn judge(&mut self, _agent: usize, function: usize, param: i32) -> usize {
-        self.state = self.state.wrapping_mul(1_103_515_245).wrapping_add(12_345);
-        usize::from(((self.state >> 16) & 0x3ff) + function as i32 >= param)
-    }
-    #[inline]
-    fn process(&mut self, _agent: usize, function: usize, param: i32) {
-        self.state ^= param << function;
-    }
-    #[inline]
-    fn end_step(&mut self, _agent: usize) -> f64 {
-        f64::from(self.state & 1)
-    }
-}
+use trivial::Trivial;
 
 fn main() {
     let episodes: u64 = match std::env::args().nth(1) {
@@ -49,12 +25,7 @@ fn main() {
             }
         },
     };
-    let library = Library::new(
-        vec![ParamRange::new(0, 1023); 8],
-        vec![ParamRange::new(-10, 10); 2],
-        2,
-    )
-    .expect("a valid library");
+    let library = Trivial::new().library;
     let mut hasher = DefaultHasher::new();
     let mut transitions = 0u64;
     for m in [1u32, 2, 5] {

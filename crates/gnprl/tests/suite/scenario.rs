@@ -1,32 +1,29 @@
 //! Testing protocols: Simulation I and II rows, custom schedules, determinism.
 
 use super::tiny_config;
-use gnprl::scenario::{Scenario, TestOptions, rewards_csv, run_scenario};
+use gnprl::scenario::{Scenario, TestOptions, TestSetup, rewards_csv, run_scenario};
 use gnprl::train::{TrainOptions, train};
 use gnprl::{ExperimentConfig, load_arena};
 
-fn trained() -> (gnp::Program, ExperimentConfig) {
-    let mut c = tiny_config();
-    c.program.subnodes = 3;
+/// A tiny training run's best program (3 subnodes) with its configuration and arena, ready to test.
+fn trained() -> TestSetup {
+    let mut config = tiny_config();
+    config.program.subnodes = 3;
     let arena = load_arena("default").unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let outcome = train(&c, &arena, dir.path(), &TrainOptions::default()).unwrap();
-    (outcome.best, c)
+    let outcome = train(&config, &arena, dir.path(), &TrainOptions::default()).unwrap();
+    TestSetup {
+        program: outcome.best,
+        config,
+        arena,
+    }
 }
 
 #[test]
 fn simulation_one_reports_six_segment_means() {
-    let (best, c) = trained();
-    let arena = load_arena("default").unwrap();
-    let result = run_scenario(
-        &best,
-        &arena,
-        &c,
-        &Scenario::Sim1,
-        &TestOptions::learning(true),
-        4,
-    );
-    let segment = c.test.sim1_segment as usize;
+    let setup = trained();
+    let result = setup.run(&Scenario::Sim1, &TestOptions::learning(true), 4);
+    let segment = setup.config.test.sim1_segment as usize;
     assert_eq!(result.episodes.len(), 1);
     let trace = &result.episodes[0].trace;
     assert_eq!(trace.len(), 6 * segment);
@@ -50,18 +47,10 @@ fn simulation_one_reports_six_segment_means() {
 
 #[test]
 fn simulation_two_runs_five_episodes_with_faults_half_way() {
-    let (best, c) = trained();
-    let arena = load_arena("default").unwrap();
-    let result = run_scenario(
-        &best,
-        &arena,
-        &c,
-        &Scenario::Sim2,
-        &TestOptions::learning(true),
-        4,
-    );
+    let setup = trained();
+    let result = setup.run(&Scenario::Sim2, &TestOptions::learning(true), 4);
     assert_eq!(result.episodes.len(), 5);
-    let at = c.test.sim2_fault_at as usize;
+    let at = setup.config.test.sim2_fault_at as usize;
     for (k, e) in result.episodes.iter().enumerate() {
         assert_eq!(e.k as usize, k + 1);
         assert!(e.trace[..at].iter().all(|t| t.faults.is_empty()));
@@ -79,58 +68,21 @@ fn simulation_two_runs_five_episodes_with_faults_half_way() {
 
 #[test]
 fn a_test_is_deterministic_for_a_seed_and_learning_changes_q_only_when_on() {
-    let (best, c) = trained();
-    let arena = load_arena("default").unwrap();
-    let a = run_scenario(
-        &best,
-        &arena,
-        &c,
-        &Scenario::Sim1,
-        &TestOptions::learning(true),
-        9,
-    );
-    let b = run_scenario(
-        &best,
-        &arena,
-        &c,
-        &Scenario::Sim1,
-        &TestOptions::learning(true),
-        9,
-    );
+    let setup = trained();
+    let a = setup.run(&Scenario::Sim1, &TestOptions::learning(true), 9);
+    let b = setup.run(&Scenario::Sim1, &TestOptions::learning(true), 9);
     assert_eq!(rewards_csv(std::slice::from_ref(&a)), rewards_csv(&[b]));
-    let other = run_scenario(
-        &best,
-        &arena,
-        &c,
-        &Scenario::Sim1,
-        &TestOptions::learning(true),
-        10,
-    );
+    let other = setup.run(&Scenario::Sim1, &TestOptions::learning(true), 10);
     assert_ne!(rewards_csv(std::slice::from_ref(&a)), rewards_csv(&[other]));
-    let frozen = run_scenario(
-        &best,
-        &arena,
-        &c,
-        &Scenario::Sim1,
-        &TestOptions::learning(false),
-        9,
-    );
+    let frozen = setup.run(&Scenario::Sim1, &TestOptions::learning(false), 9);
     assert_eq!(frozen.episodes[0].trace.len(), a.episodes[0].trace.len());
 }
 
 #[test]
 fn custom_schedules_give_a_row_per_interval() {
-    let (best, c) = trained();
-    let arena = load_arena("default").unwrap();
+    let setup = trained();
     let scenario = Scenario::custom("100:2,250:5+6".parse().unwrap(), Some(400)).unwrap();
-    let result = run_scenario(
-        &best,
-        &arena,
-        &c,
-        &scenario,
-        &TestOptions::learning(true),
-        1,
-    );
+    let result = setup.run(&scenario, &TestOptions::learning(true), 1);
     let labels: Vec<&str> = result.rows.iter().map(|r| r.label.as_str()).collect();
     assert_eq!(
         labels,
@@ -320,7 +272,7 @@ fn the_mechanism_counts_failed_reads_and_switches() {
 /// defaults without either, the arena flag over both; a bad value names the file.
 #[test]
 fn a_test_setup_resolves_the_configuration_as_the_command_line_does() {
-    use gnprl::scenario::{TestSetup, test_config};
+    use gnprl::scenario::test_config;
     use std::path::Path;
     let run = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../docs/results/paper/runs/subnodes=3/run02");
