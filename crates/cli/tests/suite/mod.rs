@@ -34,6 +34,20 @@ pub fn committed_individual() -> PathBuf {
     workspace().join("docs/results/paper/runs/subnodes=3/run02/best.json")
 }
 
+/// `gnprl COMMAND --individual <the committed individual> --out OUT EXTRA...`.
+pub fn run_on_committed(command: &str, out: &Path, extra: &[&str]) -> (i32, String, String) {
+    let individual = committed_individual();
+    let mut args = vec![
+        command,
+        "--individual",
+        individual.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend(extra);
+    run_gnprl(&args)
+}
+
 /// The episode the commands show for `scenario` on the committed program, computed by the
 /// library as `gnprl test`, `trajectory`, `show` and `replay` run it by default: the
 /// configuration beside the individual, the paper's fault order, Sarsa on, seed 1.

@@ -3,7 +3,9 @@
 //! no script error, every step drawn when played to the end, the scrubber's pose at step k the
 //! pose `gnprl trajectory` draws at step k.
 
-use super::{committed_episode, committed_individual, run_gnprl, tool_available, workspace};
+use super::{
+    committed_episode, committed_individual, run_gnprl, run_on_committed, tool_available, workspace,
+};
 use gnprl::replay::{ReplayData, pose_text};
 use gnprl::scenario::Scenario;
 use std::path::{Path, PathBuf};
@@ -24,16 +26,7 @@ fn browser() -> PathBuf {
 }
 
 fn replay(out: &Path, extra: &[&str]) -> (i32, String, String) {
-    let individual = committed_individual();
-    let mut args = vec![
-        "replay",
-        "--individual",
-        individual.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    args.extend(extra);
-    run_gnprl(&args)
+    run_on_committed("replay", out, extra)
 }
 
 #[test]

@@ -2,22 +2,13 @@
 //! that Graphviz's own parser accepts (where `dot` is installed), an SVG with every node, and
 //! counts that add up to the episode's node executions, phase by phase.
 
-use super::{committed_episode, committed_individual, run_gnprl, tool_available};
+use super::{committed_episode, committed_individual, run_gnprl, run_on_committed, tool_available};
 use gnprl::scenario::{EpisodeRecord, Scenario};
 use std::path::Path;
 use std::process::Command;
 
 fn show(out: &Path, extra: &[&str]) -> (i32, String, String) {
-    let individual = committed_individual();
-    let mut args = vec![
-        "show",
-        "--individual",
-        individual.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    args.extend(extra);
-    run_gnprl(&args)
+    run_on_committed("show", out, extra)
 }
 
 /// Every node's visits per phase as drawn: the numbers after each `visits ` in `text`
