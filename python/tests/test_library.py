@@ -184,6 +184,9 @@ def test_ctrl_c_during_training_stops_after_the_generation_with_a_checkpoint(tmp
     import os
     import signal
 
+    # Python's own Ctrl-C handler, whatever the test was started with: a shell starts background
+    # jobs with SIGINT ignored, and then Python installs none.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
     try:
@@ -195,5 +198,6 @@ def test_ctrl_c_during_training_stops_after_the_generation_with_a_checkpoint(tmp
             )
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     checkpoint = json.loads((tmp_path / "r" / "checkpoint.json").read_text())
     assert 0 < checkpoint["generation"] < 100_000

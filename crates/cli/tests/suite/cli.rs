@@ -3,17 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn gnprl(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gnprl"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use super::run_gnprl as gnprl;
 
 #[test]
 fn sense_prints_eight_integers() {
