@@ -89,14 +89,7 @@ pub fn arena_command(cmd: ArenaCommand) -> anyhow::Result<()> {
             let rays = (0..khepera::SENSOR_COUNT)
                 .map(|i| {
                     let ray = world.sensor_ray(i);
-                    let length = ray.hit.unwrap_or(range);
-                    (
-                        ray.origin,
-                        [
-                            ray.origin[0] + ray.direction[0] * length,
-                            ray.origin[1] + ray.direction[1] * length,
-                        ],
-                    )
+                    (ray.origin, ray.point_at(ray.hit.unwrap_or(range)))
                 })
                 .collect();
             let picture = gnprl_plot::ArenaPicture {

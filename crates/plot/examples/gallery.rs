@@ -121,14 +121,7 @@ fn drive(arena_: &Arena, steps: usize) -> ArenaPicture<'_> {
     let rays = (0..SENSOR_COUNT)
         .map(|i| {
             let ray = world.sensor_ray(i);
-            let d = ray.hit.unwrap_or(range);
-            (
-                ray.origin,
-                [
-                    ray.origin[0] + ray.direction[0] * d,
-                    ray.origin[1] + ray.direction[1] * d,
-                ],
-            )
+            (ray.origin, ray.point_at(ray.hit.unwrap_or(range)))
         })
         .collect();
     ArenaPicture {

@@ -268,12 +268,7 @@ impl Simulator {
                 .filter(|&i| !faults.contains(i))
                 .map(|i| {
                     let ray = world.sensor_ray(i);
-                    let length = ray.hit.unwrap_or(0.0);
-                    let end = [
-                        ray.origin[0] + ray.direction[0] * length,
-                        ray.origin[1] + ray.direction[1] * length,
-                    ];
-                    (ray.origin, end)
+                    (ray.origin, ray.point_at(ray.hit.unwrap_or(0.0)))
                 })
                 .collect();
             let title = if faults.is_empty() {

@@ -100,6 +100,17 @@ pub struct SensorRay {
     pub hit: Option<f64>,
 }
 
+impl SensorRay {
+    /// The point `distance` metres along the ray (`ray.point_at(ray.hit.unwrap_or(range))` is
+    /// where a picture ends it).
+    pub fn point_at(&self, distance: f64) -> [f64; 2] {
+        [
+            self.origin[0] + self.direction[0] * distance,
+            self.origin[1] + self.direction[1] * distance,
+        ]
+    }
+}
+
 /// Simulation parameters a world reads in its hot paths.
 #[derive(Clone, Copy, Debug)]
 struct Params {

@@ -91,13 +91,19 @@ fn table_markdown(
     s
 }
 
-/// Table 3 (Simulation I) in `order`.
-pub fn table3(summary: &ExperimentSummary, order: FaultOrder) -> String {
-    let paper = if order.is_paper() {
+/// What a table's caption adds when it shows the published values: only the paper's order has
+/// them.
+fn published_note(order: FaultOrder) -> &'static str {
+    if order.is_paper() {
         "; the paper's value in parentheses"
     } else {
         ""
-    };
+    }
+}
+
+/// Table 3 (Simulation I) in `order`.
+pub fn table3(summary: &ExperimentSummary, order: FaultOrder) -> String {
+    let paper = published_note(order);
     table_markdown(
         summary,
         &Scenario::Sim1,
@@ -115,11 +121,7 @@ pub fn table3(summary: &ExperimentSummary, order: FaultOrder) -> String {
 
 /// Table 4 (Simulation II) in `order`.
 pub fn table4(summary: &ExperimentSummary, order: FaultOrder) -> String {
-    let paper = if order.is_paper() {
-        "; the paper's value in parentheses"
-    } else {
-        ""
-    };
+    let paper = published_note(order);
     table_markdown(
         summary,
         &Scenario::Sim2,
