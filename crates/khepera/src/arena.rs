@@ -106,6 +106,16 @@ pub enum ArenaError {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// A spec that names neither a built-in arena nor an existing file (see
+    /// [`Arena::by_name_or_path`]).
+    #[error(
+        "arena \"{spec}\": not a built-in arena ({}) and no file of that name",
+        Arena::builtin_names().join(", ")
+    )]
+    NotFound {
+        /// The name or path as given.
+        spec: String,
+    },
     /// `name` is empty.
     #[error("arena name must not be empty")]
     EmptyName,
@@ -279,10 +289,18 @@ impl Arena {
     }
 
     /// A built-in arena by name if `spec` is one of [`Arena::builtin_names`], else the file at path `spec`.
+    ///
+    /// A `spec` that is neither (nothing exists at that path) is
+    /// [`ArenaError::NotFound`]; a file that exists but cannot be read is [`ArenaError::Io`].
     pub fn by_name_or_path(spec: &str) -> Result<Arena, ArenaError> {
         match Arena::builtin(spec) {
             Some(arena) => Ok(arena),
-            None => Arena::load(Path::new(spec)),
+            None => Arena::load(Path::new(spec)).map_err(|e| match e {
+                ArenaError::Io { source, .. } if is_missing(&source) => ArenaError::NotFound {
+                    spec: spec.to_string(),
+                },
+                e => e,
+            }),
         }
     }
 
@@ -466,6 +484,15 @@ impl Arena {
         );
         s
     }
+}
+
+/// Whether a read failed because no file exists at the path (nothing there, or a part of the path
+/// that is not a directory), rather than because an existing file could not be read.
+fn is_missing(error: &std::io::Error) -> bool {
+    matches!(
+        error.kind(),
+        std::io::ErrorKind::NotFound | std::io::ErrorKind::NotADirectory
+    )
 }
 
 /// A finite coordinate within ±[`MAX_COORDINATE`].

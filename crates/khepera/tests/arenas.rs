@@ -1,7 +1,7 @@
 //! Arena files: malformed ones each give their own clear error; the built-in arenas load,
 //! validate and round-trip through TOML.
 
-use khepera::{Arena, Pose, World};
+use khepera::{Arena, ArenaError, Pose, World};
 
 use crate::config;
 
@@ -215,12 +215,15 @@ fn with_start_validates_the_new_pose() {
 
 #[test]
 fn loading_by_path_reports_a_missing_file() {
-    let e = Arena::by_name_or_path("/nonexistent/arena.toml")
-        .unwrap_err()
-        .to_string();
+    let e = Arena::by_name_or_path("/nonexistent/arena.toml").unwrap_err();
     assert!(
-        e.contains("cannot read arena file /nonexistent/arena.toml"),
-        "{e}"
+        matches!(&e, ArenaError::NotFound { spec } if spec == "/nonexistent/arena.toml"),
+        "{e:?}"
+    );
+    assert_eq!(
+        e.to_string(),
+        "arena \"/nonexistent/arena.toml\": not a built-in arena (default, square, maze) and no \
+         file of that name"
     );
     let dir = std::env::temp_dir().join(format!("khepera-arena-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -229,4 +232,46 @@ fn loading_by_path_reports_a_missing_file() {
     let loaded = Arena::by_name_or_path(path.to_str().unwrap()).unwrap();
     assert_eq!(loaded, Arena::builtin("square").unwrap());
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_unknown_arena_name_lists_the_built_in_ones() {
+    let e = Arena::by_name_or_path("nope").unwrap_err();
+    assert!(
+        matches!(&e, ArenaError::NotFound { spec } if spec == "nope"),
+        "{e:?}"
+    );
+    let message = e.to_string();
+    assert_eq!(
+        message,
+        "arena \"nope\": not a built-in arena (default, square, maze) and no file of that name"
+    );
+    for name in Arena::builtin_names() {
+        assert!(message.contains(name), "{message}");
+    }
+    // A path through a file, as if it were a directory, names no file either.
+    let file = std::env::temp_dir().join(format!("khepera-not-a-dir-{}", std::process::id()));
+    std::fs::write(&file, "").unwrap();
+    let spec = file.join("arena.toml");
+    let e = Arena::by_name_or_path(spec.to_str().unwrap()).unwrap_err();
+    std::fs::remove_file(&file).unwrap();
+    assert!(matches!(e, ArenaError::NotFound { .. }), "{e:?}");
+}
+
+#[test]
+fn an_existing_file_that_cannot_be_read_is_still_an_io_error() {
+    // A directory exists but cannot be read as a file.
+    let dir = std::env::temp_dir().join(format!("khepera-arena-dir-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let e = Arena::by_name_or_path(dir.to_str().unwrap()).unwrap_err();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(
+        matches!(&e, ArenaError::Io { path, .. } if *path == dir),
+        "{e:?}"
+    );
+    assert!(
+        e.to_string()
+            .starts_with(&format!("cannot read arena file {}: ", dir.display())),
+        "{e}"
+    );
 }

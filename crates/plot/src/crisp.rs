@@ -10,22 +10,13 @@
 //! Anchors follow the SVG backend's intent: `Top` puts the cap height at the anchor, `Center`
 //! centres the cap height on it, `Bottom` keeps descenders above it.
 
-use std::sync::OnceLock;
-
-use ab_glyph::{Font as _, FontRef, ScaleFont as _, point};
+use ab_glyph::{Font as _, ScaleFont as _, point};
 use plotters_backend::text_anchor::{HPos, VPos};
 use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
 };
 
-use crate::output::FONT_BYTES;
-
-/// The embedded font, parsed once.
-pub(crate) fn font() -> Option<&'static FontRef<'static>> {
-    static FONT: OnceLock<Option<FontRef<'static>>> = OnceLock::new();
-    FONT.get_or_init(|| FontRef::try_from_slice(FONT_BYTES).ok())
-        .as_ref()
-}
+use crate::font::font;
 
 /// `B` with text drawn by this module.
 pub(crate) struct CrispText<B>(pub B);

@@ -33,8 +33,9 @@
 //! - `arena`: [`ArenaPicture`], [`arena`]; capsules, discs, the equal-aspect frame.
 //! - `diagram`: [`Diagram`], [`diagram`], [`diagram_svg`], [`text_width`]; its own SVG writer.
 //! - `style`: [`PALETTE`], text sizes that scale with the picture, tick labels.
-//! - `output`: extension to format, in-memory rendering (and RGB bytes), the atomic write, font
-//!   registration.
+//! - `output`: extension to format, in-memory rendering (and RGB bytes), the atomic write.
+//! - `font`: the embedded font: its bytes and family name, its registration with plotters, its
+//!   parse for `ab_glyph`.
 //! - `crisp`: a bitmap backend wrapper drawing evenly spaced PNG text.
 //! - `error`: [`PlotError`].
 
@@ -45,6 +46,7 @@ mod chart;
 mod crisp;
 mod diagram;
 mod error;
+mod font;
 mod output;
 mod style;
 

@@ -1,34 +1,21 @@
-//! From a drawing to a file: the format chosen by the extension, the embedded font, rendering in
-//! memory (also returned as RGB bytes, for callers that show a picture without a file) and the atomic write (through `gnprl_io`: a temporary file unique to the write, then a
-//! rename).
+//! From a drawing to a file: the format chosen by the extension, the embedded font (from `font`)
+//! registered before drawing, rendering in memory (also returned as RGB bytes, for callers that
+//! show a picture without a file) and the atomic write (through `gnprl_io`: a temporary file unique
+//! to the write, then a rename).
 //!
 //! Invariant: nothing is written to disk before the whole picture has been rendered and encoded, and
 //! a failed write removes its temporary file.
 
 use std::path::Path;
-use std::sync::OnceLock;
 
 use image::ImageEncoder as _;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 
 use crate::PlotError;
 use crate::crisp::CrispText;
-
-/// DejaVu Sans (license in `assets/LICENSE-DejaVu.txt`), registered as the family `"sans-serif"`.
-pub(crate) const FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-
-/// The font family every text in this crate uses.
-pub(crate) const FONT: &str = "sans-serif";
-
-/// Registers the embedded font with plotters once per process; false if the font did not parse.
-fn font_registered() -> bool {
-    static REGISTERED: OnceLock<bool> = OnceLock::new();
-    *REGISTERED
-        .get_or_init(|| plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok())
-}
+use crate::font::font_registered;
 
 /// The result of drawing on any plotters backend.
 pub(crate) type DrawResult<DB> =
@@ -214,10 +201,5 @@ mod tests {
             let err = Format::of(Path::new(bad)).unwrap_err();
             assert!(err.to_string().contains(bad), "{err}");
         }
-    }
-
-    #[test]
-    fn embedded_font_loads() {
-        assert!(font_registered());
     }
 }

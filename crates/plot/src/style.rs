@@ -8,7 +8,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::output::FONT;
+use crate::font::FONT;
 
 /// The Okabe-Ito palette as `[r, g, b]`, reordered so the first colours read best on white: blue,
 /// vermillion, bluish green, reddish purple, orange, sky blue, black, yellow. Series `i` of a line

@@ -21,58 +21,13 @@
 //!
 //! Invariants: no two of {tile, hole, agent, wall/obstacle} share a cell; the number of tiles left
 //! equals the number of holes left (each drop removes one of each).
+//!
+//! [`Heading`] and [`Relative`] live in `direction.rs`, which the layouts use too; they are
+//! re-exported here.
 
+pub use crate::direction::{Heading, Relative};
 use crate::layout::Layout;
 use serde::{Deserialize, Serialize};
-
-/// A compass heading; north is row `y − 1`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Heading {
-    North,
-    East,
-    South,
-    West,
-}
-
-impl Heading {
-    /// Clockwise from north.
-    pub const ALL: [Heading; 4] = [Heading::North, Heading::East, Heading::South, Heading::West];
-
-    /// The unit offset `(dx, dy)` of one cell ahead.
-    pub fn offset(self) -> (i32, i32) {
-        match self {
-            Heading::North => (0, -1),
-            Heading::East => (1, 0),
-            Heading::South => (0, 1),
-            Heading::West => (-1, 0),
-        }
-    }
-
-    /// 90° clockwise.
-    pub fn right(self) -> Heading {
-        Heading::ALL[(self as usize + 1) % 4]
-    }
-
-    /// 90° counter-clockwise.
-    pub fn left(self) -> Heading {
-        Heading::ALL[(self as usize + 3) % 4]
-    }
-
-    pub fn back(self) -> Heading {
-        Heading::ALL[(self as usize + 2) % 4]
-    }
-
-    /// The compass heading of `relative` seen from this heading (`Nothing` stays this heading).
-    pub fn turn(self, relative: Relative) -> Heading {
-        match relative {
-            Relative::Forward | Relative::Nothing => self,
-            Relative::Backward => self.back(),
-            Relative::Left => self.left(),
-            Relative::Right => self.right(),
-        }
-    }
-}
 
 /// What a cell holds, as a judgment sees it. The discriminant is the judgment's branch.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -83,27 +38,6 @@ pub enum Cell {
     Tile = 2,
     Hole = 3,
     Agent = 4,
-}
-
-/// A direction relative to an agent's heading. The discriminant is the judgment's branch.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Relative {
-    Forward = 0,
-    Backward = 1,
-    Left = 2,
-    Right = 3,
-    /// No such object (e.g. no tile left).
-    Nothing = 4,
-}
-
-impl Relative {
-    /// The four directions a cell can lie in, in branch order.
-    pub const SIDES: [Relative; 4] = [
-        Relative::Forward,
-        Relative::Backward,
-        Relative::Left,
-        Relative::Right,
-    ];
 }
 
 /// An agent's place and heading.

@@ -18,7 +18,7 @@
 //! cell lies inside the wall, no two entries share a cell, there are as many tiles as holes (at most
 //! 16 each) and 1..=16 agents. Errors name the file and the entry at fault (`tiles[1]`).
 
-use crate::grid::Heading;
+use crate::direction::Heading;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;

@@ -30,6 +30,7 @@
 //! fitness terms in [`task`], the layout format and random generator in [`layout`], the
 //! experiment's sizes and parameters in [`experiment`].
 
+mod direction;
 pub mod experiment;
 pub mod grid;
 pub mod layout;

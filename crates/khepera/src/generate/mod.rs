@@ -24,8 +24,9 @@
 //! - `mod.rs`: what both generators share: the counter-based random generator, the start
 //!   headings and clearances, walls in millimetres.
 //! - `maze.rs`: [`maze_room`].
-//! - `room.rs`: [`generate`] and its [`GenerateOptions`]: the start, then the clutter placed
-//!   piece by piece.
+//! - `options.rs`: [`GenerateOptions`] with their limits and validation, and the room's width and
+//!   outline cell in millimetres that both `outline.rs` and `room.rs` use.
+//! - `room.rs`: [`generate`]: the start, then the clutter placed piece by piece.
 //! - `outline.rs`: a random room's outer wall, a rectilinear polygon on a lattice of cells, and
 //!   the random positions drawn in it.
 
@@ -33,11 +34,13 @@ use crate::arena::Wall;
 use crate::noise::{GAMMA, mix64};
 
 mod maze;
+mod options;
 mod outline;
 mod room;
 
 pub use maze::{MAX_MAZE_WALLS, MAZE_CELL, maze_room};
-pub use room::{GENERATED_SIZE, GenerateOptions, MAX_CLUTTER, MIN_GAP_RANGE, generate};
+pub use options::{GENERATED_SIZE, GenerateOptions, MAX_CLUTTER, MIN_GAP_RANGE};
+pub use room::generate;
 
 /// Wall thickness of every generated wall, millimetres.
 const THICKNESS_MM: i64 = 10;

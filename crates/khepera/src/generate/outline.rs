@@ -14,7 +14,7 @@ use crate::BODY_RADIUS;
 use crate::arena::Wall;
 use crate::geometry::{Shape, Vec2, segment_segment_distance};
 
-use super::room::{GenerateOptions, outline_cell_mm, size_mm};
+use super::options::{GenerateOptions, outline_cell_mm, size_mm};
 use super::{HEADINGS, Rng, START_AHEAD, START_CLEARANCE, metres, wall_mm};
 
 /// A random room's outline: on an `n × n` lattice of cells `cell` millimetres wide, column `i`

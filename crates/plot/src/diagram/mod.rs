@@ -28,7 +28,7 @@ use std::path::Path;
 use ab_glyph::{Font as _, ScaleFont as _};
 
 use crate::PlotError;
-use crate::crisp::font;
+use crate::font::font;
 use crate::output::render_own_svg;
 
 pub use svg::diagram_svg;
