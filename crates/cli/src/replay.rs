@@ -22,9 +22,9 @@ pub fn command(args: ReplayArgs) -> anyhow::Result<()> {
     let episode =
         replay::shown_episode(&run.result).ok_or_else(|| anyhow!("the scenario ran no episode"))?;
     let title = format!(
-        "{}: {} subnodes",
+        "{}: {}",
         args.episode.individual.display(),
-        run.program.subnodes()
+        run.config.program.subnodes.phrase()
     );
     let mut data = replay::replay_of(&run.program, &run.arena, &run.config, episode, &title);
     data.subtitle = replay::test_subtitle(

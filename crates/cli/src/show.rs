@@ -24,7 +24,7 @@ pub fn command(args: ShowArgs) -> anyhow::Result<()> {
     let name = args.episode.individual.display().to_string();
     if !args.episode.names_a_scenario() {
         let program = train::load_individual(&args.episode.individual)?;
-        let title = format!("{name}: {}", shape(&program));
+        let title = format!("{name}: {}", shape(&program, None));
         graph::write_graph(&args.out, &program, None, &title)?;
         println!("wrote {} (the program, no counts)", args.out.display());
         return Ok(());
@@ -39,7 +39,7 @@ pub fn command(args: ShowArgs) -> anyhow::Result<()> {
     };
     let title = format!(
         "{name}: {}; node executions in {test} ({} steps)",
-        shape(&run.program),
+        shape(&run.program, Some(run.config.program.subnodes)),
         episode.trace.len()
     );
     graph::write_graph(&args.out, &run.program, Some(&usage), &title)?;
@@ -48,13 +48,19 @@ pub fn command(args: ShowArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// "8 judgment and 6 processing nodes × 3 subnodes".
-fn shape(program: &gnp::Program) -> String {
+/// "8 judgment and 6 processing nodes × 3 subnodes", and "(adaptive)" for a program that its
+/// configuration runs with adaptive subnodes.
+fn shape(program: &gnp::Program, subnodes: Option<gnprl::Subnodes>) -> String {
     format!(
-        "{} judgment and {} processing nodes × {} subnodes",
+        "{} judgment and {} processing nodes × {} subnodes{}",
         program.judgment_nodes(),
         program.processing_nodes(),
-        program.subnodes()
+        program.subnodes(),
+        if subnodes.is_some_and(|s| s.is_adaptive()) {
+            " (adaptive)"
+        } else {
+            ""
+        }
     )
 }
 

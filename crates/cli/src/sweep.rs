@@ -42,6 +42,12 @@ pub enum SweepCommand {
         #[command(flatten)]
         lease: LeaseArg,
     },
+    /// Rewrite a sweep directory written by an earlier gnprl in this version's form (plan.json, every run's config.toml and summary.json: an adaptive program as subnodes = "adaptive"). Form only: finished runs stay finished, results do not change. Not needed to read an old directory, which reads as it is
+    Upgrade {
+        /// The sweep directory
+        #[arg(long, value_name = "DIR")]
+        dir: PathBuf,
+    },
 }
 
 #[derive(Args)]
@@ -83,7 +89,28 @@ pub fn command(cmd: SweepCommand) -> anyhow::Result<()> {
         SweepCommand::Run(args) => run(args),
         SweepCommand::Merge { dir, allow_missing } => merge(dir, allow_missing),
         SweepCommand::Status { dir, lease } => status(dir, lease.duration()),
+        SweepCommand::Upgrade { dir } => upgrade(dir),
     }
+}
+
+fn upgrade(dir: PathBuf) -> anyhow::Result<()> {
+    let upgraded = sweep::upgrade(&dir)?;
+    if upgraded.changed() {
+        println!(
+            "upgraded {}: plan.json {}, {} configuration files and {} run summaries rewritten",
+            dir.display(),
+            if upgraded.plan {
+                "rewritten"
+            } else {
+                "unchanged"
+            },
+            upgraded.configs,
+            upgraded.summaries
+        );
+    } else {
+        println!("{} is already in this version's form", dir.display());
+    }
+    Ok(())
 }
 
 fn plan(spec_path: PathBuf, out: PathBuf) -> anyhow::Result<()> {

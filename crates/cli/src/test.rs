@@ -4,7 +4,6 @@
 use crate::args::EpisodeArgs;
 use anyhow::{Context, anyhow};
 use clap::Args;
-use gnprl::config::Subnodes;
 use gnprl::scenario::{Scenario, rewards_csv};
 use gnprl::{Error, replay, trajectory};
 use std::path::PathBuf;
@@ -54,7 +53,7 @@ pub fn test_command(args: TestArgs) -> anyhow::Result<()> {
     println!(
         "{title} — {} with {}, Sarsa {}, arena {}{order}",
         args.episode.individual.display(),
-        Subnodes::Fixed(episode.program.subnodes()).phrase(),
+        episode.config.program.subnodes.phrase(),
         if args.episode.no_learning {
             "off"
         } else {
@@ -80,8 +79,8 @@ pub fn trajectory_command(args: TrajectoryArgs) -> anyhow::Result<()> {
         replay::shown_episode(&run.result).ok_or_else(|| anyhow!("the scenario ran no episode"))?;
     let mean = episode.rewards().sum::<f64>() / episode.trace.len().max(1) as f64;
     let title = format!(
-        "{} subnodes, {} ({} steps, mean reward {mean:.3})",
-        run.program.subnodes(),
+        "{}, {} ({} steps, mean reward {mean:.3})",
+        run.config.program.subnodes.phrase(),
         match &run.result.scenario {
             Scenario::Sim1 => "Simulation I".to_string(),
             Scenario::Sim2 => "Simulation II, 5 faults".to_string(),

@@ -38,7 +38,7 @@ pub fn command(args: TrainArgs) -> anyhow::Result<()> {
     let mut config = layered(&ExperimentConfig::default(), file.as_deref())?;
     args.overrides.apply(&mut config);
     if let Some(m) = args.subnodes {
-        m.apply(&mut config);
+        config.program.subnodes = m;
     }
     if let Some(k) = args.checkpoint_every {
         config.run.checkpoint_every = k;

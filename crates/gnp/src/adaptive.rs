@@ -1,6 +1,7 @@
 //! Choosing the number of subnodes automatically (beyond the paper; docs/ADAPTIVE.md).
 //!
-//! Every node carries `m_max` subnodes (`program.subnodes`), of which only the first `m_active`
+//! Every node of a program with `program.subnodes = "adaptive"` carries `m_max` subnodes
+//! ([`crate::Subnodes::ADAPTIVE_PER_NODE`]), of which only the first `m_active`
 //! are selectable. A [`TroubleDetector`] watches the step rewards: a fast moving average falling
 //! well below a slow baseline is *trouble*; then all `m_max` alternatives become selectable, the
 //! newly selectable ones get an optimistic Q (the node's best active Q) so that they are tried,
@@ -8,17 +9,16 @@
 //! program has *recovered*: each node keeps its `base` most valuable subnodes (highest Q, moved to
 //! the front) and the rest are retired again.
 //!
-//! Invariants: the detector sees only rewards (no task knowledge); with `enabled = false` nothing
-//! here runs and execution is exactly the paper's.
+//! Invariants: the detector sees only rewards (no task knowledge); for a program of a fixed
+//! number of subnodes nothing here runs and execution is exactly the paper's.
 
 use serde::{Deserialize, Serialize};
 
-/// Parameters of the mechanism. Defaults are documented in docs/ADAPTIVE.md.
+/// Parameters of the mechanism, used when `program.subnodes = "adaptive"`. Defaults are
+/// documented in docs/ADAPTIVE.md.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AdaptiveConfig {
-    /// Turn the mechanism on. Default false (the paper's fixed number of subnodes).
-    pub enabled: bool,
     /// Subnodes selectable in normal times. Default 2 (the paper's best with no fault).
     pub base_subnodes: u32,
     /// Steps of the fast moving average (exponential, rate 1/fast_window). Default 50.
@@ -48,7 +48,6 @@ pub struct AdaptiveConfig {
 impl Default for AdaptiveConfig {
     fn default() -> Self {
         AdaptiveConfig {
-            enabled: false,
             base_subnodes: 2,
             fast_window: 50,
             slow_window: 300,
@@ -65,17 +64,17 @@ impl Default for AdaptiveConfig {
 }
 
 impl AdaptiveConfig {
-    /// Checks the values (only meaningful when enabled); `subnodes` is `program.subnodes`.
+    /// Checks the values of an adaptive program's configuration; `subnodes` is how many
+    /// subnodes each of its nodes carries.
     pub fn validate(&self, subnodes: u32) -> Result<(), crate::ConfigError> {
         use crate::ConfigError as E;
-        if !self.enabled {
-            return Ok(());
-        }
         if self.base_subnodes == 0 || self.base_subnodes >= subnodes {
             return Err(E::new(
                 "adaptive.base_subnodes",
                 self.base_subnodes,
-                format!("expected 1..{subnodes} (fewer than program.subnodes = {subnodes})"),
+                format!(
+                    "expected 1..{subnodes} (fewer than the {subnodes} subnodes of an adaptive program's node)"
+                ),
             ));
         }
         for (key, v) in [

@@ -4,6 +4,7 @@
 //! (`deny_unknown_fields`) and missing keys taking their default. A configuration is only used after
 //! [`GnpConfig::validate`] accepted it; its errors name the key and the value.
 
+use crate::Subnodes;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -47,8 +48,9 @@ pub struct ProgramConfig {
     pub judgment_nodes: u32,
     /// Processing nodes. Paper: 6.
     pub processing_nodes: u32,
-    /// Subnodes per macro node, `m`. 1 is standard GNP (SGNP); the paper compares 1..=5. Default 2.
-    pub subnodes: u32,
+    /// Subnodes per macro node, `m` (a number; 1 is standard GNP, SGNP; the paper compares
+    /// 1..=5), or `"adaptive"` ([`crate::adaptive`]). Default 2.
+    pub subnodes: Subnodes,
 }
 
 impl Default for ProgramConfig {
@@ -56,7 +58,7 @@ impl Default for ProgramConfig {
         ProgramConfig {
             judgment_nodes: 8,
             processing_nodes: 6,
-            subnodes: 2,
+            subnodes: Subnodes::Fixed(2),
         }
     }
 }
@@ -208,11 +210,11 @@ impl GnpConfig {
                 "expected at most 65535 nodes",
             ));
         }
-        if !(1..=64).contains(&p.subnodes) {
+        if !(1..=Subnodes::MAX).contains(&p.subnodes.per_node()) {
             return Err(ConfigError::new(
                 "program.subnodes",
                 p.subnodes,
-                "expected 1..=64",
+                "expected 1..=64 or \"adaptive\"",
             ));
         }
         let t = &self.timing;
@@ -278,7 +280,9 @@ impl GnpConfig {
         }
         unit_interval("evolution.crossover_rate", e.crossover_rate)?;
         unit_interval("evolution.mutation_rate", e.mutation_rate)?;
-        self.adaptive.validate(p.subnodes)?;
+        if p.subnodes.is_adaptive() {
+            self.adaptive.validate(p.subnodes.per_node())?;
+        }
         if self.episode.episodes == 0 {
             return Err(ConfigError::new(
                 "episode.episodes",
@@ -295,7 +299,7 @@ impl GnpConfig {
     /// The paper's Table 2 with `subnodes` subnodes per node.
     pub fn paper(subnodes: u32) -> Self {
         let mut config = GnpConfig::default();
-        config.program.subnodes = subnodes;
+        config.program.subnodes = Subnodes::Fixed(subnodes);
         config
     }
 }

@@ -35,6 +35,7 @@ mod exec;
 mod program;
 pub mod seed;
 mod serial;
+mod subnodes;
 mod task;
 
 pub use adaptive::{AdaptiveConfig, Signal, TroubleDetector};
@@ -46,4 +47,5 @@ pub use exec::{EpisodeObserver, EpisodeOutcome, ExecParams, NodeRecord, StepReco
 pub use program::{NodeId, NodeKind, Program, ProgramError};
 pub use seed::GnpRng;
 pub use serial::{FORMAT_VERSION, LoadError, ProgramDocument};
+pub use subnodes::{Subnodes, SubnodesError};
 pub use task::{Library, LibraryError, ParamRange, Task};

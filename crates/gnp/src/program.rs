@@ -96,10 +96,10 @@ impl Program {
     pub fn blank(config: &ProgramConfig, library: &Library) -> Program {
         let n = config.judgment_nodes + config.processing_nodes;
         assert!(
-            n >= 2 && config.subnodes >= 1,
+            n >= 2 && config.subnodes.per_node() >= 1,
             "ProgramConfig must be validated first"
         );
-        let subnodes = config.subnodes;
+        let subnodes = config.subnodes.per_node();
         let branches = library.branches() as u32;
         let total = (n * subnodes) as usize;
         let mut program = Program {
@@ -502,7 +502,7 @@ mod tests {
         let config = crate::ProgramConfig {
             judgment_nodes: 2,
             processing_nodes: 2,
-            subnodes: 2,
+            subnodes: crate::Subnodes::Fixed(2),
         };
         let range = crate::ParamRange { min: 0, max: 3 };
         let library = Library::new(vec![range], vec![range], 2).unwrap();

@@ -103,7 +103,8 @@ impl ProgramDocument {
         let config = crate::ProgramConfig {
             judgment_nodes: self.judgment_nodes,
             processing_nodes: self.processing_nodes,
-            subnodes: self.subnodes,
+            // The shape only: whether the program runs adaptively is its configuration's.
+            subnodes: crate::Subnodes::Fixed(self.subnodes),
         };
         let mut program = Program::blank(&config, library);
         program.start_next = self.start;

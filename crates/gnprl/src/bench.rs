@@ -114,7 +114,7 @@ pub fn simulator_steps_per_second(arena: &Arena, sensors: usize, budget: Duratio
 
 fn bench_config(subnodes: u32, population: u32, steps: u32) -> ExperimentConfig {
     let mut c = ExperimentConfig::default();
-    c.program.subnodes = subnodes;
+    c.program.subnodes = crate::config::Subnodes::Fixed(subnodes);
     c.set_population(population);
     c.episode.steps = steps;
     c

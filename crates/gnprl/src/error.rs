@@ -19,7 +19,7 @@ pub enum Error {
     Invalid(String),
     #[error("{path}: {message}")]
     InFile { path: String, message: String },
-    #[error("arena {spec}: {source}")]
+    #[error("{}", arena_message(spec, source))]
     Arena {
         spec: String,
         source: khepera::ArenaError,
@@ -108,3 +108,11 @@ impl Error {
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// An arena error with the spec in front, unless the error already names it.
+fn arena_message(spec: &str, source: &khepera::ArenaError) -> String {
+    match source {
+        khepera::ArenaError::NotFound { .. } => source.to_string(),
+        _ => format!("arena {spec}: {source}"),
+    }
+}

@@ -16,7 +16,7 @@
 //! `config.toml`, `generations.csv`, `best.json` and `summary.json` (written last) are its
 //! committed form, and resuming such a directory returns the run without training again.
 
-use crate::config::ExperimentConfig;
+use crate::config::{ExperimentConfig, Subnodes};
 use crate::error::{Error, Result};
 /// Loads an individual file (`best.json`); it lives with the task whose library it is read against.
 pub use crate::wall::load_individual;
@@ -62,7 +62,7 @@ pub struct Checkpoint {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrainSummary {
     pub seed: u64,
-    pub subnodes: u32,
+    pub subnodes: Subnodes,
     pub generations: u32,
     pub population: u32,
     pub arena: String,
@@ -322,7 +322,7 @@ pub fn train(
             let p = &config.program;
             if let Some(i) = population.iter().position(|x| {
                 (x.judgment_nodes(), x.processing_nodes(), x.subnodes())
-                    != (p.judgment_nodes, p.processing_nodes, p.subnodes)
+                    != (p.judgment_nodes, p.processing_nodes, p.subnodes.per_node())
             }) {
                 return Err(Error::InFile {
                     path: origin,
@@ -449,8 +449,11 @@ fn finished_without_checkpoint(
         path: path.display().to_string(),
         message,
     };
-    let summary: TrainSummary = serde_json::from_str(&gnprl_io::read_text(&summary_path)?)
+    let mut summary: TrainSummary = serde_json::from_str(&gnprl_io::read_text(&summary_path)?)
         .map_err(|e| in_file(&summary_path, format!("not a run summary: {e}")))?;
+    // Earlier versions wrote an adaptive run's per-node count (4) here; the configuration, just
+    // checked against config.toml, says which kind of program the run evolved.
+    summary.subnodes = config.program.subnodes;
     let csv_path = out.join("generations.csv");
     let history = parse_generations_csv(&gnprl_io::read_text(&csv_path)?)
         .map_err(|message| in_file(&csv_path, message))?;

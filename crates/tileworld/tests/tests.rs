@@ -346,7 +346,7 @@ mod fitness {
         config.program = ProgramConfig {
             judgment_nodes: 0,
             processing_nodes: 2,
-            subnodes: 1,
+            subnodes: gnp::Subnodes::Fixed(1),
         };
         config.timing = timing();
         config.episode.steps = EPISODE_STEPS;
@@ -418,7 +418,7 @@ mod fitness {
         config.program = ProgramConfig {
             judgment_nodes: 1,
             processing_nodes: 4,
-            subnodes: 1,
+            subnodes: gnp::Subnodes::Fixed(1),
         };
         config.timing = timing();
         config.episode.steps = EPISODE_STEPS;

@@ -32,7 +32,7 @@ fn individual_file(dir: &Path, name: &str, edit: impl Fn(&mut serde_json::Value)
     let config = gnp::ProgramConfig {
         judgment_nodes: 8,
         processing_nodes: 6,
-        subnodes: 2,
+        subnodes: gnp::Subnodes::Fixed(2),
     };
     let program = gnp::Program::random(&config, library, &mut gnp::seed::rng(1));
     let mut value: serde_json::Value = serde_json::from_str(&program.to_json_string()).unwrap();
@@ -202,7 +202,15 @@ fn bad_input_exits_with_code_2_and_a_clear_message() {
                 "--config".into(),
                 config("sub.toml", "[program]\nsubnodes = 0\n"),
             ],
-            "program.subnodes = 0",
+            "subnodes = 0\n  |            ^\n0 is not a number of subnodes (1..=64) or \"adaptive\"",
+        ),
+        (
+            vec!["arena".into(), "check".into(), "nope".into()],
+            "arena \"nope\": not a built-in arena (default, square, maze) and no file of that name",
+        ),
+        (
+            vec!["train".into(), "--arena".into(), "nope".into()],
+            "arena \"nope\": not a built-in arena (default, square, maze) and no file of that name",
         ),
         (
             vec!["train".into(), "--arena".into(), inside.clone()],
@@ -358,11 +366,11 @@ fn bad_input_exits_with_code_2_and_a_clear_message() {
     for (flags, expected) in [
         (
             ["--subnodes", "70"],
-            "program.subnodes = 70: expected 1..=64 (configuration GNP-RL 70sub",
+            "invalid value '70' for '--subnodes <LIST>': \"70\" is not a number of subnodes (1..=64) or \"adaptive\"",
         ),
         (
             ["--arena", "nowhere.toml"],
-            "arena nowhere.toml: cannot read",
+            "arena \"nowhere.toml\": not a built-in arena (default, square, maze) and no file of that name",
         ),
     ] {
         let mut args: Vec<String> = vec!["reproduce".into()];
@@ -472,9 +480,10 @@ fn generated_arenas_are_valid_and_a_function_of_their_seed() {
     assert!(err.contains("size") && err.contains("0.1"), "{err}");
 }
 
-/// Flags override the file, so a file is validated together with the flags, not before them:
-/// `[adaptive] enabled = true` is only valid with the 4 subnodes `-m adaptive` sets, and a
-/// population of 12 only with the operator counts `--population 12` rescales.
+/// Flags override the file, so a file is validated together with the flags, not before them: a
+/// population of 12 only with the operator counts `--population 12` rescales. An earlier
+/// version's adaptive file (`[adaptive] enabled = true`) still reads, the run's config.toml says
+/// `subnodes = "adaptive"`, and `gnprl test` calls its program adaptive (not "4 subnodes").
 #[test]
 fn a_config_file_valid_only_with_the_flags_is_accepted() {
     let dir = tempfile::tempdir().unwrap();
@@ -502,6 +511,23 @@ fn a_config_file_valid_only_with_the_flags_is_accepted() {
         assert_eq!(code, 0, "{args:?}: {err}");
         let written = std::fs::read_to_string(run.join("config.toml")).unwrap();
         assert!(written.contains("population = 12"), "{written}");
+        if flags[0] == "-m" {
+            assert!(written.contains("subnodes = \"adaptive\""), "{written}");
+            assert!(
+                !written.contains("enabled = true\nbase_subnodes"),
+                "{written}"
+            );
+            let best = run.join("best.json");
+            let (code, out, err) = gnprl(&[
+                "test",
+                "--individual",
+                best.to_str().unwrap(),
+                "--out",
+                run.join("test").to_str().unwrap(),
+            ]);
+            assert_eq!(code, 0, "{err}");
+            assert!(out.contains("with adaptive subnodes, Sarsa on"), "{out}");
+        }
     }
     // Without the flag that makes it valid, the same file is still refused, naming its key.
     let (code, _, err) = gnprl(&[

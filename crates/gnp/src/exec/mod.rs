@@ -35,8 +35,8 @@ pub struct ExecParams {
     pub learning: LearningConfig,
     /// Steps in the episode.
     pub steps: u32,
-    /// The automatic choice of the number of subnodes (off: the paper's fixed number).
-    pub adaptive: AdaptiveConfig,
+    /// The automatic choice of the number of subnodes (`None`: the paper's fixed number).
+    pub adaptive: Option<AdaptiveConfig>,
 }
 
 impl ExecParams {
@@ -45,7 +45,11 @@ impl ExecParams {
             timing: config.timing,
             learning: config.learning,
             steps: config.episode.steps,
-            adaptive: config.adaptive,
+            adaptive: config
+                .program
+                .subnodes
+                .is_adaptive()
+                .then_some(config.adaptive),
         }
     }
 }
@@ -264,10 +268,10 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
     };
     let agents = task.agents().max(1);
 
-    let adaptive = params.adaptive;
-    let mut detector = adaptive.enabled.then(|| TroubleDetector::new(adaptive));
+    let adaptive = params.adaptive.unwrap_or_default();
+    let mut detector = params.adaptive.map(TroubleDetector::new);
     let all = program.subnodes as usize;
-    let mut active = if adaptive.enabled {
+    let mut active = if params.adaptive.is_some() {
         (adaptive.base_subnodes as usize).clamp(1, all)
     } else {
         all

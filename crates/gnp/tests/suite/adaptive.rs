@@ -2,15 +2,19 @@
 
 use super::{Event, Script};
 use gnp::{
-    AdaptiveConfig, ExecParams, GnpConfig, NodeId, Program, ProgramConfig, Signal, TroubleDetector,
-    run_episode, seed,
+    AdaptiveConfig, ExecParams, GnpConfig, NodeId, Program, ProgramConfig, Signal, Subnodes,
+    TroubleDetector, run_episode, seed,
 };
 
 fn config() -> AdaptiveConfig {
-    AdaptiveConfig {
-        enabled: true,
-        ..AdaptiveConfig::default()
-    }
+    AdaptiveConfig::default()
+}
+
+/// The paper's configuration with adaptive subnodes.
+fn adaptive_gnp() -> GnpConfig {
+    let mut g = GnpConfig::paper(4);
+    g.program.subnodes = Subnodes::Adaptive;
+    g
 }
 
 /// Feeds `rewards` and returns the (1-based) steps at which each signal other than Steady came.
@@ -101,7 +105,7 @@ fn a_lasting_drop_becomes_the_new_baseline_after_patience() {
 
 #[test]
 fn bad_adaptive_values_are_rejected_naming_the_key() {
-    let mut g = GnpConfig::paper(4);
+    let mut g = adaptive_gnp();
     g.adaptive = AdaptiveConfig {
         base_subnodes: 4,
         ..config()
@@ -133,6 +137,10 @@ fn bad_adaptive_values_are_rejected_naming_the_key() {
             .contains("adaptive.trouble_drop = 1.5")
     );
     g.adaptive = config();
+    g.validate().unwrap();
+    // A fixed number of subnodes does not read the adaptive section.
+    g.program.subnodes = Subnodes::Fixed(4);
+    g.adaptive.base_subnodes = 4;
     g.validate().unwrap();
 }
 
@@ -166,7 +174,7 @@ fn the_executor_opens_the_alternatives_in_trouble_and_retires_them_after() {
     let shape = ProgramConfig {
         judgment_nodes: 0,
         processing_nodes: 2,
-        subnodes: 4,
+        subnodes: Subnodes::Fixed(4),
     };
     let mut p = Program::blank(&shape, &task.library);
     for s in 0..4 {
@@ -174,7 +182,7 @@ fn the_executor_opens_the_alternatives_in_trouble_and_retires_them_after() {
         p.set_subnode(NodeId(2), s, 0, 0, &[NodeId(1)]);
     }
     p.set_start_next(NodeId(1));
-    let mut gnp = GnpConfig::paper(4);
+    let mut gnp = adaptive_gnp();
     gnp.adaptive = AdaptiveConfig {
         epsilon_boost: 0.5,
         ..config()

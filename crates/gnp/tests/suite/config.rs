@@ -69,7 +69,19 @@ fn bad_values_are_rejected_naming_the_key() {
         "[evolution]\ntournament = 601\n",
         "evolution.tournament = 601",
     );
-    check("[program]\nsubnodes = 0\n", "program.subnodes = 0");
+    check(
+        "[program]\nsubnodes = 0\n",
+        "subnodes = 0\n  |            ^\n0 is not a number of subnodes",
+    );
+    check(
+        "[program]\nsubnodes = \"many\"\n",
+        "\"many\" is not a number of subnodes (1..=64) or \"adaptive\"",
+    );
+    // An adaptive program's base must leave alternatives to open.
+    check(
+        "[program]\nsubnodes = \"adaptive\"\n[adaptive]\nbase_subnodes = 4\n",
+        "adaptive.base_subnodes = 4",
+    );
     check(
         "[timing]\njudgment_delay = 0\n",
         "timing.judgment_delay = 0",
@@ -82,7 +94,7 @@ fn bad_values_are_rejected_naming_the_key() {
 #[test]
 fn partial_files_keep_the_other_defaults() {
     let c: GnpConfig = toml::from_str("[program]\nsubnodes = 4\n").unwrap();
-    assert_eq!(c.program.subnodes, 4);
+    assert_eq!(c.program.subnodes, gnp::Subnodes::Fixed(4));
     assert_eq!(c.program.judgment_nodes, 8);
     assert_eq!(c.learning.alpha, 0.9);
     let text = toml::to_string(&c).unwrap();

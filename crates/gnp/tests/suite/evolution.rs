@@ -132,7 +132,7 @@ proptest! {
     ) {
         prop_assume!(judgment_nodes + processing_nodes >= 2);
         let library = arbitrary_library(branches, judgments, processings);
-        let shape = ProgramConfig { judgment_nodes, processing_nodes, subnodes };
+        let shape = ProgramConfig { judgment_nodes, processing_nodes, subnodes: gnp::Subnodes::Fixed(subnodes) };
         let a = Program::random(&shape, &library, &mut seed::rng(s));
         let b = Program::random(&shape, &library, &mut seed::rng(s ^ 1));
         a.validate(&library).unwrap();

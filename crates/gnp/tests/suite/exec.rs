@@ -11,7 +11,7 @@ fn shape(judgment_nodes: u32, processing_nodes: u32, subnodes: u32) -> ProgramCo
     ProgramConfig {
         judgment_nodes,
         processing_nodes,
-        subnodes,
+        subnodes: gnp::Subnodes::Fixed(subnodes),
     }
 }
 

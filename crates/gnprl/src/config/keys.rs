@@ -80,9 +80,12 @@ impl ExperimentConfig {
         let any_pseudo = !pseudo.is_empty();
         for (key, value) in pseudo {
             match (key.as_str(), value) {
-                ("subnodes", v) => Subnodes::from_toml(v)
-                    .ok_or_else(|| bad_pseudo(key, value))?
-                    .apply(&mut config),
+                ("subnodes", v) => {
+                    config.program.subnodes = v
+                        .clone()
+                        .try_into::<Subnodes>()
+                        .map_err(|_| bad_pseudo(key, value))?
+                }
                 ("population", toml::Value::Integer(n))
                     if (1..=i64::from(u32::MAX)).contains(n) =>
                 {

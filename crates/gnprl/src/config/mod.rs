@@ -13,11 +13,10 @@
 
 pub mod keys;
 mod preset;
-mod subnodes;
 
+pub use gnp::Subnodes;
 pub use keys::{KeyError, KeyValue, PSEUDO_KEYS};
 pub use preset::Preset;
-pub use subnodes::Subnodes;
 
 use crate::error::{Error, Result};
 use gnp::{EpisodeConfig, EvolutionConfig, GnpConfig, LearningConfig, ProgramConfig, TimingConfig};
@@ -204,9 +203,9 @@ impl ExperimentConfig {
 
     /// Parses TOML text (`origin` names the file in errors) and validates it.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, Error> {
-        let config: ExperimentConfig = toml::from_str(text).map_err(|e| Error::Toml {
+        let config = parse(text).map_err(|message| Error::Toml {
             path: origin.to_string(),
-            message: e.to_string(),
+            message,
         })?;
         config.validate().map_err(|e| e.in_file(origin))?;
         Ok(config)
@@ -255,13 +254,17 @@ impl ExperimentConfig {
         let shown = path.display().to_string();
         // Read the file on its own first, so that syntax errors and unknown keys point at its
         // lines rather than at the merged text.
-        let _: ExperimentConfig = toml::from_str(&text).map_err(|e| Error::Toml {
+        parse(&text).map_err(|message| Error::Toml {
+            path: shown.clone(),
+            message,
+        })?;
+        let mut overlay: toml::Table = toml::from_str(&text).map_err(|e| Error::Toml {
             path: shown.clone(),
             message: e.to_string(),
         })?;
-        let overlay: toml::Table = toml::from_str(&text).map_err(|e| Error::Toml {
+        upgrade_legacy(&mut overlay).map_err(|message| Error::Toml {
             path: shown.clone(),
-            message: e.to_string(),
+            message,
         })?;
         self.merged(overlay, &shown)
     }
@@ -270,12 +273,71 @@ impl ExperimentConfig {
     /// configuration. Compared as values, not as text, so that a key added later with its
     /// default does not make an old run look different.
     pub fn same_as_toml(&self, text: &str) -> bool {
-        toml::from_str::<ExperimentConfig>(text).is_ok_and(|other| &other == self)
+        parse(text).is_ok_and(|other| &other == self)
     }
 
     /// The fully resolved configuration as TOML (what `config.toml` holds).
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("an experiment configuration always serialises")
+    }
+}
+
+/// Reads a configuration's TOML text, in this version's form or an earlier one's
+/// ([`upgrade_legacy`]); the error is the TOML reader's message for the text as given.
+fn parse(text: &str) -> std::result::Result<ExperimentConfig, String> {
+    let error = match toml::from_str::<ExperimentConfig>(text) {
+        Ok(config) => return Ok(config),
+        Err(e) => e.to_string(),
+    };
+    let Ok(mut table) = toml::from_str::<toml::Table>(text) else {
+        return Err(error);
+    };
+    if !upgrade_legacy(&mut table)? {
+        return Err(error);
+    }
+    toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| e.message().to_string())
+}
+
+/// Rewrites the form earlier versions wrote into this version's: they marked an adaptive program
+/// with `[adaptive] enabled = true` beside `program.subnodes = 4`, where this version writes
+/// `program.subnodes = "adaptive"`. `enabled = false` (their default) is dropped. Returns
+/// whether anything changed; an `enabled = true` beside another number of subnodes is an error
+/// naming both keys.
+fn upgrade_legacy(table: &mut toml::Table) -> std::result::Result<bool, String> {
+    let Some(toml::Value::Table(adaptive)) = table.get_mut("adaptive") else {
+        return Ok(false);
+    };
+    let Some(enabled) = adaptive.remove("enabled") else {
+        return Ok(false);
+    };
+    match enabled {
+        toml::Value::Boolean(false) => Ok(true),
+        toml::Value::Boolean(true) => {
+            let program = table
+                .entry("program")
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            let toml::Value::Table(program) = program else {
+                return Err("program: expected a table".into());
+            };
+            let per_node = i64::from(Subnodes::ADAPTIVE_PER_NODE);
+            match program.get("subnodes") {
+                None => {}
+                Some(toml::Value::Integer(m)) if *m == per_node => {}
+                Some(toml::Value::String(s)) if s == "adaptive" => {}
+                Some(other) => {
+                    return Err(format!(
+                        "adaptive.enabled = true with program.subnodes = {other}: an adaptive program has {per_node} subnodes per node; write program.subnodes = \"adaptive\" (adaptive.enabled is gone)"
+                    ));
+                }
+            }
+            program.insert("subnodes".into(), toml::Value::String("adaptive".into()));
+            Ok(true)
+        }
+        other => Err(format!(
+            "adaptive.enabled = {other}: expected true or false (better: program.subnodes = \"adaptive\" for an adaptive program, adaptive.enabled is gone)"
+        )),
     }
 }
 
@@ -297,7 +359,12 @@ impl ExperimentConfig {
             let path = base.join(&spec);
             let absolute = std::fs::canonicalize(&path).map_err(|e| Error::Arena {
                 spec: spec.clone(),
-                source: khepera::ArenaError::Io { path, source: e },
+                source: match e.kind() {
+                    std::io::ErrorKind::NotFound | std::io::ErrorKind::NotADirectory => {
+                        khepera::ArenaError::NotFound { spec: spec.clone() }
+                    }
+                    _ => khepera::ArenaError::Io { path, source: e },
+                },
             })?;
             self.task.arena = absolute.display().to_string();
         }

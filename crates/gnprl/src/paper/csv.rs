@@ -29,7 +29,7 @@ pub fn moving_average(values: &[f64], w: usize) -> Vec<f64> {
 pub fn fig8_csv(summary: &ExperimentSummary) -> String {
     let mut s = String::from("generation");
     for c in &summary.configs {
-        let _ = write!(s, ",m{0}_mean,m{0}_sd", c.subnodes.code());
+        let _ = write!(s, ",m{0}_mean,m{0}_sd", c.subnodes);
     }
     s.push('\n');
     let generations = summary
@@ -60,7 +60,7 @@ pub fn curve_csv(
 ) -> String {
     let mut s = String::from("step");
     for c in &summary.configs {
-        let _ = write!(s, ",m{0}_mean,m{0}_moving_average", c.subnodes.code());
+        let _ = write!(s, ",m{0}_mean,m{0}_moving_average", c.subnodes);
     }
     s.push('\n');
     let averaged: Vec<Vec<f64>> = summary

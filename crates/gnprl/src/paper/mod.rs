@@ -37,7 +37,7 @@ pub fn merge(dir: &Path) -> Result<(Merged, Option<ExperimentSummary>)> {
     let reproduction = Reproduction::from_sweep_plan(&merged.plan, dir)?;
     let mut results: Vec<sweep::RunResult> =
         merged.results.iter().map(|(_, r)| r.clone()).collect();
-    results.sort_by_key(|r| (r.subnodes.code(), r.run));
+    results.sort_by_key(|r| (table_order(r.subnodes), r.run));
     let config = &reproduction.config;
     let arena = crate::config::load_arena(&config.task.arena)?;
     let open_loop = crate::wall::best_open_loop(
@@ -68,11 +68,20 @@ pub fn merge(dir: &Path) -> Result<(Merged, Option<ExperimentSummary>)> {
         .collect::<Result<Vec<_>>>()?;
     write_median_replays(&dir.join("replays"), &results, &inputs, &arena)?;
     let mut studies = study::study(&inputs, &arena, &unseen);
-    studies.sort_by_key(|s| (s.subnodes.code(), s.run));
+    studies.sort_by_key(|s| (table_order(s.subnodes), s.run));
     let names = unseen.iter().map(|a| a.name().to_string()).collect();
     let summary = summary::summarize(&reproduction, &results, &studies, names, open_loop);
     report::write_all(dir, &reproduction, &summary, &studies)?;
     Ok((merged, Some(summary)))
+}
+
+/// The order in which the per-run files list the configurations: adaptive first, then by the
+/// number of subnodes (as the committed results have always had it).
+fn table_order(subnodes: crate::config::Subnodes) -> u32 {
+    match subnodes {
+        crate::config::Subnodes::Adaptive => 0,
+        crate::config::Subnodes::Fixed(m) => m,
+    }
 }
 
 /// For each configuration, the replay of its median run by Simulation I reward (the lower median

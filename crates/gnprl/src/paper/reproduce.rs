@@ -29,6 +29,11 @@ use std::time::Instant;
 
 use super::summary::ExperimentSummary;
 
+/// A configuration as a grid value: `3` or `"adaptive"`.
+fn subnodes_value(s: Subnodes) -> toml::Value {
+    toml::Value::try_from(s).expect("a Subnodes serialises")
+}
+
 /// What to run: the preset, the base configuration (the preset's, with `--config` and the
 /// flags laid over it), runs per configuration and the configurations.
 #[derive(Clone, Debug)]
@@ -91,7 +96,12 @@ impl Reproduction {
         let mut grid = toml::Table::new();
         grid.insert(
             "subnodes".into(),
-            toml::Value::Array(self.configurations.iter().map(|s| s.to_toml()).collect()),
+            toml::Value::Array(
+                self.configurations
+                    .iter()
+                    .map(|&s| subnodes_value(s))
+                    .collect(),
+            ),
         );
         SweepSpec {
             name: format!("paper reproduction ({} preset)", self.preset.name()),
@@ -174,7 +184,10 @@ impl Reproduction {
             configurations: plan.axes[0]
                 .labels
                 .iter()
-                .map(|l| l.parse::<Subnodes>().map_err(Error::Invalid))
+                .map(|l| {
+                    l.parse::<Subnodes>()
+                        .map_err(|e| Error::Invalid(e.to_string()))
+                })
                 .collect::<Result<_>>()?,
             extra_orders,
         })

@@ -11,7 +11,7 @@ fn sample_program() -> Program {
     let config = ProgramConfig {
         judgment_nodes: 8,
         processing_nodes: 8,
-        subnodes: 3,
+        subnodes: gnp::Subnodes::Fixed(3),
     };
     let mut p = Program::blank(&config, wall::library());
     let n = NodeId;

@@ -381,7 +381,9 @@ impl TestSetup {
     pub fn load(individual: &Path, config: Option<&Path>, arena: Option<&str>) -> Result<Self> {
         let program = load_individual(individual)?;
         let config = test_config(individual, config, arena)?;
-        if config.adaptive.enabled && program.subnodes() <= config.adaptive.base_subnodes {
+        if config.program.subnodes.is_adaptive()
+            && program.subnodes() <= config.adaptive.base_subnodes
+        {
             return Err(Error::Invalid(format!(
                 "{}: the individual has {} subnodes per node, but the adaptive configuration keeps {} selectable (adaptive.base_subnodes); test it with the config.toml of its own run",
                 individual.display(),

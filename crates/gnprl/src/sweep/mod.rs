@@ -31,6 +31,7 @@ pub mod run;
 pub mod select;
 pub mod spec;
 pub mod status;
+pub mod upgrade;
 
 pub use claim::{DEFAULT_LEASE, Found, Holder};
 pub use expand::PlanError;
@@ -40,3 +41,4 @@ pub use run::{CustomRows, Progress, RunOptions, RunReport, RunResult, execute, r
 pub use select::{Selection, ranges};
 pub use spec::{CustomTest, SweepSpec};
 pub use status::{RunState, status};
+pub use upgrade::{Upgraded, upgrade};

@@ -295,12 +295,19 @@ impl SweepPlan {
         let mut kept = 0;
         if !replace && path.is_file() {
             let old = SweepPlan::load(dir)?;
+            // Configurations compared as values: an earlier version's plan may write the same
+            // configuration in another form.
+            let same = |a: &str, b: &str| {
+                a == b
+                    || ExperimentConfig::from_toml_str(a, PLAN_FILE)
+                        .is_ok_and(|a| a.same_as_toml(b))
+            };
             let conflict = old.tests != self.tests
                 || old.seed != self.seed
                 || old.points.iter().any(|o| {
                     self.points
                         .iter()
-                        .any(|n| n.name == o.name && n.config != o.config)
+                        .any(|n| n.name == o.name && !same(&n.config, &o.config))
                 });
             if conflict {
                 return Err(Error::InFile {

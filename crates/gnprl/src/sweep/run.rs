@@ -201,7 +201,7 @@ fn result_of(
     };
     let (sim1, sim2) = (outcome_of(&Scenario::Sim1), outcome_of(&Scenario::Sim2));
     RunResult {
-        subnodes: Subnodes::of(&job.config),
+        subnodes: job.config.program.subnodes,
         run: job.run,
         seed: job.config.run.seed,
         history,

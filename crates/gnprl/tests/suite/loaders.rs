@@ -17,7 +17,7 @@ fn valid_program() -> String {
     let config = gnp::ProgramConfig {
         judgment_nodes: 8,
         processing_nodes: 6,
-        subnodes: 3,
+        subnodes: gnp::Subnodes::Fixed(3),
     };
     gnp::Program::random(&config, gnprl::wall::library(), &mut gnp::seed::rng(4)).to_json_string()
 }

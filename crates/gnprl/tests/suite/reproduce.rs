@@ -449,7 +449,7 @@ fn the_reports_command_line_names_what_differs_from_the_preset() {
     assert_eq!(command_line(&paper), plain);
     // The merged report's plan carries one configuration's subnodes: still no --config.
     let mut merged = paper.clone();
-    F(1).apply(&mut merged.config);
+    merged.config.program.subnodes = F(1);
     assert_eq!(command_line(&merged), plain);
     let committed = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),

@@ -8,7 +8,7 @@ use gnprl::{ExperimentConfig, load_arena};
 /// A tiny training run's best program (3 subnodes) with its configuration and arena, ready to test.
 fn trained() -> TestSetup {
     let mut config = tiny_config();
-    config.program.subnodes = 3;
+    config.program.subnodes = gnp::Subnodes::Fixed(3);
     let arena = load_arena("default").unwrap();
     let dir = tempfile::tempdir().unwrap();
     let outcome = train(&config, &arena, dir.path(), &TrainOptions::default()).unwrap();
@@ -162,7 +162,7 @@ fn straight_reader() -> gnp::Program {
     let shape = ProgramConfig {
         judgment_nodes: 3,
         processing_nodes: 2,
-        subnodes: 1,
+        subnodes: gnp::Subnodes::Fixed(1),
     };
     let mut p = Program::blank(&shape, wall::library());
     for (node, sensor) in [(1, 5), (2, 3), (3, 3)] {

@@ -4,6 +4,7 @@
 //! binary-level tests (several processes on one directory, kills, exit codes) are in
 //! crates/cli/tests.
 
+use gnprl::Subnodes;
 use gnprl::sweep::{Selection, SweepSpec};
 use std::collections::HashMap;
 use std::path::Path;
@@ -169,7 +170,7 @@ fn set_fixes_pseudo_keys_too() {
         let config = plan.job(Path::new("d"), i).unwrap().config;
         assert_eq!(config.evolution.population, 30);
         assert_eq!(config.evolution.crossover, 12, "the paper's split kept");
-        assert!(config.adaptive.enabled);
+        assert_eq!(config.program.subnodes, Subnodes::Adaptive);
     }
 }
 
@@ -182,7 +183,7 @@ fn a_grid_value_reaches_the_configuration() {
         .plan(&s.base_config(Path::new(".")).unwrap(), Path::new("."))
         .unwrap();
     let first = plan.job(Path::new("d"), 0).unwrap().config;
-    assert!(first.adaptive.enabled);
+    assert_eq!(first.program.subnodes, Subnodes::Adaptive);
     assert_eq!(first.evolution.population, 30);
     assert_eq!(
         first.evolution.elite + first.evolution.crossover + first.evolution.mutation,
@@ -192,8 +193,7 @@ fn a_grid_value_reaches_the_configuration() {
     assert_eq!(first.learning.gamma, 0.0, "an integer for a float key");
     assert_eq!(first.task.arena, "maze");
     let second = plan.job(Path::new("d"), 1).unwrap().config;
-    assert!(!second.adaptive.enabled);
-    assert_eq!(second.program.subnodes, 3);
+    assert_eq!(second.program.subnodes, Subnodes::Fixed(3));
 }
 
 #[test]

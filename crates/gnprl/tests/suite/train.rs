@@ -52,7 +52,7 @@ fn training_writes_its_files_and_the_best_individual_loads() {
     assert!(csv.starts_with("generation,best,mean,median,worst\n"));
     let best = load_individual(&dir.path().join("best.json")).unwrap();
     assert_eq!(best, outcome.best);
-    assert_eq!(best.subnodes(), c.program.subnodes);
+    assert_eq!(best.subnodes(), c.program.subnodes.per_node());
     let written = std::fs::read_to_string(dir.path().join("config.toml")).unwrap();
     assert_eq!(
         ExperimentConfig::from_toml_str(&written, "config.toml").unwrap(),

@@ -58,7 +58,7 @@ fn straight_program() -> Program {
     let shape = ProgramConfig {
         judgment_nodes: 0,
         processing_nodes: 2,
-        subnodes: 1,
+        subnodes: gnp::Subnodes::Fixed(1),
     };
     let mut p = Program::blank(&shape, wall::library());
     p.set_subnode(NodeId(1), 0, wall::SET_RIGHT_WHEEL as u32, 10, &[NodeId(2)]);
@@ -112,7 +112,7 @@ fn wheel_speeds_persist_through_steps_without_processing() {
     let shape = ProgramConfig {
         judgment_nodes: 2,
         processing_nodes: 2,
-        subnodes: 1,
+        subnodes: gnp::Subnodes::Fixed(1),
     };
     let mut p = Program::blank(&shape, wall::library());
     p.set_subnode(NodeId(3), 0, 0, 10, &[NodeId(4)]);

@@ -68,7 +68,7 @@ pub fn shape(judgment_nodes: u32, processing_nodes: u32, subnodes: u32) -> Progr
     ProgramConfig {
         judgment_nodes,
         processing_nodes,
-        subnodes,
+        subnodes: gnp::Subnodes::Fixed(subnodes),
     }
 }
 

@@ -310,7 +310,6 @@ pub fn command_line(reproduction: &Reproduction) -> String {
     // Each configuration sets its own number of subnodes (`reproduction.config` may be any
     // one's).
     by_flags.program.subnodes = c.program.subnodes;
-    by_flags.adaptive.enabled = c.adaptive.enabled;
     by_flags.set_population(c.evolution.population);
     by_flags.evolution.generations = c.evolution.generations;
     if c.episode.steps != by_flags.episode.steps {

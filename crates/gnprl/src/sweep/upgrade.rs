@@ -1,0 +1,97 @@
+//! Rewriting a sweep directory that an earlier version wrote in this version's form
+//! (`gnprl sweep upgrade`): the points' configurations in `plan.json`, every run's `config.toml`
+//! and `summary.json`. Earlier versions marked an adaptive program with `adaptive.enabled = true`
+//! beside `program.subnodes = 4`, and wrote its `summary.json` with `"subnodes": 4`; this version
+//! writes `subnodes = "adaptive"` in both.
+//!
+//! Invariants: an upgrade changes the form only — every file it rewrites reads back as the same
+//! configuration (checked before writing), so finished runs stay finished and their results do
+//! not change; a directory already in this version's form is left byte for byte as it was; every
+//! file is written atomically.
+
+use super::plan::{PLAN_FILE, SweepPlan};
+use crate::config::ExperimentConfig;
+use crate::error::{Error, Result};
+use crate::train::TrainSummary;
+use std::path::Path;
+
+/// What an upgrade rewrote.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Upgraded {
+    /// Whether `plan.json` was rewritten.
+    pub plan: bool,
+    /// Configuration files rewritten: the runs' `config.toml` and the directory's own.
+    pub configs: usize,
+    /// Runs whose `summary.json` was rewritten.
+    pub summaries: usize,
+}
+
+impl Upgraded {
+    pub fn changed(&self) -> bool {
+        self.plan || self.configs > 0 || self.summaries > 0
+    }
+}
+
+/// Rewrites the sweep in `dir` in this version's form; see the module documentation.
+pub fn upgrade(dir: &Path) -> Result<Upgraded> {
+    let mut plan = SweepPlan::load(dir)?;
+    let mut upgraded = Upgraded::default();
+    for point in &mut plan.points {
+        let config = ExperimentConfig::from_toml_str(&point.config, PLAN_FILE)?;
+        let current = config.to_toml();
+        if current != point.config {
+            point.config = current;
+            upgraded.plan = true;
+        }
+    }
+    if upgraded.plan {
+        plan.write(dir, None, true)?;
+    }
+    if upgrade_config(&dir.join("config.toml"), None)? {
+        upgraded.configs += 1;
+    }
+    for index in 0..plan.total_runs() {
+        let job = plan.job(dir, index)?;
+        if upgrade_config(&job.config_file(), Some(&job.config))? {
+            upgraded.configs += 1;
+        }
+        let summary_path = job.dir.join("summary.json");
+        if !summary_path.is_file() {
+            continue;
+        }
+        let text = gnprl_io::read_text(&summary_path)?;
+        let mut summary: TrainSummary = serde_json::from_str(&text).map_err(|e| Error::InFile {
+            path: summary_path.display().to_string(),
+            message: format!("not a run summary: {e}"),
+        })?;
+        summary.subnodes = job.config.program.subnodes;
+        let current = serde_json::to_string_pretty(&summary).expect("a summary serialises");
+        if current != text {
+            gnprl_io::write_atomic(&summary_path, current.as_bytes())?;
+            upgraded.summaries += 1;
+        }
+    }
+    Ok(upgraded)
+}
+
+/// Rewrites the configuration file at `path`, if there is one and its form is not this
+/// version's; with `expected`, the file must hold that configuration. Returns whether it wrote.
+fn upgrade_config(path: &Path, expected: Option<&ExperimentConfig>) -> Result<bool> {
+    if !path.is_file() {
+        return Ok(false);
+    }
+    let text = gnprl_io::read_text(path)?;
+    let config = ExperimentConfig::from_toml_str(&text, &path.display().to_string())?;
+    if expected.is_some_and(|e| e != &config) {
+        return Err(Error::InFile {
+            path: path.display().to_string(),
+            message: "this run was made with a different configuration than the plan gives it; it is left as it is".into(),
+        });
+    }
+    let current = config.to_toml();
+    if current == text {
+        return Ok(false);
+    }
+    gnprl_io::write_atomic(path, current.as_bytes())?;
+    Ok(true)
+}
