@@ -94,7 +94,7 @@ pub fn command(cmd: SweepCommand) -> anyhow::Result<()> {
 }
 
 fn upgrade(dir: PathBuf) -> anyhow::Result<()> {
-    let upgraded = sweep::upgrade(&dir)?;
+    let upgraded = sweep::upgrade(&gnprl::paper::sweep_task(), &dir)?;
     if upgraded.changed() {
         println!(
             "upgraded {}: plan.json {}, {} configuration files and {} run summaries rewritten",
@@ -118,11 +118,11 @@ fn plan(spec_path: PathBuf, out: PathBuf) -> anyhow::Result<()> {
     let shown = spec_path.display().to_string();
     let spec = SweepSpec::from_toml_str(&text, &shown)?;
     let spec_dir = spec_path.parent().unwrap_or(std::path::Path::new("."));
-    let base = spec.base_config(spec_dir).map_err(|e| e.in_file(&shown))?;
-    let plan = spec
-        .plan(&base, spec_dir)
-        .map_err(|e| Error::from(e).in_file(&shown))?;
-    let kept = plan.write(&out, Some(&text), false)?;
+    let task = gnprl::paper::sweep_task();
+    let plan = task
+        .plan_spec(&spec, spec_dir)
+        .map_err(|e| e.in_file(&shown))?;
+    let kept = plan.write(&task, &out, Some(&text), false)?;
     let total = plan.total_runs();
     println!(
         "planned {total} runs ({} grid points × {} runs) in {}",
@@ -158,12 +158,13 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     let selection = match (args.index, args.shard) {
         (Some(i), _) => Selection::Index(i),
         (None, Some(shard)) => shard,
-        (None, None) => {
-            Selection::from_env(|name| std::env::var(name).ok())?.unwrap_or(Selection::ALL)
-        }
+        (None, None) => Selection::from_env(|name| std::env::var(name).ok())
+            .map_err(Error::from)?
+            .unwrap_or(Selection::ALL),
     };
-    let plan = sweep::SweepPlan::load(&args.dir)?;
-    let indices = selection.indices(plan.total_runs())?;
+    let task = gnprl::paper::sweep_task();
+    let plan = task.load_plan(&args.dir)?;
+    let indices = selection.indices(plan.total_runs()).map_err(Error::from)?;
     eprintln!(
         "sweep {}: {selection}, {} of {} runs, {} threads",
         args.dir.display(),
@@ -174,7 +175,7 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     let generations: u64 = indices
         .iter()
         .map(|&i| {
-            plan.job(&args.dir, i)
+            plan.job(&task, &args.dir, i)
                 .map(|j| u64::from(j.config.evolution.generations))
         })
         .sum::<Result<u64, Error>>()?;
@@ -187,7 +188,7 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         Some(bar) => bar.println(line),
         None => eprintln!("{line}"),
     };
-    let result = sweep::run(
+    let result = task.run(
         &args.dir,
         selection,
         &RunOptions {
@@ -258,7 +259,8 @@ fn merge(dir: PathBuf, allow_missing: bool) -> anyhow::Result<()> {
 }
 
 fn status(dir: PathBuf, lease: Duration) -> anyhow::Result<()> {
-    let (plan, states) = sweep::status(&dir, lease)?;
+    let task = gnprl::paper::sweep_task();
+    let (plan, states) = task.status(&dir, lease)?;
     let pick = |f: &dyn Fn(&RunState) -> bool| -> Vec<usize> {
         states
             .iter()
@@ -287,7 +289,7 @@ fn status(dir: PathBuf, lease: Duration) -> anyhow::Result<()> {
         missing.len()
     );
     for (i, state) in states.iter().enumerate() {
-        let job = plan.job(&dir, i)?;
+        let job = plan.job(&task, &dir, i)?;
         let what = match state {
             RunState::Done => continue,
             RunState::Running(claim) => format!("running: claimed by {}", claim.describe()),

@@ -38,8 +38,32 @@ pub enum Error {
     /// why): the machine's fault, not the input's.
     #[error("{0}")]
     RunsFailed(String),
+    /// A sweep's own file or selection is at fault ([`gnprl_sweep`]).
+    #[error(transparent)]
+    Sweep(gnprl_sweep::Error),
+    /// A sweep spec cannot be planned; the message is in the spec's terms.
+    #[error(transparent)]
+    Plan(Box<gnprl_sweep::PlanError<Error>>),
     #[error("interrupted")]
     Interrupted,
+}
+
+impl From<gnprl_sweep::Error> for Error {
+    fn from(e: gnprl_sweep::Error) -> Error {
+        match e {
+            gnprl_sweep::Error::Interrupted => Error::Interrupted,
+            gnprl_sweep::Error::Io(e) => e.into(),
+            gnprl_sweep::Error::InFile { path, message } => Error::InFile { path, message },
+            gnprl_sweep::Error::Plot(e) => Error::Plot(e),
+            other => Error::Sweep(other),
+        }
+    }
+}
+
+impl From<gnprl_sweep::PlanError<Error>> for Error {
+    fn from(e: gnprl_sweep::PlanError<Error>) -> Error {
+        Error::Plan(Box::new(e))
+    }
 }
 
 impl From<gnprl_io::IoError> for Error {
@@ -67,7 +91,9 @@ impl Error {
             | Error::Invalid(_)
             | Error::InFile { .. }
             | Error::Arena { .. }
-            | Error::Program { .. } => true,
+            | Error::Program { .. }
+            | Error::Plan(_) => true,
+            Error::Sweep(e) => e.is_bad_input(),
             // The picture's path or size is what the user asked for; a failed write is not.
             Error::Plot(
                 gnprl_plot::PlotError::UnsupportedExtension { .. }
@@ -94,6 +120,10 @@ impl Error {
             Error::Invalid(message) => Error::InFile {
                 path: path.to_string(),
                 message,
+            },
+            Error::Plan(e) => Error::InFile {
+                path: path.to_string(),
+                message: e.to_string(),
             },
             other => other,
         }

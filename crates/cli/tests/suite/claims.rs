@@ -52,11 +52,11 @@ fn started(stderr: &str) -> Vec<usize> {
 }
 
 fn claim_path(dir: &Path, index: usize) -> PathBuf {
-    let plan = sweep::SweepPlan::load(dir).unwrap();
-    plan.job(dir, index)
+    let plan = gnprl::paper::sweep_task().load_plan(dir).unwrap();
+    plan.job(&gnprl::paper::sweep_task(), dir, index)
         .unwrap()
         .dir
-        .join(sweep::claim::CLAIM_FILE)
+        .join(sweep::CLAIM_FILE)
 }
 
 /// Writes a claim as a worker on another host would, with a heartbeat `age` old.
@@ -207,7 +207,9 @@ fn a_killed_workers_run_is_taken_over_at_once_here_and_after_the_lease_elsewhere
     };
     // Here: the claim's pid is dead, so the next worker takes over at once.
     let pid = kill_while_running("0");
-    let (_, states) = sweep::status(&dir, sweep::DEFAULT_LEASE).unwrap();
+    let (_, states) = gnprl::paper::sweep_task()
+        .status(&dir, sweep::DEFAULT_LEASE)
+        .unwrap();
     assert!(
         matches!(&states[0], RunState::Abandoned(found, _) if found.holder.as_ref().is_some_and(|h| h.pid == pid)),
         "{:?}",

@@ -175,7 +175,9 @@ fn a_killed_shard_rerun_finishes_the_missing_runs_only() {
         }
     }
     child.wait().unwrap();
-    let (_, states) = sweep::status(&dir, sweep::DEFAULT_LEASE).unwrap();
+    let (_, states) = gnprl::paper::sweep_task()
+        .status(&dir, sweep::DEFAULT_LEASE)
+        .unwrap();
     assert_eq!(states[0], RunState::Done);
     assert_eq!(states[2], RunState::Done);
     // Run 4 was starting when the kill came (it may just have finished); run 6 never began.
@@ -184,8 +186,13 @@ fn a_killed_shard_rerun_finishes_the_missing_runs_only() {
         .into_iter()
         .filter(|&i| states[i] == RunState::Done)
         .collect();
-    let plan = sweep::SweepPlan::load(&dir).unwrap();
-    let finished = |i: usize| plan.job(&dir, i).unwrap().dir.join("result.json");
+    let plan = gnprl::paper::sweep_task().load_plan(&dir).unwrap();
+    let finished = |i: usize| {
+        plan.job(&gnprl::paper::sweep_task(), &dir, i)
+            .unwrap()
+            .dir
+            .join("result.json")
+    };
     let before: HashMap<usize, std::time::SystemTime> = done
         .iter()
         .map(|&i| {
@@ -227,7 +234,9 @@ fn the_binary_takes_its_run_and_threads_from_the_slurm_environment() {
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("shard 5/8, 1 of 8 runs, 1 threads"), "{err}");
     assert!(out.contains("1 ran"), "{out}");
-    let (_, states) = sweep::status(&dir, sweep::DEFAULT_LEASE).unwrap();
+    let (_, states) = gnprl::paper::sweep_task()
+        .status(&dir, sweep::DEFAULT_LEASE)
+        .unwrap();
     let done: Vec<usize> = (0..8).filter(|&i| states[i] == RunState::Done).collect();
     assert_eq!(done, vec![5]);
     let (code, out, _) = gnprl(&["sweep", "status", "--dir", dir.to_str().unwrap()], &[]);
@@ -367,9 +376,9 @@ fn a_bad_spec_is_refused_with_the_key_and_value() {
 fn a_failed_run_is_reported_and_retried() {
     let root = tempfile::tempdir().unwrap();
     let dir = planned(&root.path().join("f"));
-    let plan = sweep::SweepPlan::load(&dir).unwrap();
+    let plan = gnprl::paper::sweep_task().load_plan(&dir).unwrap();
     // A directory where run 1's config.toml should go makes that run fail; the others go on.
-    let run_dir = plan.job(&dir, 1).unwrap().dir;
+    let run_dir = plan.job(&gnprl::paper::sweep_task(), &dir, 1).unwrap().dir;
     std::fs::create_dir_all(run_dir.join("config.toml")).unwrap();
     let (code, out, err) = gnprl(
         &[
@@ -390,7 +399,9 @@ fn a_failed_run_is_reported_and_retried() {
     );
     let recorded = std::fs::read_to_string(run_dir.join("error.txt")).unwrap();
     assert!(recorded.contains("config.toml"), "{recorded}");
-    let (_, states) = sweep::status(&dir, sweep::DEFAULT_LEASE).unwrap();
+    let (_, states) = gnprl::paper::sweep_task()
+        .status(&dir, sweep::DEFAULT_LEASE)
+        .unwrap();
     assert!(matches!(&states[1], RunState::Failed(m) if m.contains("config.toml")));
     assert_eq!(states[5], RunState::Done);
     let (code, _, err) = gnprl(&["sweep", "merge", "--dir", dir.to_str().unwrap()], &[]);

@@ -22,22 +22,66 @@ pub use summary::{ConfigSummary, ExperimentSummary};
 
 use crate::error::Result;
 use crate::seeds;
-use crate::sweep::{self, Merged};
+use crate::sweep::{self, Merged, SweepPlan, WallSweep};
 use gnp::seed::derive;
+use gnprl_sweep::Report;
 use std::path::Path;
 
-/// Merges the sweep in `dir` ([`sweep::merge`]) and, when its plan asks for the paper's report
-/// (`report = "paper"`) and every run finished, writes the paper's tables, figures and report
-/// and returns their summary.
+/// The paper's report, registered with the wall task's sweeps: a plan with `report = "paper"`
+/// must have a preset, a grid over `subnodes` only, and Simulation I and II in the paper's
+/// fault order; merging it ([`merge`]) writes the tables, figures, claims and report.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PaperReport;
+
+impl Report<WallSweep> for PaperReport {
+    fn name(&self) -> &'static str {
+        "paper"
+    }
+
+    fn check(&self, plan: &SweepPlan) -> std::result::Result<(), String> {
+        use crate::scenario::Scenario;
+        let has = |s: Scenario| {
+            plan.tests
+                .iter()
+                .any(|t| t.scenario == s && t.order.is_paper())
+        };
+        let preset = plan
+            .preset
+            .as_deref()
+            .and_then(crate::config::Preset::parse);
+        if preset.is_none()
+            || plan.axes.len() != 1
+            || plan.axes[0].key != "subnodes"
+            || !has(Scenario::Sim1)
+            || !has(Scenario::Sim2)
+        {
+            return Err(
+                "report = \"paper\" needs a preset, a grid over subnodes only, and the tests sim1 and sim2".into(),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// The wall task with the paper's report registered: the sweep task of `gnprl sweep` and of
+/// [`reproduce`].
+pub fn sweep_task() -> WallSweep {
+    WallSweep::with_reports(vec![&PaperReport])
+}
+
+/// Merges the sweep in `dir` and, when its plan asks for the paper's report (`report =
+/// "paper"`) and every run finished, writes the paper's tables, figures and report and returns
+/// their summary.
 pub fn merge(dir: &Path) -> Result<(Merged, Option<ExperimentSummary>)> {
-    let merged = sweep::merge(dir)?;
+    let task = sweep_task();
+    let merged = task.merge(dir)?;
     if merged.plan.report.as_deref() != Some("paper") || !merged.complete() {
         return Ok((merged, None));
     }
-    let reproduction = Reproduction::from_sweep_plan(&merged.plan, dir)?;
+    let reproduction = Reproduction::from_sweep_plan(&task, &merged.plan, dir)?;
     let mut results: Vec<sweep::RunResult> =
         merged.results.iter().map(|(_, r)| r.clone()).collect();
-    results.sort_by_key(|r| (table_order(r.subnodes), r.run));
+    results.sort_by_key(|r| (table_order(r.trained.subnodes), r.run));
     let config = &reproduction.config;
     let arena = crate::config::load_arena(&config.task.arena)?;
     let open_loop = crate::wall::best_open_loop(
@@ -57,9 +101,9 @@ pub fn merge(dir: &Path) -> Result<(Merged, Option<ExperimentSummary>)> {
         .results
         .iter()
         .map(|(index, result)| {
-            let job = merged.plan.job(dir, *index)?;
+            let job = merged.plan.job(&task, dir, *index)?;
             Ok(study::StudyInput {
-                subnodes: result.subnodes,
+                subnodes: result.trained.subnodes,
                 run: result.run,
                 program: crate::train::load_individual(&job.dir.join("best.json"))?,
                 config: job.config,
@@ -95,17 +139,18 @@ fn write_median_replays(
 ) -> Result<()> {
     let mut configurations: Vec<crate::config::Subnodes> = Vec::new();
     for r in results {
-        if !configurations.contains(&r.subnodes) {
-            configurations.push(r.subnodes);
+        if !configurations.contains(&r.trained.subnodes) {
+            configurations.push(r.trained.subnodes);
         }
     }
     for m in configurations {
         let mut runs: Vec<(f64, u32)> = results
             .iter()
-            .filter(|r| r.subnodes == m)
+            .filter(|r| r.trained.subnodes == m)
             .map(|r| {
-                let mean = r.sim1.iter().map(|row| row.mean_reward).sum::<f64>()
-                    / r.sim1.len().max(1) as f64;
+                let sim1 = r.rows("sim1");
+                let mean =
+                    sim1.iter().map(|row| row.mean_reward).sum::<f64>() / sim1.len().max(1) as f64;
                 (mean, r.run)
             })
             .collect();

@@ -22,7 +22,9 @@
 use crate::config::{ExperimentConfig, Preset, Subnodes};
 use crate::error::{Error, Result};
 use crate::faults::FaultOrder;
-use crate::sweep::{self, PlanError, RunOptions, Selection, SweepPlan, SweepSpec, spec};
+use crate::sweep::{
+    self, PlanError, RunOptions, Selection, SweepPlan, SweepSpec, WallSweep, WallTests,
+};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -109,13 +111,16 @@ impl Reproduction {
             base: None,
             seed: self.config.run.seed,
             runs: self.runs,
-            tests: spec::default_tests(),
-            fault_orders: self
-                .report_orders()
-                .iter()
-                .map(|o| o.name().to_string())
-                .collect(),
-            custom: Vec::new(),
+            task: None,
+            section: WallTests {
+                fault_orders: self
+                    .report_orders()
+                    .iter()
+                    .map(|o| o.name().to_string())
+                    .collect(),
+                ..WallTests::default()
+            }
+            .section(),
             set: toml::Table::new(),
             grid,
             report: Some("paper".into()),
@@ -132,7 +137,7 @@ impl Reproduction {
         }
         let spec = self.sweep_spec();
         let sweep = spec
-            .plan(&self.config, Path::new("."))
+            .plan(&super::sweep_task(), &self.config, Path::new("."))
             .map_err(|e| self.in_flags_terms(e))?;
         Ok(Planned {
             reproduction: self.clone(),
@@ -141,7 +146,7 @@ impl Reproduction {
         })
     }
 
-    fn in_flags_terms(&self, e: PlanError) -> Error {
+    fn in_flags_terms(&self, e: PlanError<Error>) -> Error {
         match e {
             PlanError::NoRuns => {
                 Error::Invalid(format!("--runs {}: expected at least 1", self.runs))
@@ -156,18 +161,20 @@ impl Reproduction {
                 "{message} (configuration {}, from the preset, --config and the flags)",
                 self.configurations[point].column_name()
             )),
-            PlanError::Arena { source, .. } => *source,
+            PlanError::Resolve { source, .. } => *source,
             other => other.into(),
         }
     }
 
     /// The reproduction a `report = "paper"` sweep plan describes (the base configuration is
     /// run 0's, with the master seed).
-    pub fn from_sweep_plan(plan: &SweepPlan, dir: &Path) -> Result<Reproduction> {
+    pub fn from_sweep_plan(task: &WallSweep, plan: &SweepPlan, dir: &Path) -> Result<Reproduction> {
         let preset = plan
-            .preset()
+            .preset
+            .as_deref()
+            .and_then(Preset::parse)
             .ok_or_else(|| Error::Invalid("the paper report needs a preset".into()))?;
-        let mut config = plan.job(dir, 0)?.config;
+        let mut config = plan.job(task, dir, 0)?.config;
         config.run.seed = plan.seed;
         let mut extra_orders = Vec::new();
         for test in &plan.tests {
@@ -212,11 +219,11 @@ impl Default for ReproduceOptions<'_> {
 /// Refuses, before anything is written, an `out` that holds a run of this plan made with another
 /// configuration (say a different `--population`): replacing the plan would leave every such
 /// run failing until the original command is given again. Runs the plans share are reused.
-fn refuse_other_runs(plan: &SweepPlan, out: &Path) -> Result<()> {
+fn refuse_other_runs(task: &WallSweep, plan: &SweepPlan, out: &Path) -> Result<()> {
     for index in 0..plan.total_runs() {
-        let job = plan.job(out, index)?;
+        let job = plan.job(task, out, index)?;
         if job.config_file().is_file() {
-            job.check_config_file()?;
+            job.check_config_file(task)?;
         }
     }
     Ok(())
@@ -233,7 +240,8 @@ pub fn reproduce(
         sweep: sweep_plan,
         spec,
     } = planned;
-    refuse_other_runs(sweep_plan, out)?;
+    let task = super::sweep_task();
+    refuse_other_runs(&task, sweep_plan, out)?;
     let started = Instant::now();
     gnprl_io::create_dir(out)?;
     gnprl_io::remove_stale_temps(out)?;
@@ -247,8 +255,9 @@ pub fn reproduce(
     spec.base = Some("config.toml".into());
     // The reproduction owns its directory: a different --runs or --subnodes replaces the plan,
     // and the runs both plans share are reused (their seeds and directories do not change).
-    sweep_plan.write(out, Some(&spec.to_toml()), true)?;
-    let report = sweep::run_plan(
+    sweep_plan.write(&task, out, Some(&spec.to_toml()), true)?;
+    let report = gnprl_sweep::run_plan(
+        &task,
         sweep_plan,
         out,
         Selection::ALL,

@@ -170,20 +170,21 @@ pub fn summarize(
         .configurations
         .iter()
         .map(|&m| {
-            let runs: Vec<&RunResult> = results.iter().filter(|r| r.subnodes == m).collect();
-            let generations = runs[0].history.len();
+            let runs: Vec<&RunResult> =
+                results.iter().filter(|r| r.trained.subnodes == m).collect();
+            let generations = runs[0].trained.history.len();
             let best_per_generation = (0..generations)
-                .map(|g| MeanSd::of(runs.iter().map(|r| r.history[g].best)))
+                .map(|g| MeanSd::of(runs.iter().map(|r| r.trained.history[g].best)))
                 .collect();
             ConfigSummary {
                 subnodes: m,
                 runs: runs.len() as u32,
-                final_best: MeanSd::of(runs.iter().map(|r| r.final_best())),
+                final_best: MeanSd::of(runs.iter().map(|r| r.trained.final_best())),
                 best_per_generation,
-                sim1: rows_stats(&runs, |r| &r.sim1),
-                sim2: rows_stats(&runs, |r| &r.sim2),
-                sim1_curve: mean_curve(&runs, |r| &r.sim1_rewards),
-                sim2_k5_curve: mean_curve(&runs, |r| &r.sim2_k5_rewards),
+                sim1: rows_stats(&runs, |r| r.rows("sim1")),
+                sim2: rows_stats(&runs, |r| r.rows("sim2")),
+                sim1_curve: mean_curve(&runs, |r| &r.trained.sim1_rewards),
+                sim2_k5_curve: mean_curve(&runs, |r| &r.trained.sim2_k5_rewards),
                 left_followers: studies
                     .iter()
                     .filter(|s| s.subnodes == m && s.side == crate::scenario::WallSide::Left)
@@ -225,8 +226,8 @@ fn cells(reproduction: &Reproduction, results: &[RunResult], studies: &[RunStudy
             Measure::new(TRAINING, "train", FaultOrder::Paper, TestMode::Learning, 0),
             results
                 .iter()
-                .filter(|r| r.subnodes == m)
-                .map(|r| r.final_best())
+                .filter(|r| r.trained.subnodes == m)
+                .map(|r| r.trained.final_best())
                 .collect(),
         );
         for study in studies.iter().filter(|s| s.subnodes == m) {

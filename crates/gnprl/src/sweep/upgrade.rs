@@ -9,7 +9,7 @@
 //! not change; a directory already in this version's form is left byte for byte as it was; every
 //! file is written atomically.
 
-use super::plan::{PLAN_FILE, SweepPlan};
+use super::WallSweep;
 use crate::config::ExperimentConfig;
 use crate::error::{Error, Result};
 use crate::train::TrainSummary;
@@ -33,11 +33,11 @@ impl Upgraded {
 }
 
 /// Rewrites the sweep in `dir` in this version's form; see the module documentation.
-pub fn upgrade(dir: &Path) -> Result<Upgraded> {
-    let mut plan = SweepPlan::load(dir)?;
+pub fn upgrade(task: &WallSweep, dir: &Path) -> Result<Upgraded> {
+    let mut plan = task.load_plan(dir)?;
     let mut upgraded = Upgraded::default();
     for point in &mut plan.points {
-        let config = ExperimentConfig::from_toml_str(&point.config, PLAN_FILE)?;
+        let config = ExperimentConfig::from_toml_str(&point.config, gnprl_sweep::PLAN_FILE)?;
         let current = config.to_toml();
         if current != point.config {
             point.config = current;
@@ -45,13 +45,13 @@ pub fn upgrade(dir: &Path) -> Result<Upgraded> {
         }
     }
     if upgraded.plan {
-        plan.write(dir, None, true)?;
+        plan.write(task, dir, None, true)?;
     }
     if upgrade_config(&dir.join("config.toml"), None)? {
         upgraded.configs += 1;
     }
     for index in 0..plan.total_runs() {
-        let job = plan.job(dir, index)?;
+        let job = plan.job(task, dir, index)?;
         if upgrade_config(&job.config_file(), Some(&job.config))? {
             upgraded.configs += 1;
         }

@@ -158,6 +158,10 @@ fn the_crate_graph_has_no_arrow_back_up() {
         ("crates/plot", &["khepera", "gnprl-io"]),
         ("crates/graph", &["gnp", "gnprl-plot"]),
         (
+            "crates/sweep",
+            &["gnp", "gnprl-io", "gnprl-plot", "gnprl-stats"],
+        ),
+        (
             "crates/tileworld",
             &["gnp", "gnprl-plot", "gnprl-io", "gnprl-stats"],
         ),
@@ -170,6 +174,7 @@ fn the_crate_graph_has_no_arrow_back_up() {
                 "gnp-graph",
                 "gnprl-io",
                 "gnprl-stats",
+                "gnprl-sweep",
             ],
         ),
         // The Python package's extension: bindings over the library, the simulator and the
@@ -183,6 +188,7 @@ fn the_crate_graph_has_no_arrow_back_up() {
         "khepera",
         "gnprl-plot",
         "gnp-graph",
+        "gnprl-sweep",
         "tileworld",
         "gnprl",
         "gnprl-cli",

@@ -1,9 +1,9 @@
 //! A sweep's plots: each headline metric against each swept key, drawn from the merged means.
 
-use super::merge::MetricTable;
-use super::plan::SweepPlan;
-use crate::error::Result;
-use crate::trajectory::svg_and_png;
+use crate::error::Error;
+use crate::merge::MetricTable;
+use crate::plan::SweepPlan;
+use crate::task::Task;
 use gnprl_plot::{LineChart, Series};
 use std::path::Path;
 
@@ -12,7 +12,11 @@ const CHART_SIZE: (u32, u32) = (900, 600);
 /// A sweep's plots: each headline metric against each swept key, one line per combination of the
 /// other keys' values, shaded ± sd over runs. Numeric values are placed by value, others (like
 /// `adaptive` or arena names) evenly in the plan's order. Written as `<metric>-vs-<key>.{svg,png}`.
-pub fn sweep_plots(out: &Path, plan: &SweepPlan, table: &MetricTable) -> Result<()> {
+pub fn sweep_plots<T: Task>(
+    out: &Path,
+    plan: &SweepPlan<T>,
+    table: &MetricTable,
+) -> Result<(), Error> {
     for (axis_index, axis) in plan.axes.iter().enumerate() {
         let numeric: Option<Vec<f64>> = axis.labels.iter().map(|l| l.parse().ok()).collect();
         let categorical = numeric.is_none();
@@ -91,9 +95,9 @@ pub fn sweep_plots(out: &Path, plan: &SweepPlan, table: &MetricTable) -> Result<
                 band,
             };
             let stem = format!("{metric}-vs-{}", axis.key.replace(['/', '\\'], "_"));
-            svg_and_png(out, &stem, |path| {
-                Ok(gnprl_plot::line_chart(path, &chart, CHART_SIZE)?)
-            })?;
+            for ext in ["svg", "png"] {
+                gnprl_plot::line_chart(&out.join(format!("{stem}.{ext}")), &chart, CHART_SIZE)?;
+            }
         }
     }
     Ok(())

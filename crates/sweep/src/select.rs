@@ -5,7 +5,7 @@
 //! Invariant: the shards K/N for K = 0..N cover every run exactly once (shard K holds the runs
 //! with `i mod N = K`), whatever the plan's size.
 
-use crate::error::{Error, Result};
+use crate::error::Error;
 use std::fmt::Write as _;
 
 /// Which runs of a plan a process takes.
@@ -50,32 +50,41 @@ impl Selection {
     ///   index when `GNPRL_SHARDS` is unset.
     ///
     /// `var` reads a variable (a parameter so tests need not touch the process environment).
-    pub fn from_env(var: impl Fn(&str) -> Option<String>) -> Result<Option<Selection>> {
-        let number = |name: &str| -> Result<Option<usize>> {
+    pub fn from_env(var: impl Fn(&str) -> Option<String>) -> Result<Option<Selection>, Error> {
+        let env = |variable: &'static str, value: String, expected: String| Error::Environment {
+            variable,
+            value,
+            expected,
+        };
+        let number = |name: &'static str| -> Result<Option<usize>, Error> {
             match var(name) {
                 None => Ok(None),
-                Some(text) => text.trim().parse().map(Some).map_err(|_| {
-                    Error::Invalid(format!(
-                        "environment variable {name}={text:?}: expected a number"
-                    ))
-                }),
+                Some(text) => text
+                    .trim()
+                    .parse()
+                    .map(Some)
+                    .map_err(|_| env(name, format!("{text:?}"), "expected a number".into())),
             }
         };
         if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
             let count = match number("SLURM_ARRAY_TASK_MAX")? {
                 Some(max) => Some(max.checked_add(1).ok_or_else(|| {
-                    Error::Invalid(format!(
-                        "environment variable SLURM_ARRAY_TASK_MAX={max}: too large for an array"
-                    ))
+                    env(
+                        "SLURM_ARRAY_TASK_MAX",
+                        max.to_string(),
+                        "too large for an array".into(),
+                    )
                 })?),
                 None => number("SLURM_ARRAY_TASK_COUNT")?,
             };
             return Ok(Some(match count {
                 Some(count) if id < count => Selection::Shard { shard: id, count },
                 Some(count) => {
-                    return Err(Error::Invalid(format!(
-                        "SLURM_ARRAY_TASK_ID={id} is not below the array's size {count}"
-                    )));
+                    return Err(env(
+                        "SLURM_ARRAY_TASK_ID",
+                        id.to_string(),
+                        format!("expected an id below the array's size {count}"),
+                    ));
                 }
                 None => Selection::Index(id),
             }));
@@ -83,8 +92,10 @@ impl Selection {
         if let Some(index) = number("JOB_COMPLETION_INDEX")? {
             return Ok(Some(match number("GNPRL_SHARDS")? {
                 Some(0) => {
-                    return Err(Error::Invalid(
-                        "environment variable GNPRL_SHARDS=0: expected at least 1".into(),
+                    return Err(env(
+                        "GNPRL_SHARDS",
+                        "0".into(),
+                        "expected at least 1".into(),
                     ));
                 }
                 Some(count) if index < count => Selection::Shard {
@@ -92,9 +103,11 @@ impl Selection {
                     count,
                 },
                 Some(count) => {
-                    return Err(Error::Invalid(format!(
-                        "JOB_COMPLETION_INDEX={index} is not below GNPRL_SHARDS={count}"
-                    )));
+                    return Err(env(
+                        "JOB_COMPLETION_INDEX",
+                        index.to_string(),
+                        format!("expected an index below GNPRL_SHARDS={count}"),
+                    ));
                 }
                 None => Selection::Index(index),
             }));
@@ -103,13 +116,10 @@ impl Selection {
     }
 
     /// The indices of a plan of `total` runs this selection takes, in order.
-    pub fn indices(self, total: usize) -> Result<Vec<usize>> {
+    pub fn indices(self, total: usize) -> Result<Vec<usize>, Error> {
         match self {
             Selection::Index(i) if i < total => Ok(vec![i]),
-            Selection::Index(i) => Err(Error::Invalid(format!(
-                "run index {i}: the sweep has runs 0..={}",
-                total.saturating_sub(1)
-            ))),
+            Selection::Index(index) => Err(Error::NoSuchRun { index, total }),
             Selection::Shard { shard, count } => Ok((shard..total).step_by(count).collect()),
         }
     }

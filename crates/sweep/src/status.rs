@@ -1,13 +1,12 @@
 //! The state of every run of a sweep, read from the run directories alone: done (`result.json`),
-//! running (a live claim), failed (`error.txt`), trained but not tested (`summary.json` without
-//! `result.json`), abandoned (a claim whose holder is gone), stopped part-way (a checkpoint), or
-//! not started.
+//! running (a live claim), failed (`error.txt`), trained but not tested (the task's finished
+//! training without `result.json`), abandoned (a claim whose holder is gone), stopped part-way (a
+//! checkpoint), or not started.
 
-use super::claim::{Found, Standing};
-use super::plan::SweepPlan;
-use super::run::{ERROR_FILE, RESULT_FILE};
-use crate::error::Result;
-use serde::Deserialize;
+use crate::claim::{Found, Standing};
+use crate::plan::SweepPlan;
+use crate::run::{ERROR_FILE, RESULT_FILE};
+use crate::task::Task;
 use std::path::Path;
 use std::time::Duration;
 
@@ -18,7 +17,7 @@ pub enum RunState {
     /// A live worker holds the run's claim.
     Running(Found),
     Failed(String),
-    /// Training finished (`summary.json`) but the tests did not (no `result.json`): a run in its
+    /// Training finished ([`Task::is_trained`]) but the tests did not (no `result.json`): a run in its
     /// committed form, or one stopped during its tests. `merge` (or `run`) tests it.
     Trained,
     /// Started but stopped: resumes from the checkpoint at this generation.
@@ -31,11 +30,16 @@ pub enum RunState {
 
 /// The state of every run of a sweep, in index order; `lease` decides when another host's
 /// claim counts as abandoned.
-pub fn status(dir: &Path, lease: Duration) -> Result<(SweepPlan, Vec<RunState>)> {
-    let plan = SweepPlan::load(dir)?;
+#[allow(clippy::type_complexity)]
+pub fn status<T: Task>(
+    task: &T,
+    dir: &Path,
+    lease: Duration,
+) -> Result<(SweepPlan<T>, Vec<RunState>), T::Error> {
+    let plan = SweepPlan::load(task, dir)?;
     let states = (0..plan.total_runs())
         .map(|i| {
-            let job = plan.job(dir, i)?;
+            let job = plan.job(task, dir, i)?;
             let claim = Found::read(&job.dir);
             Ok(if job.dir.join(RESULT_FILE).is_file() {
                 RunState::Done
@@ -46,27 +50,16 @@ pub fn status(dir: &Path, lease: Duration) -> Result<(SweepPlan, Vec<RunState>)>
                 RunState::Running(found)
             } else if let Ok(message) = std::fs::read_to_string(job.dir.join(ERROR_FILE)) {
                 RunState::Failed(message.trim().to_string())
-            } else if claim.is_none() && job.dir.join("summary.json").is_file() {
+            } else if claim.is_none() && task.is_trained(&job.dir) {
                 RunState::Trained
             } else if let Some(found) = claim {
-                RunState::Abandoned(found, checkpoint_generation(&job.dir))
-            } else if let Some(g) = checkpoint_generation(&job.dir) {
+                RunState::Abandoned(found, task.checkpoint_generation(&job.dir))
+            } else if let Some(g) = task.checkpoint_generation(&job.dir) {
                 RunState::Partial(g)
             } else {
                 RunState::Missing
             })
         })
-        .collect::<Result<Vec<_>>>()?;
+        .collect::<Result<Vec<_>, T::Error>>()?;
     Ok((plan, states))
-}
-
-fn checkpoint_generation(dir: &Path) -> Option<u32> {
-    #[derive(Deserialize)]
-    struct Head {
-        generation: u32,
-    }
-    let text = std::fs::read_to_string(dir.join("checkpoint.json")).ok()?;
-    serde_json::from_str::<Head>(&text)
-        .ok()
-        .map(|h| h.generation)
 }

@@ -1,83 +1,63 @@
 //! Merging: gathering a sweep's finished runs into `runs.csv` (one row per run), `summary.csv`
-//! and `summary.md` (one row per grid point, mean and sd over its runs) and `plots/`.
+//! and `summary.md` (one row per grid point, mean and sd over its runs) and `plots/`. The
+//! columns: the task's training metrics, then each test's rows and their mean.
 //!
 //! Invariants: the merged files depend only on the finished runs' `result.json`, never on which
 //! process, shard or thread count produced them; missing runs are listed, not guessed — the
 //! summaries hold the finished runs only. A run whose training finished but whose tests did not
-//! (its committed form: `config.toml`, `generations.csv`, `best.json`, `summary.json`) is tested
-//! first, under its claim, so that a directory of trained programs merges by itself. What a
-//! report of its own adds over a sweep (the paper's tables, figures and claims) is written by its
-//! layer on top of [`merge`].
+//! (its committed form, [`Task::is_trained`]) is tested first, under its claim, so that a
+//! directory of trained programs merges by itself. What a report adds over a sweep (the paper's
+//! tables, figures and claims) is written by the layer that registered it, on top of [`merge`].
 
-use super::claim::{Attempt, DEFAULT_LEASE, Holder, try_claim};
-use super::plan::SweepPlan;
-use super::plots::sweep_plots;
-use super::run::{RunResult, execute, finished_result};
-use super::select::ranges;
-use super::status::{RunState, status};
-use crate::error::{Error, Result};
-use crate::scenario::Scenario;
+use crate::claim::{Attempt, DEFAULT_LEASE, Holder, try_claim};
+use crate::error::Error;
+use crate::plan::SweepPlan;
+use crate::plots::sweep_plots;
+use crate::run::{RunResult, execute, finished_result};
+use crate::select::ranges;
+use crate::status::{RunState, status};
+use crate::task::{Column, Control, Metric, Task};
 use gnprl_stats::MeanSd;
 use std::fmt::Write as _;
 use std::path::Path;
 
 /// The merged sweep.
 #[derive(Clone, Debug)]
-pub struct Merged {
-    pub plan: SweepPlan,
+pub struct Merged<T: Task> {
+    pub plan: SweepPlan<T>,
     /// The finished runs' results, by index.
-    pub results: Vec<(usize, RunResult)>,
+    pub results: Vec<(usize, RunResult<T>)>,
     /// Runs without a result (missing, partial, running or failed), by index.
     pub missing: Vec<usize>,
     pub failed: Vec<(usize, String)>,
 }
 
-impl Merged {
+impl<T: Task> Merged<T> {
     pub fn complete(&self) -> bool {
         self.missing.is_empty()
     }
 }
 
-/// One number per run: its name and how to read it from a result.
-struct Metric {
-    name: String,
-    read: Box<dyn Fn(&RunResult) -> f64>,
-}
-
-/// Every metric of a plan: training, then each test's rows and their mean.
-fn metrics(plan: &SweepPlan) -> Vec<Metric> {
-    let mut list: Vec<Metric> = vec![
-        Metric {
-            name: "train_best".into(),
-            read: Box::new(|r| r.final_best()),
-        },
-        Metric {
-            name: "train_mean".into(),
-            read: Box::new(|r| r.history.last().map_or(0.0, |h| h.mean)),
-        },
-    ];
+/// Every metric of a plan: the task's training metrics, then each test's rows and their mean.
+fn metrics<T: Task>(task: &T, plan: &SweepPlan<T>) -> Vec<Metric<T>> {
+    let mut list = task.training_metrics();
     for test in &plan.tests {
-        // Simulation I and II rows are named by their faulty sensors, a custom test's by order.
-        let row_prefix = match test.scenario {
-            Scenario::Sim1 | Scenario::Sim2 => "k",
-            Scenario::Custom { .. } => "r",
+        let name = task.test_name(test);
+        let (count, letter) = task.rows_of(test);
+        let values = {
+            let name = name.clone();
+            move |r: &RunResult<T>| -> Vec<f64> { r.rows(&name).iter().map(T::row_value).collect() }
         };
-        let rows = {
-            let name = test.name.clone();
-            move |r: &RunResult| -> Vec<f64> {
-                r.rows(&name).iter().map(|row| row.mean_reward).collect()
-            }
-        };
-        for i in 0..test.scenario.row_count() {
-            let rows = rows.clone();
+        for i in 0..count {
+            let values = values.clone();
             list.push(Metric {
-                name: format!("{}_{row_prefix}{i}", test.name),
-                read: Box::new(move |r| rows(r).get(i).copied().unwrap_or(f64::NAN)),
+                name: format!("{name}_{letter}{i}"),
+                read: Box::new(move |r| values(r).get(i).copied().unwrap_or(f64::NAN)),
             });
         }
         list.push(Metric {
-            name: format!("{}_mean", test.name),
-            read: Box::new(move |r| mean(&rows(r))),
+            name: format!("{name}_mean"),
+            read: Box::new(move |r| mean(&values(r))),
         });
     }
     list
@@ -91,24 +71,31 @@ fn mean(values: &[f64]) -> f64 {
     }
 }
 
-/// The headline metrics of tables and plots: training, then each test's mean.
-fn headline(plan: &SweepPlan) -> Vec<String> {
-    std::iter::once("train_best".to_string())
-        .chain(plan.tests.iter().map(|t| format!("{}_mean", t.name)))
+/// The headline metrics of tables and plots: the first training metric, then each test's mean.
+fn headline<T: Task>(task: &T, plan: &SweepPlan<T>, metrics: &[Metric<T>]) -> Vec<String> {
+    metrics
+        .first()
+        .map(|m| m.name.clone())
+        .into_iter()
+        .chain(
+            plan.tests
+                .iter()
+                .map(|t| format!("{}_mean", task.test_name(t))),
+        )
         .collect()
 }
 
 /// Gathers the finished runs of the sweep in `dir` and writes `runs.csv`, `summary.csv`,
 /// `summary.md` and the plots. Missing runs are listed, not guessed.
-pub fn merge(dir: &Path) -> Result<Merged> {
-    let (plan, states) = status(dir, super::DEFAULT_LEASE)?;
+pub fn merge<T: Task>(task: &T, dir: &Path) -> Result<Merged<T>, T::Error> {
+    let (plan, states) = status(task, dir, DEFAULT_LEASE)?;
     let mut results = Vec::new();
     let mut missing = Vec::new();
     let mut failed = Vec::new();
     let me = Holder::this_worker();
     for (i, state) in states.iter().enumerate() {
         match state {
-            RunState::Trained => match test_trained(&plan, dir, i, &me) {
+            RunState::Trained => match test_trained(task, &plan, dir, i, &me) {
                 Ok(Some(result)) => results.push((i, result)),
                 Ok(None) => missing.push(i),
                 Err(e) => {
@@ -116,7 +103,10 @@ pub fn merge(dir: &Path) -> Result<Merged> {
                     missing.push(i);
                 }
             },
-            RunState::Done => match plan.job(dir, i).and_then(|job| finished_result(&job)) {
+            RunState::Done => match plan
+                .job(task, dir, i)
+                .and_then(|job| finished_result(task, &job, &plan.tests))
+            {
                 Ok(Some(result)) => results.push((i, result)),
                 Ok(None) => missing.push(i),
                 Err(e) => {
@@ -137,23 +127,30 @@ pub fn merge(dir: &Path) -> Result<Merged> {
         missing,
         failed,
     };
-    write_merged(dir, &merged)?;
+    write_merged(task, dir, &merged)?;
     Ok(merged)
 }
 
 /// Tests a run whose training finished, under its claim (`None` if another worker holds it).
-fn test_trained(
-    plan: &SweepPlan,
+fn test_trained<T: Task>(
+    task: &T,
+    plan: &SweepPlan<T>,
     dir: &Path,
     index: usize,
     me: &Holder,
-) -> Result<Option<RunResult>> {
-    let job = plan.job(dir, index)?;
-    let claim = match try_claim(&job.dir, me, DEFAULT_LEASE).map_err(|e| Error::io(&job.dir, e))? {
+) -> Result<Option<RunResult<T>>, T::Error> {
+    let job = plan.job(task, dir, index)?;
+    let claim = match try_claim(&job.dir, me, DEFAULT_LEASE)
+        .map_err(|e| Error::from(gnprl_io::IoError::new(&job.dir, e)))?
+    {
         Attempt::Claimed { claim, .. } => claim,
         Attempt::Held(_) => return Ok(None),
     };
-    let outcome = execute(&job, &plan.tests, None, &|| {});
+    let control = Control {
+        stop: None,
+        on_generation: &|| {},
+    };
+    let outcome = execute(task, &job, &plan.tests, &control);
     claim.release();
     outcome.map(|(result, _)| Some(result))
 }
@@ -161,13 +158,17 @@ fn test_trained(
 /// Per point and metric: (finished runs, mean ± sd over them).
 type Stats = Vec<Vec<(usize, MeanSd)>>;
 
-fn write_merged(dir: &Path, merged: &Merged) -> Result<()> {
+fn write_merged<T: Task>(task: &T, dir: &Path, merged: &Merged<T>) -> Result<(), Error> {
     let plan = &merged.plan;
-    let metrics = metrics(plan);
-    gnprl_io::write_atomic(&dir.join("runs.csv"), runs_csv(merged, &metrics).as_bytes())?;
+    let metrics = metrics(task, plan);
+    let columns = task.run_columns(&merged.results);
+    gnprl_io::write_atomic(
+        &dir.join("runs.csv"),
+        runs_csv(merged, &columns, &metrics).as_bytes(),
+    )?;
     let stats: Stats = (0..plan.points.len())
         .map(|p| {
-            let runs: Vec<&RunResult> = merged
+            let runs: Vec<&RunResult<T>> = merged
                 .results
                 .iter()
                 .filter(|(i, _)| i % plan.points.len() == p)
@@ -183,7 +184,7 @@ fn write_merged(dir: &Path, merged: &Merged) -> Result<()> {
         &dir.join("summary.csv"),
         summary_csv(plan, &metrics, &stats).as_bytes(),
     )?;
-    let headline = headline(plan);
+    let headline = headline(task, plan, &metrics);
     gnprl_io::write_atomic(
         &dir.join("summary.md"),
         summary_md(merged, &metrics, &headline, &stats).as_bytes(),
@@ -195,18 +196,16 @@ fn write_merged(dir: &Path, merged: &Merged) -> Result<()> {
     )
 }
 
-fn axis_header(plan: &SweepPlan) -> String {
+fn axis_header<T: Task>(plan: &SweepPlan<T>) -> String {
     plan.axes.iter().map(|a| format!("{},", a.key)).collect()
 }
 
-/// `runs.csv`: a row per finished run; the wall side its probe measured (left or right) when a
-/// test's fault order needed one.
-fn runs_csv(merged: &Merged, metrics: &[Metric]) -> String {
+/// `runs.csv`: a row per finished run; the task's text columns after its seed.
+fn runs_csv<T: Task>(merged: &Merged<T>, columns: &[Column<T>], metrics: &[Metric<T>]) -> String {
     let plan = &merged.plan;
-    let sides = merged.results.iter().any(|(_, r)| r.probe.is_some());
     let mut csv = format!("index,point,{}run,seed", axis_header(plan));
-    if sides {
-        csv.push_str(",side");
+    for c in columns {
+        let _ = write!(csv, ",{}", c.name);
     }
     for m in metrics {
         let _ = write!(csv, ",{}", m.name);
@@ -219,9 +218,8 @@ fn runs_csv(merged: &Merged, metrics: &[Metric]) -> String {
             let _ = write!(csv, ",{}", csv_field(&axis.labels[c]));
         }
         let _ = write!(csv, ",{},{}", result.run, result.seed);
-        if sides {
-            let side = result.probe.as_ref().map_or("", |p| p.side.name());
-            let _ = write!(csv, ",{side}");
+        for c in columns {
+            let _ = write!(csv, ",{}", csv_field(&(c.read)(result)));
         }
         for m in metrics {
             let _ = write!(csv, ",{}", (m.read)(result));
@@ -231,7 +229,7 @@ fn runs_csv(merged: &Merged, metrics: &[Metric]) -> String {
     csv
 }
 
-fn summary_csv(plan: &SweepPlan, metrics: &[Metric], stats: &Stats) -> String {
+fn summary_csv<T: Task>(plan: &SweepPlan<T>, metrics: &[Metric<T>], stats: &Stats) -> String {
     let mut csv = format!("point,{}runs", axis_header(plan));
     for m in metrics {
         let _ = write!(csv, ",{0}_mean,{0}_sd", m.name);
@@ -256,7 +254,12 @@ fn summary_csv(plan: &SweepPlan, metrics: &[Metric], stats: &Stats) -> String {
     csv
 }
 
-fn summary_md(merged: &Merged, metrics: &[Metric], headline: &[String], stats: &Stats) -> String {
+fn summary_md<T: Task>(
+    merged: &Merged<T>,
+    metrics: &[Metric<T>],
+    headline: &[String],
+    stats: &Stats,
+) -> String {
     let plan = &merged.plan;
     let mut md = format!(
         "# {}\n\n{} grid points × {} runs; {} of {} runs finished.\n\n",
@@ -307,7 +310,7 @@ fn summary_md(merged: &Merged, metrics: &[Metric], headline: &[String], stats: &
     md
 }
 
-fn metric_index(metrics: &[Metric], name: &str) -> usize {
+fn metric_index<T: Task>(metrics: &[Metric<T>], name: &str) -> usize {
     metrics
         .iter()
         .position(|m| m.name == name)
@@ -320,7 +323,7 @@ pub struct MetricTable {
     pub values: Vec<Vec<(usize, MeanSd)>>,
 }
 
-fn metric_table(metrics: &[Metric], headline: &[String], stats: &Stats) -> MetricTable {
+fn metric_table<T: Task>(metrics: &[Metric<T>], headline: &[String], stats: &Stats) -> MetricTable {
     let values = headline
         .iter()
         .map(|name| {

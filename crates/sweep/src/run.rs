@@ -1,80 +1,66 @@
-//! Running a sweep's runs: [`execute`] trains and tests one run ([`crate::train`], then every
-//! test of the plan) and writes its [`RunResult`] (`result.json`) last; [`run`] works through a
-//! selection of the plan's runs, skipping finished ones and ones another live process holds.
+//! Running a sweep's runs: [`execute`] has the task train and test one run ([`Task::execute`])
+//! and writes its [`RunResult`] (`result.json`) last; [`run_plan`] works through a selection of
+//! the plan's runs, skipping finished ones and ones another live process holds.
 //!
 //! Invariants: a run with `result.json` is finished and is never run again; a worker trains or
-//! tests a run only while it holds the run's claim ([`super::claim`]), so two workers never start
+//! tests a run only while it holds the run's claim ([`crate::claim`]), so two workers never start
 //! the same run on one host, and a worker never writes into a run it does not hold; a run's files
 //! are a pure function of (plan, index); a failing run leaves `error.txt` and the others go on;
 //! an interrupt stops at once and keeps the checkpoint.
 
-use super::claim::{
+use crate::claim::{
     Attempt, Claim, DEFAULT_LEASE, Found, HEARTBEAT_EVERY, Holder, Standing, try_claim,
 };
-use super::plan::{Job, SweepPlan, Test};
-use super::select::Selection;
-use crate::config::{Subnodes, load_arena};
-use crate::error::{Error, Result};
-use crate::scenario::{Row, Scenario, ScenarioResult, rewards_csv, run_scenario};
-use crate::seeds;
-use crate::train::{GenerationRow, TrainOptions, train};
-use gnp::seed::derive;
+use crate::error::Error;
+use crate::plan::{Job, SweepPlan};
+use crate::select::Selection;
+use crate::task::{Control, Task};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-pub(super) const ERROR_FILE: &str = "error.txt";
-pub(super) const RESULT_FILE: &str = "result.json";
+pub(crate) const ERROR_FILE: &str = "error.txt";
+pub(crate) const RESULT_FILE: &str = "result.json";
 
-/// Everything one finished run contributes (`result.json`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RunResult {
-    pub subnodes: Subnodes,
+/// Everything one finished run contributes (`result.json`): its run number and seed, the task's
+/// record of its training, and each test's rows under the test's name.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct RunResult<T: Task> {
     pub run: u32,
     pub seed: u64,
-    pub history: Vec<GenerationRow>,
-    pub sim1: Vec<Row>,
-    pub sim2: Vec<Row>,
-    /// Simulation I reward per step.
-    pub sim1_rewards: Vec<f64>,
-    /// Simulation II with five faulty sensors, reward per step.
-    pub sim2_k5_rewards: Vec<f64>,
-    /// The rows of the plan's other tests (custom schedules, Simulation I and II in other
-    /// orders), in the plan's order.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub custom: Vec<CustomRows>,
-    /// The fault-free probe, when a test's fault order needed one (`matched`, `usage`): the
-    /// program's wall side and its judgments per sensor.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub probe: Option<crate::scenario::Probe>,
+    #[serde(flatten)]
+    pub trained: T::Trained,
+    /// The plan's tests, in its order.
+    pub tests: Vec<TestRows<T::Row>>,
 }
 
-/// The rows of one of a sweep's other tests.
+/// The rows of one test of a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct CustomRows {
+#[serde(bound = "R: Serialize + serde::de::DeserializeOwned")]
+pub struct TestRows<R> {
     pub name: String,
-    pub rows: Vec<Row>,
+    pub rows: Vec<R>,
 }
 
-impl RunResult {
-    /// The rows of the test named `name` (`sim1`, `sim2` or a custom test's).
-    pub fn rows(&self, name: &str) -> &[Row] {
-        match name {
-            "sim1" => &self.sim1,
-            "sim2" => &self.sim2,
-            _ => self
-                .custom
-                .iter()
-                .find(|c| c.name == name)
-                .map_or(&[], |c| &c.rows),
-        }
+impl<T: Task> PartialEq for RunResult<T> {
+    fn eq(&self, other: &Self) -> bool {
+        self.run == other.run
+            && self.seed == other.seed
+            && self.trained == other.trained
+            && self.tests == other.tests
     }
+}
 
-    /// Best fitness of the last generation.
-    pub fn final_best(&self) -> f64 {
-        self.history.last().map_or(0.0, |h| h.best)
+impl<T: Task> RunResult<T> {
+    /// The rows of the test named `name`; none if the run has no such test.
+    pub fn rows(&self, name: &str) -> &[T::Row] {
+        self.tests
+            .iter()
+            .find(|t| t.name == name)
+            .map_or(&[], |t| &t.rows)
     }
 }
 
@@ -118,120 +104,56 @@ pub struct RunReport {
 }
 
 /// Reads a finished run's result, checking it was made with the job's configuration.
-pub(super) fn finished_result(job: &Job) -> Result<Option<RunResult>> {
+pub(crate) fn finished_result<T: Task>(
+    task: &T,
+    job: &Job<T::Config>,
+    tests: &[T::Test],
+) -> Result<Option<RunResult<T>>, T::Error> {
     let result_path = job.dir.join(RESULT_FILE);
     if !result_path.exists() {
         return Ok(None);
     }
-    let text = gnprl_io::read_text(&result_path)?;
-    let result: RunResult = serde_json::from_str(&text).map_err(|e| Error::InFile {
-        path: result_path.display().to_string(),
-        message: format!("not a valid run result: {e}"),
-    })?;
-    job.check_config_file()?;
+    let text = gnprl_io::read_text(&result_path).map_err(Error::from)?;
+    let result = task
+        .parse_result(&text, job, tests)
+        .map_err(|e| Error::in_file(&result_path, format!("not a valid run result: {e}")))?;
+    job.check_config_file(task)?;
     Ok(Some(result))
 }
 
 /// Trains and tests one run, or loads it if it already finished. Returns the result and
-/// whether it was loaded. A run whose training finished (its committed form: `config.toml`,
-/// `generations.csv`, `best.json`, `summary.json`) is tested without training again.
-pub fn execute(
-    job: &Job,
-    tests: &[Test],
-    stop: Option<&AtomicBool>,
-    on_generation: &(dyn Fn() + Sync),
-) -> Result<(RunResult, bool)> {
-    if let Some(result) = finished_result(job)? {
+/// whether it was loaded.
+pub fn execute<T: Task>(
+    task: &T,
+    job: &Job<T::Config>,
+    tests: &[T::Test],
+    control: &Control,
+) -> Result<(RunResult<T>, bool), T::Error> {
+    if let Some(result) = finished_result(task, job, tests)? {
         return Ok((result, true));
     }
-    let config = &job.config;
-    let arena = load_arena(&config.task.arena)?;
-    let progress = |_: &crate::train::Progress| on_generation();
-    let trained = train(
-        config,
-        &arena,
-        &job.dir,
-        &TrainOptions {
-            resume: true,
-            progress: &progress,
-            stop,
-        },
-    )?;
-    let test_seed = derive(config.run.seed, &[seeds::TEST]);
-    let outcomes: Vec<(&Test, ScenarioResult)> = tests
-        .iter()
-        .map(|t| {
-            let result = run_scenario(
-                &trained.best,
-                &arena,
-                config,
-                &t.scenario,
-                &t.options(),
-                test_seed,
-            );
-            (t, result)
-        })
-        .collect();
-    let result = result_of(job, trained.history, &outcomes);
-    let results: Vec<ScenarioResult> = outcomes.into_iter().map(|(_, r)| r).collect();
-    gnprl_io::write_atomic(
-        &job.dir.join("rewards.csv"),
-        rewards_csv(&results).as_bytes(),
-    )?;
+    let outcome = task.execute(job, tests, control)?;
+    let result = RunResult {
+        run: job.run,
+        seed: job.seed,
+        trained: outcome.trained,
+        tests: tests
+            .iter()
+            .zip(outcome.rows)
+            .map(|(test, rows)| TestRows {
+                name: task.test_name(test),
+                rows,
+            })
+            .collect(),
+    };
     gnprl_io::write_atomic(
         &job.dir.join(RESULT_FILE),
         serde_json::to_string(&result)
             .expect("a run result serialises")
             .as_bytes(),
-    )?;
+    )
+    .map_err(Error::from)?;
     Ok((result, false))
-}
-
-/// A run's result from its training history and its tests' outcomes.
-fn result_of(
-    job: &Job,
-    history: Vec<GenerationRow>,
-    outcomes: &[(&Test, ScenarioResult)],
-) -> RunResult {
-    let outcome_of = |wanted: &Scenario| {
-        outcomes
-            .iter()
-            .find(|(t, _)| t.scenario == *wanted && t.order.is_paper())
-            .map(|(_, r)| r)
-    };
-    let (sim1, sim2) = (outcome_of(&Scenario::Sim1), outcome_of(&Scenario::Sim2));
-    RunResult {
-        subnodes: job.config.program.subnodes,
-        run: job.run,
-        seed: job.config.run.seed,
-        history,
-        sim1: sim1.map(|r| r.rows.clone()).unwrap_or_default(),
-        sim2: sim2.map(|r| r.rows.clone()).unwrap_or_default(),
-        sim1_rewards: sim1
-            .map(|r| r.episodes[0].rewards().collect())
-            .unwrap_or_default(),
-        sim2_k5_rewards: sim2
-            .and_then(|r| r.episodes.iter().find(|e| e.k == 5))
-            .map(|e| e.rewards().collect())
-            .unwrap_or_default(),
-        custom: outcomes
-            .iter()
-            .filter(|(t, _)| matches!(t.scenario, Scenario::Custom { .. }) || !t.order.is_paper())
-            .map(|(t, r)| CustomRows {
-                name: t.name.clone(),
-                rows: r.rows.clone(),
-            })
-            .collect(),
-        probe: outcomes.iter().find_map(|(_, r)| r.probe.clone()),
-    }
-}
-
-/// Runs the selected runs of the plan in `dir`, one after another (each run uses every rayon
-/// thread), skipping finished ones and ones another live process holds. A failing run leaves
-/// `error.txt` and the others go on; an interrupt stops at once (the checkpoint is kept).
-pub fn run(dir: &Path, selection: Selection, options: &RunOptions) -> Result<RunReport> {
-    let plan = SweepPlan::load(dir)?;
-    run_plan(&plan, dir, selection, options)
 }
 
 /// Counts generations and runs for the progress display.
@@ -263,24 +185,24 @@ impl Tally<'_> {
     }
 }
 
-/// [`run`] over an already loaded plan.
-pub fn run_plan(
-    plan: &SweepPlan,
+/// Runs the selected runs of the plan in `dir`, one after another (each run uses every rayon
+/// thread), skipping finished ones and ones another live process holds. A failing run leaves
+/// `error.txt` and the others go on; an interrupt stops at once (the checkpoint is kept).
+pub fn run_plan<T: Task>(
+    task: &T,
+    plan: &SweepPlan<T>,
     dir: &Path,
     selection: Selection,
     options: &RunOptions,
-) -> Result<RunReport> {
+) -> Result<RunReport, T::Error> {
     let indices = selection.indices(plan.total_runs())?;
     let jobs = indices
         .iter()
-        .map(|&i| plan.job(dir, i))
-        .collect::<Result<Vec<_>>>()?;
+        .map(|&i| plan.job(task, dir, i))
+        .collect::<Result<Vec<_>, _>>()?;
     let tally = Tally {
         generations_done: AtomicU64::new(0),
-        generations_total: jobs
-            .iter()
-            .map(|j| u64::from(j.config.evolution.generations))
-            .sum(),
+        generations_total: jobs.iter().map(|j| task.generations(&j.config)).sum(),
         runs_done: AtomicU64::new(0),
         runs_total: jobs.len() as u64,
         progress: options.progress,
@@ -288,10 +210,10 @@ pub fn run_plan(
     let me = Holder::this_worker();
     let mut report = RunReport::default();
     for job in &jobs {
-        let generations = u64::from(job.config.evolution.generations);
+        let generations = task.generations(&job.config);
         if job.dir.join(RESULT_FILE).exists() {
             tally.add_generations(generations);
-            skip_finished(job, options, &mut report);
+            skip_finished(task, plan, job, options, &mut report);
             tally.finish_run();
             continue;
         }
@@ -315,21 +237,21 @@ pub fn run_plan(
         if job.dir.join(RESULT_FILE).exists() {
             claim.release();
             tally.add_generations(generations);
-            skip_finished(job, options, &mut report);
+            skip_finished(task, plan, job, options, &mut report);
             tally.finish_run();
             continue;
         }
         let before = tally.generations_done.load(Ordering::Relaxed);
-        let outcome = run_claimed(job, plan, options, &tally, &claim);
+        let outcome = run_claimed(task, job, plan, options, &tally, &claim);
         tally
             .generations_done
             .store(before + generations, Ordering::Relaxed);
         let ours = claim.still_ours();
         match outcome {
             Ok(_) => report.ran.push(job.index),
-            Err(Error::Interrupted) => {
+            Err(e) if T::is_interrupted(&e) => {
                 claim.release();
-                return Err(Error::Interrupted);
+                return Err(e);
             }
             Err(e) if !ours => {
                 // The holder that took the run over writes its files; ours are not wanted.
@@ -362,8 +284,14 @@ pub fn run_plan(
 }
 
 /// A finished run: skipped, or failed if its files are not this plan's.
-fn skip_finished(job: &Job, options: &RunOptions, report: &mut RunReport) {
-    match finished_result(job) {
+fn skip_finished<T: Task>(
+    task: &T,
+    plan: &SweepPlan<T>,
+    job: &Job<T::Config>,
+    options: &RunOptions,
+    report: &mut RunReport,
+) {
+    match finished_result(task, job, &plan.tests) {
         Ok(_) => report.skipped_done.push(job.index),
         Err(e) => {
             (options.log)(&format!("run {} failed: {e}", job.index));
@@ -374,7 +302,7 @@ fn skip_finished(job: &Job, options: &RunOptions, report: &mut RunReport) {
 
 /// Claims the run for this worker: `None` (said in the log) when another worker holds it; a
 /// dead or stale claim is taken over, and the log says whose it was and how old.
-fn claim_run(job: &Job, me: &Holder, options: &RunOptions) -> std::io::Result<Option<Claim>> {
+fn claim_run<C>(job: &Job<C>, me: &Holder, options: &RunOptions) -> std::io::Result<Option<Claim>> {
     match try_claim(&job.dir, me, options.lease)? {
         Attempt::Held(found) => {
             (options.log)(&format!(
@@ -408,13 +336,14 @@ fn why_taken(old: &Found, lease: Duration) -> String {
 
 /// Trains and tests a claimed run, refreshing the claim as a heartbeat; says so once if the
 /// claim was lost on the way (the run is finished anyway: the bytes are the same).
-fn run_claimed(
-    job: &Job,
-    plan: &SweepPlan,
+fn run_claimed<T: Task>(
+    task: &T,
+    job: &Job<T::Config>,
+    plan: &SweepPlan<T>,
     options: &RunOptions,
     tally: &Tally,
     claim: &Claim,
-) -> Result<RunResult> {
+) -> Result<RunResult<T>, T::Error> {
     (options.log)(&format!("run {}: {}", job.index, job.dir.display()));
     let last_beat = Mutex::new((Instant::now(), false));
     let on_generation = || {
@@ -434,5 +363,9 @@ fn run_claimed(
         tally.report();
     };
     let _ = std::fs::remove_file(job.dir.join(ERROR_FILE));
-    execute(job, &plan.tests, options.stop, &on_generation).map(|(result, _)| result)
+    let control = Control {
+        stop: options.stop,
+        on_generation: &on_generation,
+    };
+    execute(task, job, &plan.tests, &control).map(|(result, _)| result)
 }

@@ -1,6 +1,6 @@
 //! The plan of a sweep (`plan.json`): the fixed, numbered run list every process of a sweep
 //! works from ([`SweepPlan`]), and [`Job`], one run of it. Plans are made by
-//! [`SweepSpec::plan`](crate::sweep::SweepSpec::plan) ([`super::expand`]).
+//! [`SweepSpec::plan`](crate::SweepSpec::plan) ([`crate::expand`]).
 //!
 //! Invariants:
 //! * Run `i` is a pure function of (plan, i). Runs are in run-major order: index
@@ -11,10 +11,8 @@
 //! * Every point's configuration was validated when the plan was made; a plan read from a file
 //!   is checked again ([`SweepPlan::load`]).
 
-use crate::config::{ExperimentConfig, Preset};
-use crate::error::{Error, Result};
-use crate::faults::{FaultOrder, FaultSchedule};
-use crate::scenario::Scenario;
+use crate::error::Error;
+use crate::task::Task;
 use gnp::seed::derive;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -25,103 +23,7 @@ pub const PLAN_FORMAT: &str = "gnprl-sweep-plan";
 pub const PLAN_VERSION: u32 = 1;
 
 /// Longest directory name of a grid point (file systems allow 255 bytes).
-pub(super) const MAX_NAME: usize = 200;
-
-/// One test of the plan: a scenario, the fault order Simulation I and II run in, and the name
-/// its columns carry (`sim1`, `sim2`, `sim1_matched`, or a custom test's name).
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(try_from = "TestFile", into = "TestFile")]
-pub struct Test {
-    pub name: String,
-    pub scenario: Scenario,
-    pub order: FaultOrder,
-}
-
-/// A [`Test`] as `plan.json` holds it: `{"kind": "sim1"}` (the paper's order),
-/// `{"kind": "sim1", "order": "matched"}` or
-/// `{"kind": "custom", "name": ..., "faults": ..., "steps": ...}`.
-#[derive(Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase")]
-enum TestFile {
-    Sim1 {
-        #[serde(default, skip_serializing_if = "FaultOrder::is_paper")]
-        order: FaultOrder,
-    },
-    Sim2 {
-        #[serde(default, skip_serializing_if = "FaultOrder::is_paper")]
-        order: FaultOrder,
-    },
-    Custom {
-        name: String,
-        faults: String,
-        steps: u32,
-    },
-}
-
-impl TryFrom<TestFile> for Test {
-    type Error = String;
-
-    fn try_from(file: TestFile) -> Result<Test, String> {
-        Ok(match file {
-            TestFile::Sim1 { order } => Test::builtin(Scenario::Sim1, order),
-            TestFile::Sim2 { order } => Test::builtin(Scenario::Sim2, order),
-            TestFile::Custom {
-                name,
-                faults,
-                steps,
-            } => {
-                let faults: FaultSchedule = faults
-                    .parse()
-                    .map_err(|e: String| format!("custom test {name}: {e}"))?;
-                let scenario = Scenario::custom(faults, Some(steps))
-                    .map_err(|e| format!("custom test {name}: {e}"))?;
-                Test {
-                    name,
-                    scenario,
-                    order: FaultOrder::Paper,
-                }
-            }
-        })
-    }
-}
-
-impl From<Test> for TestFile {
-    fn from(test: Test) -> TestFile {
-        match test.scenario {
-            Scenario::Sim1 => TestFile::Sim1 { order: test.order },
-            Scenario::Sim2 => TestFile::Sim2 { order: test.order },
-            Scenario::Custom { faults, steps } => TestFile::Custom {
-                name: test.name,
-                faults: faults.to_string(),
-                steps,
-            },
-        }
-    }
-}
-
-impl Test {
-    /// Simulation I or II in `order`, named `sim1` (the paper's order) or `sim1_<order>`.
-    pub fn builtin(scenario: Scenario, order: FaultOrder) -> Test {
-        let name = if order.is_paper() {
-            scenario.name().to_string()
-        } else {
-            format!("{}_{order}", scenario.name())
-        };
-        Test {
-            name,
-            scenario,
-            order,
-        }
-    }
-
-    /// How the test runs its scenario (Sarsa on, as the paper's tests).
-    pub fn options(&self) -> crate::scenario::TestOptions {
-        crate::scenario::TestOptions {
-            order: self.order,
-            mode: crate::scenario::TestMode::Learning,
-        }
-    }
-}
+pub(crate) const MAX_NAME: usize = 200;
 
 /// One swept key and its values, as given.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -142,34 +44,58 @@ pub struct Point {
     pub config: String,
 }
 
-/// The expanded sweep (`plan.json`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SweepPlan {
+/// The expanded sweep (`plan.json`) of a task `T`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, bound = "")]
+pub struct SweepPlan<T: Task> {
     pub format: String,
     pub version: u32,
+    /// The task the plan is for, when it is not the reader's default one (the wall).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task: Option<String>,
     pub name: String,
     pub seed: u64,
     pub runs_per_point: u32,
+    /// The named starting configuration the spec gave (the task's preset), if any.
     pub preset: Option<String>,
+    /// The report the plan asks for, one the task's layer registered ([`Task::reports`]).
     pub report: Option<String>,
     pub axes: Vec<Axis>,
-    pub tests: Vec<Test>,
+    pub tests: Vec<T::Test>,
     pub points: Vec<Point>,
+}
+
+/// Plans are equal when every field is (a derived `PartialEq` would ask it of the task too).
+impl<T: Task> PartialEq for SweepPlan<T> {
+    fn eq(&self, other: &Self) -> bool {
+        self.format == other.format
+            && self.version == other.version
+            && self.task == other.task
+            && self.name == other.name
+            && self.seed == other.seed
+            && self.runs_per_point == other.runs_per_point
+            && self.preset == other.preset
+            && self.report == other.report
+            && self.axes == other.axes
+            && self.tests == other.tests
+            && self.points == other.points
+    }
 }
 
 /// One run of a plan: everything needed to execute it.
 #[derive(Clone, Debug)]
-pub struct Job {
+pub struct Job<C> {
     pub index: usize,
     pub point: usize,
     pub run: u32,
+    /// The run's seed, already in `config`.
+    pub seed: u64,
     pub dir: PathBuf,
-    pub config: ExperimentConfig,
+    pub config: C,
 }
 
 /// A directory name: characters other than letters, digits and `.,=+-_` become `_`.
-pub(super) fn safe_name(name: &str) -> String {
+pub(crate) fn safe_name(name: &str) -> String {
     name.chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() || ".,=+-_".contains(c) {
@@ -188,34 +114,41 @@ fn name_key(name: &str) -> u64 {
     })
 }
 
-impl SweepPlan {
+/// The seed of run `run` of the point named `point`: derived from the master seed, the point's
+/// name and the run number, so that growing a grid or adding runs keeps every existing run's.
+pub fn run_seed(master: u64, point: &str, run: u32) -> u64 {
+    derive(master, &[name_key(point), u64::from(run)])
+}
+
+impl<T: Task> SweepPlan<T> {
     pub fn total_runs(&self) -> usize {
         self.points.len() * self.runs_per_point as usize
     }
 
-    /// The plan's preset, if it names one (checked when the plan was made or loaded).
-    pub fn preset(&self) -> Option<Preset> {
-        self.preset.as_deref().and_then(Preset::parse)
-    }
-
-    /// Run `index`: its point, run number, directory (under `dir`) and configuration.
-    pub fn job(&self, dir: &Path, index: usize) -> Result<Job> {
+    /// Run `index`: its point, run number, seed, directory (under `dir`) and configuration.
+    pub fn job(&self, task: &T, dir: &Path, index: usize) -> Result<Job<T::Config>, T::Error> {
         let points = self.points.len();
+        let total = self.total_runs();
+        if index >= total {
+            return Err(Error::NoSuchRun { index, total }.into());
+        }
         let (point, run) = (index % points, (index / points) as u32);
         let p = &self.points[point];
-        let mut config = ExperimentConfig::from_toml_str(&p.config, PLAN_FILE)?;
-        config.run.seed = derive(self.seed, &[name_key(&p.name), u64::from(run)]);
+        let mut config = task.config_from_toml(&p.config, PLAN_FILE)?;
+        let seed = run_seed(self.seed, &p.name, run);
+        task.set_seed(&mut config, seed);
         Ok(Job {
             index,
             point,
             run,
+            seed,
             dir: dir.join("runs").join(&p.name).join(format!("run{run:02}")),
             config,
         })
     }
 
     /// Reads `plan.json` of a sweep directory.
-    pub fn load(dir: &Path) -> Result<SweepPlan> {
+    pub fn load(task: &T, dir: &Path) -> Result<SweepPlan<T>, T::Error> {
         let path = dir.join(PLAN_FILE);
         let in_file = |message: String| Error::InFile {
             path: path.display().to_string(),
@@ -225,24 +158,26 @@ impl SweepPlan {
             return Err(in_file(
                 "no sweep plan here; make one with `gnprl sweep plan --spec SWEEP.toml --out DIR`"
                     .into(),
-            ));
+            )
+            .into());
         }
-        let text = gnprl_io::read_text(&path)?;
-        let plan: SweepPlan =
+        let text = gnprl_io::read_text(&path).map_err(Error::from)?;
+        let plan: SweepPlan<T> =
             serde_json::from_str(&text).map_err(|e| in_file(format!("not a sweep plan: {e}")))?;
         if plan.format != PLAN_FORMAT || plan.version != PLAN_VERSION {
             return Err(in_file(format!(
                 "format {} version {}: this gnprl reads {PLAN_FORMAT} version {PLAN_VERSION}",
                 plan.format, plan.version
-            )));
+            ))
+            .into());
         }
-        plan.check().map_err(in_file)?;
+        plan.check(task).map_err(|m| T::Error::from(in_file(m)))?;
         Ok(plan)
     }
 
     /// The invariants `plan` establishes, checked again on a plan read from a file (it may have
     /// been edited, or written by another version). The tests were checked as they were read.
-    fn check(&self) -> std::result::Result<(), String> {
+    fn check(&self, task: &T) -> Result<(), String> {
         if self.points.is_empty() || self.runs_per_point == 0 {
             return Err("the plan has no runs".into());
         }
@@ -272,12 +207,28 @@ impl SweepPlan {
                 return Err(format!("point {p}: bad or repeated name {:?}", point.name));
             }
         }
-        if self.report.is_some()
-            && (self.axes.len() != 1 || self.axes[0].key != "subnodes" || self.preset().is_none())
-        {
-            return Err("a paper report needs a preset and a grid over subnodes only".into());
-        }
-        Ok(())
+        self.check_report(task)
+    }
+
+    /// The plan's report is one the task's layer registered, and the plan has the shape it
+    /// reads.
+    pub(crate) fn check_report(&self, task: &T) -> Result<(), String> {
+        let Some(name) = &self.report else {
+            return Ok(());
+        };
+        let reports = task.reports();
+        let Some(report) = reports.iter().find(|r| r.name() == name) else {
+            let known: Vec<String> = reports.iter().map(|r| format!("{:?}", r.name())).collect();
+            return Err(format!(
+                "report = {name:?}: expected {} (or no report key)",
+                if known.is_empty() {
+                    "no report: this task has none".to_string()
+                } else {
+                    known.join(" or ")
+                }
+            ));
+        };
+        report.check(self)
     }
 
     fn to_json(&self) -> String {
@@ -289,18 +240,25 @@ impl SweepPlan {
     /// configuration, and the tests are the same), unless `replace`: shards may be running
     /// against it, and finished runs must stay valid. Returns how many of the new plan's runs the
     /// old one already had.
-    pub fn write(&self, dir: &Path, spec_text: Option<&str>, replace: bool) -> Result<usize> {
-        gnprl_io::create_dir(dir)?;
+    pub fn write(
+        &self,
+        task: &T,
+        dir: &Path,
+        spec_text: Option<&str>,
+        replace: bool,
+    ) -> Result<usize, T::Error> {
+        gnprl_io::create_dir(dir).map_err(Error::from)?;
         let path = dir.join(PLAN_FILE);
         let mut kept = 0;
         if !replace && path.is_file() {
-            let old = SweepPlan::load(dir)?;
+            let old = SweepPlan::load(task, dir)?;
             // Configurations compared as values: an earlier version's plan may write the same
             // configuration in another form.
             let same = |a: &str, b: &str| {
                 a == b
-                    || ExperimentConfig::from_toml_str(a, PLAN_FILE)
-                        .is_ok_and(|a| a.same_as_toml(b))
+                    || task
+                        .config_from_toml(a, PLAN_FILE)
+                        .is_ok_and(|a| task.config_from_toml(b, PLAN_FILE).is_ok_and(|b| a == b))
             };
             let conflict = old.tests != self.tests
                 || old.seed != self.seed
@@ -310,10 +268,7 @@ impl SweepPlan {
                         .any(|n| n.name == o.name && !same(&n.config, &o.config))
                 });
             if conflict {
-                return Err(Error::InFile {
-                    path: path.display().to_string(),
-                    message: "this directory holds a different sweep (other tests, master seed, or configurations under the same point names); choose another --out".into(),
-                });
+                return Err(Error::in_file(&path, "this directory holds a different sweep (other tests, master seed, or configurations under the same point names); choose another --out").into());
             }
             let shared = self
                 .points
@@ -323,28 +278,32 @@ impl SweepPlan {
             kept = shared * self.runs_per_point.min(old.runs_per_point) as usize;
         }
         if let Some(text) = spec_text {
-            gnprl_io::write_atomic(&dir.join(SPEC_FILE), text.as_bytes())?;
+            gnprl_io::write_atomic(&dir.join(SPEC_FILE), text.as_bytes()).map_err(Error::from)?;
         }
-        gnprl_io::write_atomic(&path, self.to_json().as_bytes())?;
+        gnprl_io::write_atomic(&path, self.to_json().as_bytes()).map_err(Error::from)?;
         Ok(kept)
     }
 }
 
-impl Job {
+impl<C> Job<C> {
     /// `config.toml` in the run directory.
     pub fn config_file(&self) -> PathBuf {
         self.dir.join("config.toml")
     }
+}
 
+impl<C: PartialEq> Job<C> {
     /// Refuses a run directory whose `config.toml` holds another configuration than this job's
     /// (its files belong to another experiment), or has none.
-    pub fn check_config_file(&self) -> Result<()> {
+    pub fn check_config_file<T: Task<Config = C>>(&self, task: &T) -> Result<(), T::Error> {
         let path = self.config_file();
-        if !self.config.same_as_toml(&gnprl_io::read_text(&path)?) {
-            return Err(Error::InFile {
-                path: path.display().to_string(),
-                message: "this run was made with a different configuration; rerun with the same arguments or choose another output directory".into(),
-            });
+        let text = gnprl_io::read_text(&path).map_err(Error::from)?;
+        let shown = path.display().to_string();
+        if !task
+            .config_from_toml(&text, &shown)
+            .is_ok_and(|c| c == self.config)
+        {
+            return Err(Error::in_file(&path, "this run was made with a different configuration; rerun with the same arguments or choose another output directory").into());
         }
         Ok(())
     }
