@@ -5,9 +5,9 @@
 //! * [`env`] — [`env::Simulator`] (one robot) and [`env::VecSimulator`] (many, stepped in one
 //!   call): wheel speeds in, readings, Eq. 1's reward and what the environment's `info` carries
 //!   out, with fault schedules. The simulation is `khepera::World`'s and the reward
-//!   `gnprl::wall::reward`'s; nothing of either is restated here.
+//!   `gnprl::reward`'s; nothing of either is restated here.
 //! * [`library`] — loading a program, `gnprl test`'s rows, a training run (the GIL released), and
-//!   the reference the tests compare the environment with (`gnprl::wall::WallTask` driven with
+//!   the reference the tests compare the environment with (`gnprl::WallTask` driven with
 //!   the same wheel speeds).
 //!
 //! Errors never cross the boundary as panics: bad input is a `ValueError` (or `TypeError`) whose
@@ -32,11 +32,8 @@ fn _gnprl(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "CONTROL_PERIOD",
         khepera::SimConfig::default().control_period,
     )?;
-    m.add(
-        "PAPER_FAULT_ORDER",
-        gnprl::faults::PAPER_FAULT_ORDER.to_vec(),
-    )?;
-    m.add("MIRROR", gnprl::faults::MIRROR.to_vec())?;
+    m.add("PAPER_FAULT_ORDER", gnprl::PAPER_FAULT_ORDER.to_vec())?;
+    m.add("MIRROR", gnprl::MIRROR.to_vec())?;
     m.add(
         "BUILTIN_ARENAS",
         khepera::Arena::builtin_names()

@@ -1,17 +1,15 @@
 //! The library's calls for Python: a program's document ([`load_program`]), `gnprl test`'s rows
-//! ([`test`], the same `gnprl::scenario::TestSetup` the command line uses), a training run
-//! ([`train`], `gnprl::train::train` with the GIL released), and the reference the environment is
-//! tested against ([`wall_task_rewards`]: `gnprl::wall::WallTask`, the task programs are trained
+//! ([`test`], the same `gnprl::TestSetup` the command line uses), a training run
+//! ([`train`], `gnprl::train` with the GIL released), and the reference the environment is
+//! tested against ([`wall_task_rewards`]: `gnprl::WallTask`, the task programs are trained
 //! in, driven with given wheel speeds).
 
 use crate::errors::{bad, from_library};
 use gnp::Task;
-use gnprl::config::{ExperimentConfig, Preset, keys};
-use gnprl::faults::FaultOrder;
-use gnprl::faults::FaultSchedule;
-use gnprl::scenario::{Scenario, TestSetup};
-use gnprl::train::{Progress, TrainOptions, load_individual, train as train_run};
-use gnprl::wall::{self, WallTask};
+use gnprl::{
+    ExperimentConfig, FaultOrder, FaultSchedule, Preset, Scenario, TestSetup, TrainOptions,
+    TrainProgress as Progress, WallTask, flatten_keys, load_individual, train as train_run,
+};
 use khepera::SimConfig;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
@@ -74,9 +72,9 @@ pub fn test<'py>(
     };
     let setup = TestSetup::load(&path, config.as_deref(), arena)
         .map_err(|e| from_library(blame(&e, config.as_deref(), arena.is_some()), e))?;
-    let options = gnprl::scenario::TestOptions {
+    let options = gnprl::TestOptions {
         order,
-        ..gnprl::scenario::TestOptions::learning(learning)
+        ..gnprl::TestOptions::learning(learning)
     };
     let result = py.detach(|| setup.run(&scenario, &options, seed));
     let rows = result
@@ -211,14 +209,14 @@ fn training_config(
             )
         })?;
         config = config
-            .with_keys(&keys::flatten(&table))
+            .with_keys(&flatten_keys(&table))
             .map_err(|e| bad("config", e))?;
     }
     config.validate().map_err(|e| bad("config", e))?;
     Ok(config)
 }
 
-/// The rewards and observations of `gnprl::wall::WallTask` — the task programs are trained and
+/// The rewards and observations of `gnprl::WallTask` — the task programs are trained and
 /// tested in — driven with the wheel speeds `actions[t] = (left, right)` through its processing
 /// functions, from the world noise seed `noise_seed`, with the fault schedule `faults` (the
 /// command line's syntax). Returns `(rewards, observations)`, the observation of step `t` being
@@ -258,16 +256,16 @@ pub fn wall_task_rewards(
     let mut rewards = Vec::with_capacity(actions.len());
     let mut observations = Vec::with_capacity(actions.len());
     for &(left, right) in &actions {
-        task.process(0, wall::SET_LEFT_WHEEL, left);
-        task.process(0, wall::SET_RIGHT_WHEEL, right);
+        task.process(0, gnprl::SET_LEFT_WHEEL, left);
+        task.process(0, gnprl::SET_RIGHT_WHEEL, right);
         rewards.push(task.end_step(0));
         observations.push(task.world_mut().readings().to_vec());
     }
     Ok((rewards, observations))
 }
 
-/// Eq. 1's speed term for wheel speeds `(right, left)` (`gnprl::wall::speed_term`).
+/// Eq. 1's speed term for wheel speeds `(right, left)` (`gnprl::speed_term`).
 #[pyfunction]
 pub fn speed_term(right: i32, left: i32) -> f64 {
-    wall::speed_term(right, left)
+    gnprl::speed_term(right, left)
 }

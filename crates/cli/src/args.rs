@@ -6,10 +6,10 @@
 
 use clap::Args;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
-use gnprl::Error;
-use gnprl::config::ExperimentConfig;
-use gnprl::faults::{FaultOrder, FaultSchedule};
-use gnprl::scenario::{Scenario, ScenarioResult, TestOptions, TestSetup};
+use gnprl::{
+    Error, ExperimentConfig, FaultOrder, FaultSchedule, Scenario, ScenarioResult, TestOptions,
+    TestSetup,
+};
 use khepera::Pose;
 use std::path::{Path, PathBuf};
 

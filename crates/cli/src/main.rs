@@ -163,7 +163,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Bench(args) => {
             let arena = load_arena(&args.arena)?;
-            gnprl::bench::all(&arena, args.quick, &mut |f| println!("{f}"));
+            gnprl::bench_all(&arena, args.quick, &mut |f| println!("{f}"));
             Ok(())
         }
     }

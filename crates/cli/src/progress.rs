@@ -1,8 +1,7 @@
 //! Progress on long runs: a bar on a terminal, plain log lines otherwise (a Slurm log, a pipe),
 //! and the message that says how to continue after an interrupt.
 
-use gnprl::Error;
-use gnprl::sweep::Progress;
+use gnprl::{Error, SweepProgress as Progress};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 

@@ -4,7 +4,7 @@
 use crate::args::EpisodeArgs;
 use anyhow::anyhow;
 use clap::Args;
-use gnprl::replay;
+
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -17,24 +17,24 @@ pub struct ReplayArgs {
 }
 
 pub fn command(args: ReplayArgs) -> anyhow::Result<()> {
-    replay::check_replay_path(&args.out)?;
+    gnprl::check_replay_path(&args.out)?;
     let run = args.episode.run()?;
     let episode =
-        replay::shown_episode(&run.result).ok_or_else(|| anyhow!("the scenario ran no episode"))?;
+        gnprl::shown_episode(&run.result).ok_or_else(|| anyhow!("the scenario ran no episode"))?;
     let title = format!(
         "{}: {}",
         args.episode.individual.display(),
         run.config.program.subnodes.phrase()
     );
-    let mut data = replay::replay_of(&run.program, &run.arena, &run.config, episode, &title);
-    data.subtitle = replay::test_subtitle(
+    let mut data = gnprl::replay_of(&run.program, &run.arena, &run.config, episode, &title);
+    data.subtitle = gnprl::test_subtitle(
         &run.result.scenario,
         episode,
         &args.episode.options(),
         args.episode.seed,
     );
-    data.graph_svg = Some(replay::program_graph_svg(&run.program)?);
-    replay::write_replay(&args.out, &data)?;
+    data.graph_svg = Some(gnprl::program_graph_svg(&run.program)?);
+    gnprl::write_replay(&args.out, &data)?;
     let bytes = std::fs::metadata(&args.out).map_or(0, |m| m.len());
     println!(
         "wrote {} ({} steps, {bytes} bytes; open it in a browser)",

@@ -4,10 +4,9 @@ use crate::STOP;
 use crate::args::{Overrides, layered};
 use crate::progress::{experiment_reporter, finished, progress_bar};
 use clap::Args;
-use gnprl::config::{Preset, Subnodes};
-use gnprl::faults::FaultOrder;
-use gnprl::paper::report::family_line;
-use gnprl::paper::{ReproduceOptions, Reproduction, claims, reproduce};
+use gnprl::{
+    FaultOrder, Preset, ReproduceOptions, Reproduction, Subnodes, claims, family_line, reproduce,
+};
 use std::path::PathBuf;
 use std::time::Instant;
 

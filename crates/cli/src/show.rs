@@ -4,10 +4,7 @@
 use crate::args::EpisodeArgs;
 use anyhow::anyhow;
 use clap::Args;
-use gnprl::graph::{self, Usage};
-use gnprl::replay;
-use gnprl::scenario::Scenario;
-use gnprl::train;
+use gnprl::{Scenario, Usage};
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -20,19 +17,19 @@ pub struct ShowArgs {
 }
 
 pub fn command(args: ShowArgs) -> anyhow::Result<()> {
-    graph::check_graph_path(&args.out)?;
+    gnprl::check_graph_path(&args.out)?;
     let name = args.episode.individual.display().to_string();
     if !args.episode.names_a_scenario() {
-        let program = train::load_individual(&args.episode.individual)?;
+        let program = gnprl::load_individual(&args.episode.individual)?;
         let title = format!("{name}: {}", shape(&program, None));
-        graph::write_graph(&args.out, &program, None, &title)?;
+        gnprl::write_graph(&args.out, &program, None, &title)?;
         println!("wrote {} (the program, no counts)", args.out.display());
         return Ok(());
     }
     let run = args.episode.run()?;
     let episode =
-        replay::shown_episode(&run.result).ok_or_else(|| anyhow!("the scenario ran no episode"))?;
-    let usage = graph::episode_usage(&run.program, episode)?;
+        gnprl::shown_episode(&run.result).ok_or_else(|| anyhow!("the scenario ran no episode"))?;
+    let usage = gnprl::episode_usage(&run.program, episode)?;
     let test = match &run.result.scenario {
         Scenario::Sim2 => format!("Simulation II, k = {}", episode.k),
         other => other.title(),
@@ -42,7 +39,7 @@ pub fn command(args: ShowArgs) -> anyhow::Result<()> {
         shape(&run.program, Some(run.config.program.subnodes)),
         episode.trace.len()
     );
-    graph::write_graph(&args.out, &run.program, Some(&usage), &title)?;
+    gnprl::write_graph(&args.out, &run.program, Some(&usage), &title)?;
     println!("wrote {}", args.out.display());
     print_counts(&run.program, &usage, episode.visits.len());
     Ok(())

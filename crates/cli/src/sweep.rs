@@ -1,14 +1,13 @@
 //! `gnprl sweep plan|run|merge|status`: the command line of [`gnprl::sweep`]. The same `run`
 //! command line works as a Slurm array task, a Kubernetes Indexed Job pod or a GNU parallel job:
 //! the selection comes from a flag, else from the scheduler's environment, else it is every run.
-//! `merge` also writes the paper's report for a spec that asks for it ([`gnprl::paper::merge`]).
+//! `merge` also writes the paper's report for a spec that asks for it ([`gnprl::merge_paper`]).
 
 use crate::STOP;
 use crate::progress::{experiment_reporter, finished, progress_bar};
 use anyhow::Context;
 use clap::{Args, Subcommand};
-use gnprl::Error;
-use gnprl::sweep::{self, RunOptions, RunState, Selection, SweepSpec};
+use gnprl::{Error, RunOptions, RunState, Selection, SweepSpec};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -79,7 +78,7 @@ pub struct LeaseArg {
 impl LeaseArg {
     fn duration(&self) -> Duration {
         self.seconds
-            .map_or(sweep::DEFAULT_LEASE, Duration::from_secs)
+            .map_or(gnprl::DEFAULT_LEASE, Duration::from_secs)
     }
 }
 
@@ -94,7 +93,7 @@ pub fn command(cmd: SweepCommand) -> anyhow::Result<()> {
 }
 
 fn upgrade(dir: PathBuf) -> anyhow::Result<()> {
-    let upgraded = sweep::upgrade(&gnprl::paper::sweep_task(), &dir)?;
+    let upgraded = gnprl::upgrade(&gnprl::sweep_task(), &dir)?;
     if upgraded.changed() {
         println!(
             "upgraded {}: plan.json {}, {} configuration files and {} run summaries rewritten",
@@ -118,7 +117,7 @@ fn plan(spec_path: PathBuf, out: PathBuf) -> anyhow::Result<()> {
     let shown = spec_path.display().to_string();
     let spec = SweepSpec::from_toml_str(&text, &shown)?;
     let spec_dir = spec_path.parent().unwrap_or(std::path::Path::new("."));
-    let task = gnprl::paper::sweep_task();
+    let task = gnprl::sweep_task();
     let plan = task
         .plan_spec(&spec, spec_dir)
         .map_err(|e| e.in_file(&shown))?;
@@ -162,7 +161,7 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
             .map_err(Error::from)?
             .unwrap_or(Selection::ALL),
     };
-    let task = gnprl::paper::sweep_task();
+    let task = gnprl::sweep_task();
     let plan = task.load_plan(&args.dir)?;
     let indices = selection.indices(plan.total_runs()).map_err(Error::from)?;
     eprintln!(
@@ -225,7 +224,7 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
 
 fn merge(dir: PathBuf, allow_missing: bool) -> anyhow::Result<()> {
     let (merged, paper) =
-        gnprl::paper::merge(&dir).with_context(|| format!("merging {}", dir.display()))?;
+        gnprl::merge_paper(&dir).with_context(|| format!("merging {}", dir.display()))?;
     println!(
         "merged {} of {} runs into {} (runs.csv, summary.csv, summary.md, plots/{})",
         merged.results.len(),
@@ -241,7 +240,7 @@ fn merge(dir: PathBuf, allow_missing: bool) -> anyhow::Result<()> {
         eprintln!("run {i} failed: {message}");
     }
     if !merged.complete() {
-        let missing = sweep::ranges(&merged.missing);
+        let missing = gnprl::ranges(&merged.missing);
         eprintln!(
             "missing runs: {missing} — finish them with `gnprl sweep run --dir {} --index I` or `mkdir -p logs && sbatch --array={missing} deploy/slurm/sweep.sbatch {}`",
             dir.display(),
@@ -259,7 +258,7 @@ fn merge(dir: PathBuf, allow_missing: bool) -> anyhow::Result<()> {
 }
 
 fn status(dir: PathBuf, lease: Duration) -> anyhow::Result<()> {
-    let task = gnprl::paper::sweep_task();
+    let task = gnprl::sweep_task();
     let (plan, states) = task.status(&dir, lease)?;
     let pick = |f: &dyn Fn(&RunState) -> bool| -> Vec<usize> {
         states
@@ -317,7 +316,7 @@ fn status(dir: PathBuf, lease: Duration) -> anyhow::Result<()> {
     if !unfinished.is_empty() {
         println!(
             "to finish: mkdir -p logs && sbatch --array={} deploy/slurm/sweep.sbatch {}",
-            sweep::ranges(&unfinished),
+            gnprl::ranges(&unfinished),
             dir.display()
         );
     }

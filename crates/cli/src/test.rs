@@ -4,8 +4,7 @@
 use crate::args::EpisodeArgs;
 use anyhow::{Context, anyhow};
 use clap::Args;
-use gnprl::scenario::{Scenario, rewards_csv};
-use gnprl::{Error, replay, trajectory};
+use gnprl::{Error, Scenario, rewards_csv};
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -76,7 +75,7 @@ pub fn trajectory_command(args: TrajectoryArgs) -> anyhow::Result<()> {
     gnprl_plot::check_picture_path(&args.out).map_err(Error::from)?;
     let run = args.episode.run()?;
     let episode =
-        replay::shown_episode(&run.result).ok_or_else(|| anyhow!("the scenario ran no episode"))?;
+        gnprl::shown_episode(&run.result).ok_or_else(|| anyhow!("the scenario ran no episode"))?;
     let mean = episode.rewards().sum::<f64>() / episode.trace.len().max(1) as f64;
     let title = format!(
         "{}, {} ({} steps, mean reward {mean:.3})",
@@ -88,7 +87,7 @@ pub fn trajectory_command(args: TrajectoryArgs) -> anyhow::Result<()> {
         },
         episode.trace.len()
     );
-    trajectory::trajectory(&args.out, &run.arena, episode, &title)?;
+    gnprl::trajectory(&args.out, &run.arena, episode, &title)?;
     println!("wrote {}", args.out.display());
     Ok(())
 }

@@ -4,8 +4,7 @@ use crate::STOP;
 use crate::args::{Overrides, checked, layered};
 use crate::progress::{finished, progress_bar};
 use clap::Args;
-use gnprl::config::{ExperimentConfig, Subnodes};
-use gnprl::train::{self, TrainOptions};
+use gnprl::{ExperimentConfig, Subnodes, TrainOptions};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -55,7 +54,7 @@ pub fn command(args: TrainArgs) -> anyhow::Result<()> {
         u64::from(generations),
         "generation {pos}/{len} {msg} [{elapsed_precise}, ETA {eta}]",
     );
-    let progress = |p: &train::Progress| match &bar {
+    let progress = |p: &gnprl::TrainProgress| match &bar {
         Some(bar) => {
             bar.set_position(u64::from(p.generation + 1));
             bar.set_message(format!("best {:.4} mean {:.4}", p.best, p.mean));
@@ -69,7 +68,7 @@ pub fn command(args: TrainArgs) -> anyhow::Result<()> {
         ),
     };
     let started = Instant::now();
-    let result = train::train(
+    let result = gnprl::train(
         &config,
         &arena,
         &args.out,

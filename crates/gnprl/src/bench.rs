@@ -76,7 +76,11 @@ fn sensor_subset(count: usize) -> &'static [usize] {
 }
 
 /// (1) Simulator steps per second reading `sensors` sensors per step (8, or 3: 3, 4, 5), one thread.
-pub fn simulator_steps_per_second(arena: &Arena, sensors: usize, budget: Duration) -> Figure {
+pub(crate) fn simulator_steps_per_second(
+    arena: &Arena,
+    sensors: usize,
+    budget: Duration,
+) -> Figure {
     let subset = sensor_subset(sensors);
     let config = SimConfig::default();
     let steps_per_call = 10_000u64;
@@ -136,7 +140,7 @@ fn trained_population(
 }
 
 /// (2) GNP-RL episode steps per second, one thread, over a trained population.
-pub fn episode_steps_per_second(arena: &Arena, subnodes: u32, budget: Duration) -> Figure {
+pub(crate) fn episode_steps_per_second(arena: &Arena, subnodes: u32, budget: Duration) -> Figure {
     let config = bench_config(subnodes, 100, 1000);
     let mut population = trained_population(&config, arena, 10);
     let gnp_config = config.gnp();
@@ -183,7 +187,7 @@ fn generation_seconds(config: &ExperimentConfig, arena: &Arena, repeats: u32) ->
 }
 
 /// (3) one generation of 600 × 1000 steps, all cores.
-pub fn generation_figure(arena: &Arena, repeats: u32) -> Figure {
+pub(crate) fn generation_figure(arena: &Arena, repeats: u32) -> Figure {
     let config = bench_config(2, 600, 1000);
     Figure {
         name: format!(
@@ -197,7 +201,7 @@ pub fn generation_figure(arena: &Arena, repeats: u32) -> Figure {
 }
 
 /// The default arena with nine times as many extra walls far outside the room (10× in all).
-pub fn arena_with_far_walls(arena: &Arena) -> Arena {
+pub(crate) fn arena_with_far_walls(arena: &Arena) -> Arena {
     let mut walls: Vec<Wall> = arena.walls().to_vec();
     let extra = walls.len() * 9;
     // Beyond everything the arena holds, start pose included (x = 3 m for the built-in ones),
@@ -223,7 +227,7 @@ pub fn arena_with_far_walls(arena: &Arena) -> Arena {
 }
 
 /// (4) scaling: seconds per generation against population, episode length and walls.
-pub fn scaling(arena: &Arena) -> Vec<Figure> {
+pub(crate) fn scaling(arena: &Arena) -> Vec<Figure> {
     let mut out = Vec::new();
     for population in [150, 300, 600, 1200] {
         let config = bench_config(2, population, 1000);
@@ -279,7 +283,7 @@ pub fn all(arena: &Arena, quick: bool, report: &mut dyn FnMut(&Figure)) {
 /// from its TOML text (parse, validate, build the culling grid, as `gnprl arena check` does), and
 /// simulator steps/s in it, 8 sensors read per step, under the reactive controller (the maze keeps
 /// the robot near walls); against (1) in the default arena. Self-contained.
-pub fn arena_size_series(quick: bool) -> Vec<Figure> {
+pub(crate) fn arena_size_series(quick: bool) -> Vec<Figure> {
     let budget = Duration::from_millis(if quick { 200 } else { 1000 });
     let mut out = Vec::new();
     for walls in [10, 100, 1000, 10_000] {

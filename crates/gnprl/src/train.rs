@@ -19,7 +19,7 @@
 use crate::config::{ExperimentConfig, Subnodes};
 use crate::error::{Error, Result};
 /// Loads an individual file (`best.json`); it lives with the task whose library it is read against.
-pub use crate::wall::load_individual;
+pub(crate) use crate::wall::load_individual;
 use crate::wall::{self, WallTask};
 use gnp::evolution::Run;
 use gnp::{Program, ProgramDocument};

@@ -5,9 +5,9 @@
 //! Invariants: grid points are ordered by key name, the last key varying fastest; a point's
 //! directory is `key=value,...` over its axes; an error names the spec's section and key.
 
-use crate::plan::{Axis, MAX_NAME, PLAN_FORMAT, PLAN_VERSION, Point, SweepPlan, safe_name};
+use crate::plan::{MAX_NAME, PLAN_FORMAT, PLAN_VERSION, safe_name};
 use crate::spec::SweepSpec;
-use crate::task::{KeyError, KeyValue, Task};
+use crate::task::{Axis, KeyError, KeyValue, Point, SweepPlan, Task};
 use std::path::Path;
 use thiserror::Error;
 

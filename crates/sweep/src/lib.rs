@@ -54,10 +54,13 @@ mod task;
 pub use claim::{DEFAULT_LEASE, Found, Holder};
 pub use error::Error;
 pub use expand::{PlanError, flatten};
-pub use merge::{Merged, MetricTable, merge};
-pub use plan::{Axis, Job, PLAN_FILE, Point, SPEC_FILE, SweepPlan, run_seed};
-pub use run::{Progress, RunOptions, RunReport, RunResult, TestRows, execute, run_plan};
+pub use merge::{Merged, merge};
+pub use plan::{PLAN_FILE, SPEC_FILE, run_seed};
+pub use run::{Progress, RunOptions, RunReport, execute, run_plan};
 pub use select::{Selection, ranges};
 pub use spec::{Section, SweepSpec};
 pub use status::{RunState, status};
-pub use task::{Column, Control, KeyError, KeyValue, Metric, Outcome, Report, Task};
+pub use task::{
+    Axis, Column, Control, Job, KeyError, KeyValue, Metric, Outcome, Point, Read, Report,
+    RunResult, SweepPlan, Task, TestRows,
+};

@@ -11,12 +11,11 @@
 
 use crate::claim::{Attempt, DEFAULT_LEASE, Holder, try_claim};
 use crate::error::Error;
-use crate::plan::SweepPlan;
-use crate::plots::sweep_plots;
-use crate::run::{RunResult, execute, finished_result};
+use crate::plots::{MetricTable, sweep_plots};
+use crate::run::{execute, finished_result};
 use crate::select::ranges;
 use crate::status::{RunState, status};
-use crate::task::{Column, Control, Metric, Task};
+use crate::task::{Column, Control, Metric, RunResult, SweepPlan, Task};
 use gnprl_stats::MeanSd;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -315,12 +314,6 @@ fn metric_index<T: Task>(metrics: &[Metric<T>], name: &str) -> usize {
         .iter()
         .position(|m| m.name == name)
         .expect("a headline metric is a metric")
-}
-
-/// The headline metrics per point, for the plots: `[metric][point] = (runs, mean ± sd)`.
-pub struct MetricTable {
-    pub names: Vec<String>,
-    pub values: Vec<Vec<(usize, MeanSd)>>,
 }
 
 fn metric_table<T: Task>(metrics: &[Metric<T>], headline: &[String], stats: &Stats) -> MetricTable {

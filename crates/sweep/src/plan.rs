@@ -12,9 +12,8 @@
 //!   is checked again ([`SweepPlan::load`]).
 
 use crate::error::Error;
-use crate::task::Task;
+use crate::task::{Job, SweepPlan, Task};
 use gnp::seed::derive;
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 pub const PLAN_FILE: &str = "plan.json";
@@ -24,75 +23,6 @@ pub const PLAN_VERSION: u32 = 1;
 
 /// Longest directory name of a grid point (file systems allow 255 bytes).
 pub(crate) const MAX_NAME: usize = 200;
-
-/// One swept key and its values, as given.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Axis {
-    pub key: String,
-    /// The values as written in directory names and tables (`0.1`, `adaptive`, `maze`).
-    pub labels: Vec<String>,
-}
-
-/// One grid point.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Point {
-    /// Its directory under `runs/`: `key=value` per axis, joined by `,`.
-    pub name: String,
-    /// Its value index on each axis.
-    pub coordinates: Vec<usize>,
-    /// The full configuration (TOML) of its runs; `run.seed` is replaced per run.
-    pub config: String,
-}
-
-/// The expanded sweep (`plan.json`) of a task `T`.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, bound = "")]
-pub struct SweepPlan<T: Task> {
-    pub format: String,
-    pub version: u32,
-    /// The task the plan is for, when it is not the reader's default one (the wall).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub task: Option<String>,
-    pub name: String,
-    pub seed: u64,
-    pub runs_per_point: u32,
-    /// The named starting configuration the spec gave (the task's preset), if any.
-    pub preset: Option<String>,
-    /// The report the plan asks for, one the task's layer registered ([`Task::reports`]).
-    pub report: Option<String>,
-    pub axes: Vec<Axis>,
-    pub tests: Vec<T::Test>,
-    pub points: Vec<Point>,
-}
-
-/// Plans are equal when every field is (a derived `PartialEq` would ask it of the task too).
-impl<T: Task> PartialEq for SweepPlan<T> {
-    fn eq(&self, other: &Self) -> bool {
-        self.format == other.format
-            && self.version == other.version
-            && self.task == other.task
-            && self.name == other.name
-            && self.seed == other.seed
-            && self.runs_per_point == other.runs_per_point
-            && self.preset == other.preset
-            && self.report == other.report
-            && self.axes == other.axes
-            && self.tests == other.tests
-            && self.points == other.points
-    }
-}
-
-/// One run of a plan: everything needed to execute it.
-#[derive(Clone, Debug)]
-pub struct Job<C> {
-    pub index: usize,
-    pub point: usize,
-    pub run: u32,
-    /// The run's seed, already in `config`.
-    pub seed: u64,
-    pub dir: PathBuf,
-    pub config: C,
-}
 
 /// A directory name: characters other than letters, digits and `.,=+-_` become `_`.
 pub(crate) fn safe_name(name: &str) -> String {

@@ -1,11 +1,16 @@
 //! A sweep's plots: each headline metric against each swept key, drawn from the merged means.
 
 use crate::error::Error;
-use crate::merge::MetricTable;
-use crate::plan::SweepPlan;
-use crate::task::Task;
+use crate::task::{SweepPlan, Task};
 use gnprl_plot::{LineChart, Series};
+use gnprl_stats::MeanSd;
 use std::path::Path;
+
+/// The headline metrics per point, for the plots: `[metric][point] = (runs, mean ± sd)`.
+pub(crate) struct MetricTable {
+    pub names: Vec<String>,
+    pub values: Vec<Vec<(usize, MeanSd)>>,
+}
 
 const CHART_SIZE: (u32, u32) = (900, 600);
 

@@ -12,10 +12,8 @@ use crate::claim::{
     Attempt, Claim, DEFAULT_LEASE, Found, HEARTBEAT_EVERY, Holder, Standing, try_claim,
 };
 use crate::error::Error;
-use crate::plan::{Job, SweepPlan};
 use crate::select::Selection;
-use crate::task::{Control, Task};
-use serde::{Deserialize, Serialize};
+use crate::task::{Control, Job, RunResult, SweepPlan, Task, TestRows};
 use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -23,46 +21,6 @@ use std::time::{Duration, Instant};
 
 pub(crate) const ERROR_FILE: &str = "error.txt";
 pub(crate) const RESULT_FILE: &str = "result.json";
-
-/// Everything one finished run contributes (`result.json`): its run number and seed, the task's
-/// record of its training, and each test's rows under the test's name.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(bound = "")]
-pub struct RunResult<T: Task> {
-    pub run: u32,
-    pub seed: u64,
-    #[serde(flatten)]
-    pub trained: T::Trained,
-    /// The plan's tests, in its order.
-    pub tests: Vec<TestRows<T::Row>>,
-}
-
-/// The rows of one test of a run.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(bound = "R: Serialize + serde::de::DeserializeOwned")]
-pub struct TestRows<R> {
-    pub name: String,
-    pub rows: Vec<R>,
-}
-
-impl<T: Task> PartialEq for RunResult<T> {
-    fn eq(&self, other: &Self) -> bool {
-        self.run == other.run
-            && self.seed == other.seed
-            && self.trained == other.trained
-            && self.tests == other.tests
-    }
-}
-
-impl<T: Task> RunResult<T> {
-    /// The rows of the test named `name`; none if the run has no such test.
-    pub fn rows(&self, name: &str) -> &[T::Row] {
-        self.tests
-            .iter()
-            .find(|t| t.name == name)
-            .map_or(&[], |t| &t.rows)
-    }
-}
 
 /// Progress across the runs of a sweep.
 #[derive(Clone, Copy, Debug)]

@@ -4,9 +4,8 @@
 //! checkpoint), or not started.
 
 use crate::claim::{Found, Standing};
-use crate::plan::SweepPlan;
 use crate::run::{ERROR_FILE, RESULT_FILE};
-use crate::task::Task;
+use crate::task::{SweepPlan, Task};
 use std::path::Path;
 use std::time::Duration;
 

@@ -1,19 +1,129 @@
-//! [`Task`]: how a task plugs into the sweep — its configurations (read, keys laid over them,
-//! checked, written), its tests, training and testing one run, and the numbers a merge tabulates
-//! — and [`Report`], a report a layer above registers for plans that ask for it by name.
+//! The data model the sweep and its tasks share — [`SweepPlan`] (its points and [`Axis`]es),
+//! [`Job`], [`RunResult`] — and the plug: [`Task`], how a task joins the sweep (its
+//! configurations read, keyed, checked and written, its tests, training and testing one run, the
+//! numbers a merge tabulates), and [`Report`], a report a layer above registers for plans that
+//! ask for it by name. The behaviour is elsewhere: planning in [`crate::expand`], reading and
+//! writing plans in [`crate::plan`], running in [`crate::run`].
 //!
 //! Invariants a task keeps, on which the sweep's own rely: a run is a pure function of its job
 //! (configuration and seed), so two workers that run it write the same bytes; `config_to_toml`
 //! followed by `config_from_toml` gives the same configuration back; a task writes into a run's
 //! directory only while [`Task::execute`] runs (the sweep holds the run's claim then).
 
-use crate::plan::{Job, SweepPlan};
-use crate::run::RunResult;
-use serde::Serialize;
 use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
 use std::fmt::Debug;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
+
+/// One swept key and its values, as given.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    pub key: String,
+    /// The values as written in directory names and tables (`0.1`, `adaptive`, `maze`).
+    pub labels: Vec<String>,
+}
+
+/// One grid point.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    /// Its directory under `runs/`: `key=value` per axis, joined by `,`.
+    pub name: String,
+    /// Its value index on each axis.
+    pub coordinates: Vec<usize>,
+    /// The full configuration (TOML) of its runs; `run.seed` is replaced per run.
+    pub config: String,
+}
+
+/// The expanded sweep (`plan.json`) of a task `T`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, bound = "")]
+pub struct SweepPlan<T: Task> {
+    pub format: String,
+    pub version: u32,
+    /// The task the plan is for, when it is not the reader's default one (the wall).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task: Option<String>,
+    pub name: String,
+    pub seed: u64,
+    pub runs_per_point: u32,
+    /// The named starting configuration the spec gave (the task's preset), if any.
+    pub preset: Option<String>,
+    /// The report the plan asks for, one the task's layer registered ([`Task::reports`]).
+    pub report: Option<String>,
+    pub axes: Vec<Axis>,
+    pub tests: Vec<T::Test>,
+    pub points: Vec<Point>,
+}
+
+/// Plans are equal when every field is (a derived `PartialEq` would ask it of the task too).
+impl<T: Task> PartialEq for SweepPlan<T> {
+    fn eq(&self, other: &Self) -> bool {
+        self.format == other.format
+            && self.version == other.version
+            && self.task == other.task
+            && self.name == other.name
+            && self.seed == other.seed
+            && self.runs_per_point == other.runs_per_point
+            && self.preset == other.preset
+            && self.report == other.report
+            && self.axes == other.axes
+            && self.tests == other.tests
+            && self.points == other.points
+    }
+}
+
+/// One run of a plan: everything needed to execute it.
+#[derive(Clone, Debug)]
+pub struct Job<C> {
+    pub index: usize,
+    pub point: usize,
+    pub run: u32,
+    /// The run's seed, already in `config`.
+    pub seed: u64,
+    pub dir: PathBuf,
+    pub config: C,
+}
+
+/// Everything one finished run contributes (`result.json`): its run number and seed, the task's
+/// record of its training, and each test's rows under the test's name.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct RunResult<T: Task> {
+    pub run: u32,
+    pub seed: u64,
+    #[serde(flatten)]
+    pub trained: T::Trained,
+    /// The plan's tests, in its order.
+    pub tests: Vec<TestRows<T::Row>>,
+}
+
+/// The rows of one test of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(bound = "R: Serialize + serde::de::DeserializeOwned")]
+pub struct TestRows<R> {
+    pub name: String,
+    pub rows: Vec<R>,
+}
+
+impl<T: Task> PartialEq for RunResult<T> {
+    fn eq(&self, other: &Self) -> bool {
+        self.run == other.run
+            && self.seed == other.seed
+            && self.trained == other.trained
+            && self.tests == other.tests
+    }
+}
+
+impl<T: Task> RunResult<T> {
+    /// The rows of the test named `name`; none if the run has no such test.
+    pub fn rows(&self, name: &str) -> &[T::Row] {
+        self.tests
+            .iter()
+            .find(|t| t.name == name)
+            .map_or(&[], |t| &t.rows)
+    }
+}
 
 /// A dotted configuration key and its value, as `[set]` and `[grid]` give them.
 pub type KeyValue = (String, toml::Value);

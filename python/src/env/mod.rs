@@ -2,11 +2,11 @@
 //! one arena stepped in one call. The Python classes `gnprl.KheperaWallEnv` and
 //! `gnprl.KheperaWallVectorEnv` wrap them.
 //!
-//! A step is the wall-following task's end of step (`gnprl::wall::WallTask`, docs/MODEL.md, "The
+//! A step is the wall-following task's end of step (`gnprl::WallTask`, docs/MODEL.md, "The
 //! task") with the wheel speeds given from outside instead of by a program's processing nodes:
 //! the speeds are set, the robot moves one control period (`khepera::World::step`), and the
 //! reward is Eq. 1 for the speeds used with `C` from the true readings
-//! (`gnprl::wall::reward`, the task's default `task.reward_from_true_sensors`). Then the fault
+//! (`gnprl::reward`, the task's default `task.reward_from_true_sensors`). Then the fault
 //! schedule gives the sensors that are faulty during the next step, and the observation is what
 //! a program would judge in it: the readings with the faulty sensors at 0. So the fault `s:k` of
 //! a schedule makes sensor `k` read 0 in the observation returned by the `s`-th step (the one the
@@ -26,7 +26,7 @@ pub use single::Simulator;
 pub use vector::VecSimulator;
 
 use crate::errors::bad;
-use gnprl::faults::{FaultOrder, FaultSchedule};
+use gnprl::{FaultOrder, FaultSchedule};
 use khepera::{Arena, MAX_WHEEL_SPEED, SENSOR_COUNT, SensorSet, SimConfig};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;

@@ -5,8 +5,7 @@
 
 use super::{Settings, as_f32, observed, plus, wheel_speeds};
 use crate::errors::bad;
-use gnprl::faults::FaultSchedule;
-use gnprl::wall;
+use gnprl::FaultSchedule;
 use khepera::{Arena, SENSOR_COUNT, SensorSet, SimConfig, World};
 use numpy::{IntoPyArray, PyArray1, PyArray3};
 use pyo3::exceptions::PyRuntimeError;
@@ -176,7 +175,7 @@ impl Simulator {
             (
                 truth,
                 world.touching(),
-                wall::reward(right, left, &truth),
+                gnprl::reward(right, left, &truth),
                 [pose.x, pose.y],
             )
         });

@@ -6,8 +6,7 @@
 
 use super::{Settings, as_f32, observed};
 use crate::errors::bad;
-use gnprl::faults::FaultSchedule;
-use gnprl::wall;
+use gnprl::FaultSchedule;
 use khepera::{Arena, MAX_WHEEL_SPEED, SENSOR_COUNT, SimConfig, World};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
@@ -277,7 +276,7 @@ impl VecSimulator {
                     let (left, right) = speeds[i];
                     world.set_wheel_speeds(left, right);
                     world.step();
-                    let reward = wall::reward(right, left, &world.true_readings());
+                    let reward = gnprl::reward(right, left, &world.true_readings());
                     steps[i] += 1;
                     if !schedule.is_empty() {
                         world.set_faults(schedule.faults_at(steps[i]));

@@ -3,7 +3,7 @@
 //! after it, and a killed worker's run is taken over (at once here, after the lease elsewhere).
 
 use super::sweep::{gnprl, merged_files, plan_into};
-use gnprl::sweep::{self, RunState};
+use gnprl::RunState;
 use std::collections::BTreeMap;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -52,17 +52,17 @@ fn started(stderr: &str) -> Vec<usize> {
 }
 
 fn claim_path(dir: &Path, index: usize) -> PathBuf {
-    let plan = gnprl::paper::sweep_task().load_plan(dir).unwrap();
-    plan.job(&gnprl::paper::sweep_task(), dir, index)
+    let plan = gnprl::sweep_task().load_plan(dir).unwrap();
+    plan.job(&gnprl::sweep_task(), dir, index)
         .unwrap()
         .dir
-        .join(sweep::CLAIM_FILE)
+        .join(gnprl::CLAIM_FILE)
 }
 
 /// Writes a claim as a worker on another host would, with a heartbeat `age` old.
 fn claim_from_elsewhere(path: &Path, pid: u32, age: Duration) {
     std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-    let holder = sweep::Holder {
+    let holder = gnprl::Holder {
         host: "node-b".into(),
         boot: "boot-b".into(),
         pid,
@@ -207,8 +207,8 @@ fn a_killed_workers_run_is_taken_over_at_once_here_and_after_the_lease_elsewhere
     };
     // Here: the claim's pid is dead, so the next worker takes over at once.
     let pid = kill_while_running("0");
-    let (_, states) = gnprl::paper::sweep_task()
-        .status(&dir, sweep::DEFAULT_LEASE)
+    let (_, states) = gnprl::sweep_task()
+        .status(&dir, gnprl::DEFAULT_LEASE)
         .unwrap();
     assert!(
         matches!(&states[0], RunState::Abandoned(found, _) if found.holder.as_ref().is_some_and(|h| h.pid == pid)),
@@ -227,7 +227,7 @@ fn a_killed_workers_run_is_taken_over_at_once_here_and_after_the_lease_elsewhere
     // respected until the lease runs out.
     let pid = kill_while_running("1");
     let claim = claim_path(&dir, 1);
-    let mut holder: sweep::Holder =
+    let mut holder: gnprl::Holder =
         serde_json::from_str(&std::fs::read_to_string(&claim).unwrap()).unwrap();
     holder.host = "node-b".into();
     std::fs::write(&claim, serde_json::to_string(&holder).unwrap()).unwrap();

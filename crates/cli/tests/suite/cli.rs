@@ -28,7 +28,7 @@ fn sense_prints_eight_integers() {
 
 /// A valid individual's JSON, edited by `edit`, written to `dir/name`.
 fn individual_file(dir: &Path, name: &str, edit: impl Fn(&mut serde_json::Value)) -> PathBuf {
-    let library = gnprl::wall::library();
+    let library = gnprl::wall_library();
     let config = gnp::ProgramConfig {
         judgment_nodes: 8,
         processing_nodes: 6,

@@ -51,12 +51,10 @@ pub fn run_on_committed(command: &str, out: &Path, extra: &[&str]) -> (i32, Stri
 /// The episode the commands show for `scenario` on the committed program, computed by the
 /// library as `gnprl test`, `trajectory`, `show` and `replay` run it by default: the
 /// configuration beside the individual, the paper's fault order, Sarsa on, seed 1.
-pub fn committed_episode(
-    scenario: gnprl::scenario::Scenario,
-) -> (gnp::Program, gnprl::scenario::EpisodeRecord) {
-    use gnprl::scenario::{TestOptions, run_scenario};
+pub fn committed_episode(scenario: gnprl::Scenario) -> (gnp::Program, gnprl::EpisodeRecord) {
+    use gnprl::{TestOptions, run_scenario};
     let individual = committed_individual();
-    let program = gnprl::train::load_individual(&individual).unwrap();
+    let program = gnprl::load_individual(&individual).unwrap();
     let config = gnprl::ExperimentConfig::default()
         .overlaid_with_file(&individual.with_file_name("config.toml"))
         .unwrap();
@@ -69,7 +67,7 @@ pub fn committed_episode(
         &TestOptions::default(),
         1,
     );
-    let episode = gnprl::replay::shown_episode(&result).unwrap().clone();
+    let episode = gnprl::shown_episode(&result).unwrap().clone();
     (program, episode)
 }
 

@@ -6,8 +6,7 @@
 use super::{
     committed_episode, committed_individual, run_gnprl, run_on_committed, tool_available, workspace,
 };
-use gnprl::replay::{ReplayData, pose_text};
-use gnprl::scenario::Scenario;
+use gnprl::{ReplayData, Scenario, pose_text};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;

@@ -3,7 +3,7 @@
 //! counts that add up to the episode's node executions, phase by phase.
 
 use super::{committed_episode, committed_individual, run_gnprl, run_on_committed, tool_available};
-use gnprl::scenario::{EpisodeRecord, Scenario};
+use gnprl::{EpisodeRecord, Scenario};
 use std::path::Path;
 use std::process::Command;
 
@@ -146,7 +146,7 @@ fn show_without_a_scenario_draws_the_bare_program() {
     for label in ["sensor 5 ≥ 718", "right wheel = -10", "start"] {
         assert!(text.contains(label), "{label:?} missing");
     }
-    let program = gnprl::train::load_individual(&committed_individual()).unwrap();
+    let program = gnprl::load_individual(&committed_individual()).unwrap();
     for k in 0..program.node_count() {
         assert!(
             text.contains(&format!("id=\"node-{k}\"")),

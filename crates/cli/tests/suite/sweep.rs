@@ -3,7 +3,7 @@
 //! its threads from the scheduler's environment, and bad specs exit 2 naming the key.
 
 use super::{is_timing, snapshot};
-use gnprl::sweep::{self, RunState};
+use gnprl::RunState;
 use std::collections::HashMap;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -175,8 +175,8 @@ fn a_killed_shard_rerun_finishes_the_missing_runs_only() {
         }
     }
     child.wait().unwrap();
-    let (_, states) = gnprl::paper::sweep_task()
-        .status(&dir, sweep::DEFAULT_LEASE)
+    let (_, states) = gnprl::sweep_task()
+        .status(&dir, gnprl::DEFAULT_LEASE)
         .unwrap();
     assert_eq!(states[0], RunState::Done);
     assert_eq!(states[2], RunState::Done);
@@ -186,9 +186,9 @@ fn a_killed_shard_rerun_finishes_the_missing_runs_only() {
         .into_iter()
         .filter(|&i| states[i] == RunState::Done)
         .collect();
-    let plan = gnprl::paper::sweep_task().load_plan(&dir).unwrap();
+    let plan = gnprl::sweep_task().load_plan(&dir).unwrap();
     let finished = |i: usize| {
-        plan.job(&gnprl::paper::sweep_task(), &dir, i)
+        plan.job(&gnprl::sweep_task(), &dir, i)
             .unwrap()
             .dir
             .join("result.json")
@@ -234,8 +234,8 @@ fn the_binary_takes_its_run_and_threads_from_the_slurm_environment() {
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("shard 5/8, 1 of 8 runs, 1 threads"), "{err}");
     assert!(out.contains("1 ran"), "{out}");
-    let (_, states) = gnprl::paper::sweep_task()
-        .status(&dir, sweep::DEFAULT_LEASE)
+    let (_, states) = gnprl::sweep_task()
+        .status(&dir, gnprl::DEFAULT_LEASE)
         .unwrap();
     let done: Vec<usize> = (0..8).filter(|&i| states[i] == RunState::Done).collect();
     assert_eq!(done, vec![5]);
@@ -376,9 +376,9 @@ fn a_bad_spec_is_refused_with_the_key_and_value() {
 fn a_failed_run_is_reported_and_retried() {
     let root = tempfile::tempdir().unwrap();
     let dir = planned(&root.path().join("f"));
-    let plan = gnprl::paper::sweep_task().load_plan(&dir).unwrap();
+    let plan = gnprl::sweep_task().load_plan(&dir).unwrap();
     // A directory where run 1's config.toml should go makes that run fail; the others go on.
-    let run_dir = plan.job(&gnprl::paper::sweep_task(), &dir, 1).unwrap().dir;
+    let run_dir = plan.job(&gnprl::sweep_task(), &dir, 1).unwrap().dir;
     std::fs::create_dir_all(run_dir.join("config.toml")).unwrap();
     let (code, out, err) = gnprl(
         &[
@@ -399,8 +399,8 @@ fn a_failed_run_is_reported_and_retried() {
     );
     let recorded = std::fs::read_to_string(run_dir.join("error.txt")).unwrap();
     assert!(recorded.contains("config.toml"), "{recorded}");
-    let (_, states) = gnprl::paper::sweep_task()
-        .status(&dir, sweep::DEFAULT_LEASE)
+    let (_, states) = gnprl::sweep_task()
+        .status(&dir, gnprl::DEFAULT_LEASE)
         .unwrap();
     assert!(matches!(&states[1], RunState::Failed(m) if m.contains("config.toml")));
     assert_eq!(states[5], RunState::Done);

@@ -40,26 +40,9 @@ pub enum KeyError {
     Overridden { key: String, value: String },
 }
 
-/// `(dotted key, value)` for every leaf of `table` that is not itself a table, in the table's
-/// order.
-pub fn flatten(table: &toml::Table) -> Vec<KeyValue> {
-    fn walk(prefix: &str, table: &toml::Table, out: &mut Vec<KeyValue>) {
-        for (key, value) in table {
-            let path = if prefix.is_empty() {
-                key.clone()
-            } else {
-                format!("{prefix}.{key}")
-            };
-            match value {
-                toml::Value::Table(inner) => walk(&path, inner, out),
-                other => out.push((path, other.clone())),
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk("", table, &mut out);
-    out
-}
+/// `(dotted key, value)` for every leaf of a table that is not itself a table, in the table's
+/// order: the sweep's reading of `[set]` and `[grid]`, used for `--config` files too.
+pub use gnprl_sweep::flatten;
 
 impl ExperimentConfig {
     /// This configuration with `keys` laid over it (see the module documentation); not

@@ -11,11 +11,11 @@
 //! Invariant: an [`ExperimentConfig`] handed to a run has passed [`ExperimentConfig::validate`],
 //! and [`ExperimentConfig::to_toml`] writes it back exactly.
 
-pub mod keys;
+mod keys;
 mod preset;
 
 pub use gnp::Subnodes;
-pub use keys::{KeyError, KeyValue, PSEUDO_KEYS};
+pub use keys::{KeyError, KeyValue, PSEUDO_KEYS, flatten};
 pub use preset::Preset;
 
 use crate::error::{Error, Result};
@@ -90,14 +90,14 @@ mod seed_format {
     use serde::{Deserializer, Serializer};
     use std::fmt;
 
-    pub fn serialize<S: Serializer>(seed: &u64, serializer: S) -> Result<S::Ok, S::Error> {
+    pub(super) fn serialize<S: Serializer>(seed: &u64, serializer: S) -> Result<S::Ok, S::Error> {
         match i64::try_from(*seed) {
             Ok(small) => serializer.serialize_i64(small),
             Err(_) => serializer.serialize_str(&seed.to_string()),
         }
     }
 
-    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<u64, D::Error> {
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<u64, D::Error> {
         struct SeedVisitor;
         impl Visitor<'_> for SeedVisitor {
             type Value = u64;

@@ -26,7 +26,7 @@ pub fn moving_average(values: &[f64], w: usize) -> Vec<f64> {
     out
 }
 
-pub fn fig8_csv(summary: &ExperimentSummary) -> String {
+pub(super) fn fig8_csv(summary: &ExperimentSummary) -> String {
     let mut s = String::from("generation");
     for c in &summary.configs {
         let _ = write!(s, ",m{0}_mean,m{0}_sd", c.subnodes);
@@ -53,7 +53,7 @@ pub fn fig8_csv(summary: &ExperimentSummary) -> String {
     s
 }
 
-pub fn curve_csv(
+pub(super) fn curve_csv(
     summary: &ExperimentSummary,
     curve: impl Fn(&ConfigSummary) -> &[f64],
     window: usize,
@@ -90,7 +90,7 @@ pub fn curve_csv(
 }
 
 /// The moving-average windows of Figs. 9 and 10 (a tenth of a segment / of the fault time).
-pub fn windows(reproduction: &Reproduction) -> (usize, usize) {
+pub(super) fn windows(reproduction: &Reproduction) -> (usize, usize) {
     let test = &reproduction.config.test;
     (
         (test.sim1_segment as usize / 10).max(1),
@@ -99,7 +99,7 @@ pub fn windows(reproduction: &Reproduction) -> (usize, usize) {
 }
 
 /// `cells.csv`.
-pub fn cells_csv(summary: &ExperimentSummary) -> String {
+pub(super) fn cells_csv(summary: &ExperimentSummary) -> String {
     let mut s =
         String::from("subnodes,arena,test,order,mode,row,runs,mean,sd,ci_low,ci_high,values\n");
     for c in &summary.cells {
@@ -126,7 +126,7 @@ pub fn cells_csv(summary: &ExperimentSummary) -> String {
 }
 
 /// `claims.csv`.
-pub fn claims_csv(claims: &[Claim]) -> String {
+pub(super) fn claims_csv(claims: &[Claim]) -> String {
     let mut s = String::from(
         "family,claim,verdict,cell,higher,lower,mean_higher,mean_lower,p,p_holm,p_against,p_against_holm,a12,cell_verdict\n",
     );
@@ -156,7 +156,7 @@ pub fn claims_csv(claims: &[Claim]) -> String {
 }
 
 /// `mechanism.csv`: a row per run, place, order, mode and Simulation I segment.
-pub fn mechanism_csv(studies: &[RunStudy]) -> String {
+pub(super) fn mechanism_csv(studies: &[RunStudy]) -> String {
     let mut s = String::from(
         "subnodes,run,arena,order,mode,from,to,faulty,reward,faulty_reads,switched,touching\n",
     );
@@ -185,7 +185,7 @@ pub fn mechanism_csv(studies: &[RunStudy]) -> String {
 }
 
 /// `study_runs.csv`: each run's wall side and the orders resolved for it.
-pub fn study_runs_csv(studies: &[RunStudy]) -> String {
+pub(super) fn study_runs_csv(studies: &[RunStudy]) -> String {
     let mut s = String::from("subnodes,run,side,left_steps,right_steps,matched,usage\n");
     let list = |o: &[usize; 5]| {
         o.iter()

@@ -79,7 +79,7 @@ fn reward_panel(
 }
 
 /// Writes fig8, fig9 and fig10 as SVG and PNG.
-pub fn write_figures(
+pub(super) fn write_figures(
     out: &Path,
     reproduction: &Reproduction,
     summary: &ExperimentSummary,
@@ -213,7 +213,7 @@ fn unseen_figure(summary: &ExperimentSummary) -> LineChart {
 }
 
 /// Writes the study's figures: `mechanism.{svg,png}` and `unseen.{svg,png}`.
-pub fn write_study_figures(out: &Path, summary: &ExperimentSummary) -> Result<()> {
+pub(super) fn write_study_figures(out: &Path, summary: &ExperimentSummary) -> Result<()> {
     let panels = mechanism_figure(summary);
     let title = format!(
         "How programs cope — Simulation I, matched order ({} runs)",

@@ -7,18 +7,23 @@
 //! plan; nothing reads the clock but `timing.json`, so the files are byte-identical for the
 //! same results.
 
-pub mod claims;
-pub mod csv;
-pub mod figures;
-pub mod published;
-pub mod report;
-pub mod reproduce;
-pub mod study;
-pub mod summary;
+mod claims;
+mod csv;
+mod figures;
+mod published;
+mod report;
+mod reproduce;
+mod run;
+mod study;
+mod summary;
 
 pub use claims::{Claim, Verdict, claims};
-pub use reproduce::{Planned, ReproduceOptions, Reproduction, reproduce};
-pub use summary::{ConfigSummary, ExperimentSummary};
+pub use csv::moving_average;
+pub use report::{command_line, family_line};
+pub use reproduce::{Planned, Reproduction};
+pub use run::{ReproduceOptions, reproduce};
+pub use study::{Measure, TRAINING};
+pub use summary::{Cell, ConfigSummary, ExperimentSummary};
 
 use crate::error::Result;
 use crate::seeds;

@@ -5,7 +5,7 @@ use crate::config::Subnodes;
 use crate::scenario::Scenario;
 
 /// The paper's Table 3 (Simulation I): rows 0..=5 faulty sensors, columns SGNP, 2..=5 subnodes.
-pub const PAPER_TABLE3: [[f64; 5]; 6] = [
+pub(super) const PAPER_TABLE3: [[f64; 5]; 6] = [
     [0.224, 0.198, 0.188, 0.147, 0.111],
     [0.096, 0.143, 0.162, 0.136, 0.111],
     [0.060, 0.111, 0.147, 0.128, 0.109],
@@ -15,7 +15,7 @@ pub const PAPER_TABLE3: [[f64; 5]; 6] = [
 ];
 
 /// The paper's Table 4 (Simulation II).
-pub const PAPER_TABLE4: [[f64; 5]; 6] = [
+pub(super) const PAPER_TABLE4: [[f64; 5]; 6] = [
     [0.212, 0.210, 0.162, 0.137, 0.113],
     [0.131, 0.173, 0.165, 0.121, 0.103],
     [0.097, 0.160, 0.147, 0.125, 0.113],
@@ -25,7 +25,7 @@ pub const PAPER_TABLE4: [[f64; 5]; 6] = [
 ];
 
 /// The published table of Simulation I or II.
-pub fn table(scenario: &Scenario) -> Option<&'static [[f64; 5]; 6]> {
+pub(super) fn table(scenario: &Scenario) -> Option<&'static [[f64; 5]; 6]> {
     match scenario {
         Scenario::Sim1 => Some(&PAPER_TABLE3),
         Scenario::Sim2 => Some(&PAPER_TABLE4),
@@ -34,7 +34,7 @@ pub fn table(scenario: &Scenario) -> Option<&'static [[f64; 5]; 6]> {
 }
 
 /// The published value of `row` for a configuration the paper ran.
-pub fn value(table: &[[f64; 5]; 6], row: usize, subnodes: Subnodes) -> Option<f64> {
+pub(super) fn value(table: &[[f64; 5]; 6], row: usize, subnodes: Subnodes) -> Option<f64> {
     match subnodes {
         Subnodes::Fixed(m) => table.get(row)?.get(m.checked_sub(1)? as usize).copied(),
         Subnodes::Adaptive => None,

@@ -62,7 +62,7 @@ pub const TRAINING: &str = "training";
 
 /// One segment of a Simulation I episode, with where it was taken.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct MechanismRow {
+pub(super) struct MechanismRow {
     pub arena: String,
     pub order: FaultOrder,
     pub mode: TestMode,
@@ -71,7 +71,7 @@ pub struct MechanismRow {
 
 /// Everything the study measured on one run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RunStudy {
+pub(super) struct RunStudy {
     pub subnodes: Subnodes,
     pub run: u32,
     /// The wall side the fault-free probe measured, and the steps each side won.
@@ -85,17 +85,8 @@ pub struct RunStudy {
     pub mechanism: Vec<MechanismRow>,
 }
 
-impl RunStudy {
-    pub fn value(&self, measure: &Measure) -> Option<f64> {
-        self.measures
-            .iter()
-            .find(|(m, _)| m == measure)
-            .map(|&(_, v)| v)
-    }
-}
-
 /// A trained run to study: its program and configuration.
-pub struct StudyInput {
+pub(super) struct StudyInput {
     pub subnodes: Subnodes,
     pub run: u32,
     pub program: Program,
@@ -104,7 +95,11 @@ pub struct StudyInput {
 
 /// The unseen arenas of Simulation III: the built-in `square` and `maze` (but the training
 /// arena), then `generated` rooms seeded from the master seed, named `unseen-K`.
-pub fn unseen_arenas(training: &str, generated: u32, master_seed: u64) -> Result<Vec<Arena>> {
+pub(super) fn unseen_arenas(
+    training: &str,
+    generated: u32,
+    master_seed: u64,
+) -> Result<Vec<Arena>> {
     let mut arenas: Vec<Arena> = ["square", "maze"]
         .into_iter()
         .filter(|&name| name != training)
@@ -137,7 +132,7 @@ fn rename(arena: &Arena, name: &str) -> Arena {
 }
 
 /// Studies every run, in parallel; the studies come back in the inputs' order.
-pub fn study(inputs: &[StudyInput], training: &Arena, unseen: &[Arena]) -> Vec<RunStudy> {
+pub(super) fn study(inputs: &[StudyInput], training: &Arena, unseen: &[Arena]) -> Vec<RunStudy> {
     inputs
         .par_iter()
         .map(|input| study_run(input, training, unseen))

@@ -159,7 +159,7 @@ fn mean_curve(runs: &[&RunResult], curve: impl Fn(&RunResult) -> &[f64]) -> Vec<
 /// Means and spreads over runs, per configuration; `open_loop` is the best open-loop
 /// controller's (fitness, (left, right) speeds). `results` and `studies` are sorted by
 /// (configuration, run) alike.
-pub fn summarize(
+pub(super) fn summarize(
     reproduction: &Reproduction,
     results: &[RunResult],
     studies: &[RunStudy],

@@ -71,7 +71,8 @@ mod tests;
 pub use episode::{
     check_replay_path, replay_of, shown_episode, test_subtitle, write_replay, write_run_replay,
 };
-pub use program::{nodes_from_program, program_graph_svg};
+pub(crate) use program::nodes_from_program;
+pub use program::program_graph_svg;
 
 use khepera::{Arena, MAX_READING, Pose, SENSOR_COUNT, SENSOR_MOUNTS, SensorSet, SimConfig};
 use serde::{Deserialize, Serialize};
@@ -80,22 +81,22 @@ use serde::{Deserialize, Serialize};
 const TEMPLATE: &str = include_str!("../../assets/replay.html");
 
 /// Where the JSON goes in the template (exactly once, inside a `type="application/json"` script).
-pub const PLACEHOLDER: &str = "__REPLAY_DATA__";
+pub(crate) const PLACEHOLDER: &str = "__REPLAY_DATA__";
 
 /// The `format` field.
-pub const FORMAT: &str = "gnprl-replay";
+pub(crate) const FORMAT: &str = "gnprl-replay";
 
 /// The `version` field; raised on any change of meaning.
-pub const VERSION: u32 = 1;
+pub(crate) const VERSION: u32 = 1;
 
 /// Decimals kept in poses (10 µm, 10 µrad).
-pub const POSE_DECIMALS: i32 = 5;
+pub(crate) const POSE_DECIMALS: i32 = 5;
 
 /// Decimals kept in rewards and Q values.
-pub const REWARD_DECIMALS: i32 = 4;
+pub(crate) const REWARD_DECIMALS: i32 = 4;
 
 /// The default moving-average window, steps.
-pub const DEFAULT_MA_WINDOW: u32 = 100;
+pub(crate) const DEFAULT_MA_WINDOW: u32 = 100;
 
 /// Everything the replay page shows (format in the module doc).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -259,7 +260,7 @@ impl ReplayRobot {
 
 impl ReplayData {
     /// An episode of no steps yet in `arena`, starting at the arena's start pose, with the node
-    /// table `nodes` (e.g. [`nodes_from_program`]).
+    /// table `nodes` (e.g. `nodes_from_program`).
     pub fn new(title: &str, arena: &Arena, sim: &SimConfig, nodes: Vec<ReplayNode>) -> ReplayData {
         let start = arena.start();
         ReplayData {
@@ -354,14 +355,14 @@ pub fn replay_html(data: &ReplayData) -> String {
 
 /// `value` rounded to `decimals` decimals, without a negative zero (the nearest double to the
 /// decimal, so that JSON writes it with at most `decimals` decimals).
-pub fn rounded(value: f64, decimals: i32) -> f64 {
+pub(crate) fn rounded(value: f64, decimals: i32) -> f64 {
     let scale = 10f64.powi(decimals);
     let r = (value * scale).round() / scale;
     if r == 0.0 { 0.0 } else { r }
 }
 
 /// The text the page shows in `data-pose` for a step whose pose is `pose`: `"x,y,theta"`, each
-/// rounded to [`POSE_DECIMALS`] and written as the JSON has it (e.g. `"0.61234,0.5,1.0"`).
+/// rounded to five decimals (`POSE_DECIMALS`) and written as the JSON has it (e.g. `"0.61234,0.5,1.0"`).
 pub fn pose_text(pose: Pose) -> String {
     [pose.x, pose.y, pose.theta]
         .map(|v| serde_json::to_string(&rounded(v, POSE_DECIMALS)).expect("a finite number"))

@@ -12,7 +12,7 @@ use gnp_graph::{Labels, View};
 /// The node table of a wall-following program: judgment subnodes as `"sensor 3 ≥ 512"`,
 /// processing ones as `"right wheel = 7"` / `"left wheel = -3"` ([`WallLabels`]), named
 /// `J<node>` and `P<node>` by node number (`start` for node 0), with the program's Q values.
-pub fn nodes_from_program(program: &Program) -> Vec<ReplayNode> {
+pub(crate) fn nodes_from_program(program: &Program) -> Vec<ReplayNode> {
     (0..program.node_count())
         .map(|i| {
             let node = NodeId(i);

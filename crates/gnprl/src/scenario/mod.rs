@@ -23,11 +23,12 @@
 //! Invariant: a test is a pure function of (individual, configuration, scenario, options,
 //! seed); the fault order does not change an episode's seed, so orders compare on the same noise.
 
-pub mod episode;
-pub mod mechanism;
-pub mod probe;
+mod episode;
+pub(crate) mod mechanism;
+mod probe;
 
 pub use episode::{EpisodeRecord, Visit, run_test_episode};
+pub use mechanism::{Segment, segments};
 pub use probe::{Probe, WallSide, probe};
 
 use crate::config::{ExperimentConfig, load_arena};
@@ -339,7 +340,7 @@ pub fn run_scenario(
 
 /// The 0-based step bounds of a custom test's rows, `0, ..., steps`: a row per interval between
 /// changes of the faulty set.
-pub fn interval_bounds(schedule: &FaultSchedule, steps: u32) -> Vec<u32> {
+pub(crate) fn interval_bounds(schedule: &FaultSchedule, steps: u32) -> Vec<u32> {
     let mut bounds: Vec<u32> = std::iter::once(0)
         .chain(
             schedule

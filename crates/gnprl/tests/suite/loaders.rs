@@ -1,8 +1,7 @@
 //! Fuzzing the loaders: arbitrary bytes and mutated valid files never panic; they load or they
 //! fail with an error. (A bounded proptest run, so CI runs it on every commit.)
 
-use gnprl::ExperimentConfig;
-use gnprl::train::Checkpoint;
+use gnprl::{Checkpoint, ExperimentConfig};
 use proptest::prelude::*;
 
 fn valid_config() -> String {
@@ -19,7 +18,7 @@ fn valid_program() -> String {
         processing_nodes: 6,
         subnodes: gnp::Subnodes::Fixed(3),
     };
-    gnp::Program::random(&config, gnprl::wall::library(), &mut gnp::seed::rng(4)).to_json_string()
+    gnp::Program::random(&config, gnprl::wall_library(), &mut gnp::seed::rng(4)).to_json_string()
 }
 
 fn valid_checkpoint() -> String {
@@ -52,16 +51,16 @@ fn mutate(text: &str, edits: &[(usize, Option<u8>)]) -> String {
 fn load_all(text: &str) {
     let _ = ExperimentConfig::from_toml_str(text, "fuzz.toml");
     let _ = khepera::Arena::from_toml_str(text);
-    let _ = gnp::Program::from_json_str(text, gnprl::wall::library());
+    let _ = gnp::Program::from_json_str(text, gnprl::wall_library());
     let _ = Checkpoint::parse(text, "fuzz.json");
-    let _ = text.parse::<gnprl::faults::FaultSchedule>();
+    let _ = text.parse::<gnprl::FaultSchedule>();
 }
 
 #[test]
 fn the_valid_files_load() {
     ExperimentConfig::from_toml_str(&valid_config(), "c").unwrap();
     khepera::Arena::from_toml_str(&valid_arena()).unwrap();
-    gnp::Program::from_json_str(&valid_program(), gnprl::wall::library()).unwrap();
+    gnp::Program::from_json_str(&valid_program(), gnprl::wall_library()).unwrap();
     Checkpoint::parse(&valid_checkpoint(), "c").unwrap();
 }
 
@@ -91,8 +90,8 @@ proptest! {
     fn mutated_numbers_in_programs_are_rejected_or_valid(node in 0usize..14, sub in 0usize..3, value in any::<i64>()) {
         let mut v: serde_json::Value = serde_json::from_str(&valid_program()).unwrap();
         v["nodes"][node]["subnodes"][sub]["next"][0] = value.into();
-        if let Ok(p) = gnp::Program::from_json_str(&v.to_string(), gnprl::wall::library()) {
-            prop_assert!(p.validate(gnprl::wall::library()).is_ok());
+        if let Ok(p) = gnp::Program::from_json_str(&v.to_string(), gnprl::wall_library()) {
+            prop_assert!(p.validate(gnprl::wall_library()).is_ok());
         }
     }
 }

@@ -1,5 +1,6 @@
 //! Shared helpers.
 
+mod architecture;
 mod layers;
 mod loaders;
 mod reproduce;
@@ -8,8 +9,7 @@ mod sweep;
 mod train;
 mod wall;
 
-use gnprl::ExperimentConfig;
-use gnprl::Preset;
+use gnprl::{ExperimentConfig, Preset};
 use std::path::Path;
 
 /// The tiny preset's configuration: seconds per run.

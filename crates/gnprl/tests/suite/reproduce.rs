@@ -1,15 +1,10 @@
 //! The whole experiment at a tiny size; claims computed from numbers.
 
 use super::{is_timing, snapshot};
-use gnprl::faults::FaultOrder;
-use gnprl::paper::csv::moving_average;
-use gnprl::paper::study::{Measure, TRAINING};
-use gnprl::paper::summary::Cell;
-use gnprl::paper::{
-    ConfigSummary, ExperimentSummary, ReproduceOptions, Reproduction, Verdict, claims, reproduce,
+use gnprl::{
+    Cell, ConfigSummary, ExperimentSummary, FaultOrder, Measure, Preset, ReproduceOptions,
+    Reproduction, Subnodes, TRAINING, TestMode, Verdict, claims, moving_average, reproduce,
 };
-use gnprl::scenario::TestMode;
-use gnprl::{Preset, Subnodes};
 use std::path::Path;
 
 fn tiny_plan(runs: u32, subnodes: &[Subnodes]) -> Reproduction {
@@ -443,7 +438,7 @@ fn moving_average_is_trailing() {
 /// on it, and `--config` when a file changed what no flag sets.
 #[test]
 fn the_reports_command_line_names_what_differs_from_the_preset() {
-    use gnprl::paper::report::command_line;
+    use gnprl::command_line;
     let paper = Reproduction::new(Preset::Paper);
     let plain = "gnprl reproduce --preset paper --runs 10 --population 600 --generations 500";
     assert_eq!(command_line(&paper), plain);

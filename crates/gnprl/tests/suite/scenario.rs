@@ -1,9 +1,10 @@
 //! Testing protocols: Simulation I and II rows, custom schedules, determinism.
 
 use super::tiny_config;
-use gnprl::scenario::{Scenario, TestOptions, TestSetup, rewards_csv, run_scenario};
-use gnprl::train::{TrainOptions, train};
-use gnprl::{ExperimentConfig, load_arena};
+use gnprl::{
+    ExperimentConfig, Scenario, TestOptions, TestSetup, TrainOptions, load_arena, rewards_csv,
+    run_scenario, train,
+};
 
 /// A tiny training run's best program (3 subnodes) with its configuration and arena, ready to test.
 fn trained() -> TestSetup {
@@ -158,21 +159,27 @@ fn scenarios_round_trip_through_json_with_their_checks() {
 /// `J5 → J3 → J3 → P(right = 10) → P(left = 10) → J5 ...` (8 + 5 time units: one step).
 fn straight_reader() -> gnp::Program {
     use gnp::{NodeId, Program, ProgramConfig};
-    use gnprl::wall;
+
     let shape = ProgramConfig {
         judgment_nodes: 3,
         processing_nodes: 2,
         subnodes: gnp::Subnodes::Fixed(1),
     };
-    let mut p = Program::blank(&shape, wall::library());
+    let mut p = Program::blank(&shape, gnprl::wall_library());
     for (node, sensor) in [(1, 5), (2, 3), (3, 3)] {
         let next = NodeId(node + 1);
         p.set_subnode(NodeId(node), 0, sensor, 512, &[next, next]);
     }
-    p.set_subnode(NodeId(4), 0, wall::SET_RIGHT_WHEEL as u32, 10, &[NodeId(5)]);
-    p.set_subnode(NodeId(5), 0, wall::SET_LEFT_WHEEL as u32, 10, &[NodeId(1)]);
+    p.set_subnode(
+        NodeId(4),
+        0,
+        gnprl::SET_RIGHT_WHEEL as u32,
+        10,
+        &[NodeId(5)],
+    );
+    p.set_subnode(NodeId(5), 0, gnprl::SET_LEFT_WHEEL as u32, 10, &[NodeId(1)]);
     p.set_start_next(NodeId(1));
-    p.validate(wall::library()).unwrap();
+    p.validate(gnprl::wall_library()).unwrap();
     p
 }
 
@@ -194,8 +201,8 @@ fn along_the_bottom_wall(heading_left: bool) -> khepera::Arena {
 /// sensors its judgments read most, most-read first, ties in index order.
 #[test]
 fn matched_and_usage_follow_the_program() {
-    use gnprl::faults::FaultOrder;
-    use gnprl::scenario::{TestMode, WallSide, probe};
+    use gnprl::FaultOrder;
+    use gnprl::{TestMode, WallSide, probe};
     let mut c = ExperimentConfig::default();
     c.test.sim1_segment = 150;
     let program = straight_reader();
@@ -246,9 +253,9 @@ fn matched_and_usage_follow_the_program() {
 /// switches.
 #[test]
 fn the_mechanism_counts_failed_reads_and_switches() {
-    use gnprl::faults::FaultSchedule;
-    use gnprl::scenario::mechanism::segments;
-    use gnprl::scenario::{TestMode, run_test_episode};
+    use gnprl::FaultSchedule;
+    use gnprl::segments;
+    use gnprl::{TestMode, run_test_episode};
     let c = ExperimentConfig::default();
     let episode = run_test_episode(
         &straight_reader(),
@@ -272,7 +279,7 @@ fn the_mechanism_counts_failed_reads_and_switches() {
 /// defaults without either, the arena flag over both; a bad value names the file.
 #[test]
 fn a_test_setup_resolves_the_configuration_as_the_command_line_does() {
-    use gnprl::scenario::test_config;
+    use gnprl::test_config;
     use std::path::Path;
     let run = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../docs/results/paper/runs/subnodes=3/run02");

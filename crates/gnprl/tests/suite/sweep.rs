@@ -4,12 +4,11 @@
 //! (crates/sweep/tests); the binary-level tests (several processes on one directory, kills,
 //! exit codes) are in crates/cli/tests.
 
-use gnprl::Subnodes;
-use gnprl::sweep::{SweepPlan, SweepSpec, WallSweep};
+use gnprl::{Subnodes, SweepPlan, SweepSpec, WallSweep};
 use std::path::Path;
 
 fn task() -> WallSweep {
-    gnprl::paper::sweep_task()
+    gnprl::sweep_task()
 }
 
 fn plan(spec: &SweepSpec) -> SweepPlan {
@@ -107,7 +106,7 @@ fn the_shipped_paper_sweep_is_the_reproduction() {
         plan(&spec)
     };
     let shipped = load("paper.toml");
-    let built = gnprl::paper::Reproduction::new(gnprl::Preset::Paper)
+    let built = gnprl::Reproduction::new(gnprl::Preset::Paper)
         .plan()
         .unwrap()
         .sweep;
@@ -130,7 +129,7 @@ fn the_shipped_paper_sweep_is_the_reproduction() {
 /// writes the same files as the merge of the runs that were tested when they were trained.
 #[test]
 fn a_directory_of_trained_programs_is_tested_by_merge() {
-    use gnprl::sweep::{RunOptions, RunState, Selection};
+    use gnprl::{RunOptions, RunState, Selection};
     let s = spec(
         "[set]\n\"evolution.generations\" = 2\n[grid]\nsubnodes = [1, 2]\n[[custom]]\nname = \"late\"\nfaults = \"50:3\"\nsteps = 100\n",
     );
@@ -160,11 +159,11 @@ fn a_directory_of_trained_programs_is_tested_by_merge() {
     for f in ["runs.csv", "summary.csv", "summary.md"] {
         std::fs::remove_file(dir.path().join(f)).unwrap();
     }
-    let (_, states) = t.status(dir.path(), gnprl::sweep::DEFAULT_LEASE).unwrap();
+    let (_, states) = t.status(dir.path(), gnprl::DEFAULT_LEASE).unwrap();
     assert!(states.iter().all(|s| *s == RunState::Trained), "{states:?}");
     let again = t.merge(dir.path()).unwrap();
     assert!(again.complete() && again.failed.is_empty());
     assert_eq!(merged(dir.path()), first);
-    let (_, states) = t.status(dir.path(), gnprl::sweep::DEFAULT_LEASE).unwrap();
+    let (_, states) = t.status(dir.path(), gnprl::DEFAULT_LEASE).unwrap();
     assert!(states.iter().all(|s| *s == RunState::Done));
 }

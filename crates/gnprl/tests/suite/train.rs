@@ -1,8 +1,10 @@
 //! Training: improvement, files, checkpoints and byte-identical resume.
 
 use super::{is_timing, snapshot, tiny_config};
-use gnprl::train::{Progress, TrainOptions, load_individual, train};
-use gnprl::{Error, ExperimentConfig, load_arena};
+use gnprl::{
+    Error, ExperimentConfig, TrainOptions, TrainProgress as Progress, load_arena, load_individual,
+    train,
+};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 

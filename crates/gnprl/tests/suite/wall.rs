@@ -1,10 +1,7 @@
 //! The wall-following task: Eq. 1, C, faults, a scripted wall follower.
 
 use gnp::{ExecParams, NodeId, Program, ProgramConfig, Task, run_episode, seed};
-use gnprl::ExperimentConfig;
-use gnprl::config::TaskConfig;
-use gnprl::faults::FaultSchedule;
-use gnprl::wall::{self, WallTask, reward, speed_term};
+use gnprl::{ExperimentConfig, FaultSchedule, TaskConfig, WallTask, reward, speed_term};
 use khepera::{Arena, Pose, SensorSet, SimConfig};
 
 fn readings(values: &[(usize, u16)]) -> [u16; 8] {
@@ -60,11 +57,17 @@ fn straight_program() -> Program {
         processing_nodes: 2,
         subnodes: gnp::Subnodes::Fixed(1),
     };
-    let mut p = Program::blank(&shape, wall::library());
-    p.set_subnode(NodeId(1), 0, wall::SET_RIGHT_WHEEL as u32, 10, &[NodeId(2)]);
-    p.set_subnode(NodeId(2), 0, wall::SET_LEFT_WHEEL as u32, 10, &[NodeId(1)]);
+    let mut p = Program::blank(&shape, gnprl::wall_library());
+    p.set_subnode(
+        NodeId(1),
+        0,
+        gnprl::SET_RIGHT_WHEEL as u32,
+        10,
+        &[NodeId(2)],
+    );
+    p.set_subnode(NodeId(2), 0, gnprl::SET_LEFT_WHEEL as u32, 10, &[NodeId(1)]);
     p.set_start_next(NodeId(1));
-    p.validate(wall::library()).unwrap();
+    p.validate(gnprl::wall_library()).unwrap();
     p
 }
 
@@ -75,10 +78,10 @@ fn drive(
     schedule: FaultSchedule,
     steps: u32,
     noise_seed: u64,
-) -> (gnp::EpisodeOutcome, Vec<wall::StepTrace>) {
+) -> (gnp::EpisodeOutcome, Vec<gnprl::StepTrace>) {
     let config = ExperimentConfig::default();
     let mut task = WallTask::new(arena, &config.sim, &config.task).with_faults(schedule);
-    let mut traced = wall::Traced::new(&mut task);
+    let mut traced = gnprl::Traced::new(&mut task);
     traced.reset(noise_seed);
     let mut params = ExecParams::from_config(&config.gnp());
     params.steps = steps;
@@ -114,7 +117,7 @@ fn wheel_speeds_persist_through_steps_without_processing() {
         processing_nodes: 2,
         subnodes: gnp::Subnodes::Fixed(1),
     };
-    let mut p = Program::blank(&shape, wall::library());
+    let mut p = Program::blank(&shape, gnprl::wall_library());
     p.set_subnode(NodeId(3), 0, 0, 10, &[NodeId(4)]);
     p.set_subnode(NodeId(4), 0, 1, 10, &[NodeId(1)]);
     p.set_subnode(NodeId(1), 0, 0, 0, &[NodeId(2), NodeId(2)]);
@@ -144,8 +147,8 @@ fn faulty_sensors_read_zero_to_the_program_but_the_reward_uses_the_truth() {
     assert_eq!(task.world_mut().reading(5), 0);
     // J5 with threshold 1: the faulty sensor reads 0 < 1, so branch B (index 1).
     assert_eq!(task.judge(0, 5, 1), 1);
-    task.process(0, wall::SET_RIGHT_WHEEL, 10);
-    task.process(0, wall::SET_LEFT_WHEEL, 10);
+    task.process(0, gnprl::SET_RIGHT_WHEEL, 10);
+    task.process(0, gnprl::SET_LEFT_WHEEL, 10);
     assert_eq!(task.end_step(0), 1.0, "C from the true readings");
 
     let observed = TaskConfig {
@@ -154,8 +157,8 @@ fn faulty_sensors_read_zero_to_the_program_but_the_reward_uses_the_truth() {
     };
     let mut task = WallTask::new(&arena, &sim, &observed).with_faults(faulty);
     task.reset(1);
-    task.process(0, wall::SET_RIGHT_WHEEL, 10);
-    task.process(0, wall::SET_LEFT_WHEEL, 10);
+    task.process(0, gnprl::SET_RIGHT_WHEEL, 10);
+    task.process(0, gnprl::SET_LEFT_WHEEL, 10);
     assert_eq!(
         task.end_step(0),
         0.0,
@@ -234,7 +237,7 @@ fn ramming_a_wall_earns_nothing() {
 fn the_open_loop_baseline_tries_every_pair() {
     let arena = beside_wall();
     let config = ExperimentConfig::default();
-    let (best, speeds) = wall::best_open_loop(&arena, &config.sim, &config.task, 100, 1);
+    let (best, speeds) = gnprl::best_open_loop(&arena, &config.sim, &config.task, 100, 1);
     // Straight at full speed along the wall pays 1.0 for 100 steps: nothing beats it.
     assert_eq!((best, speeds), (1.0, (10, 10)));
 }
@@ -269,8 +272,8 @@ fn the_rewards_shortcuts_agree_with_eq_1_on_all_eight_readings() {
                         (left, right) = (left.abs(), right.abs());
                     }
                 }
-                task.process(0, wall::SET_LEFT_WHEEL, left);
-                task.process(0, wall::SET_RIGHT_WHEEL, right);
+                task.process(0, gnprl::SET_LEFT_WHEEL, left);
+                task.process(0, gnprl::SET_RIGHT_WHEEL, right);
                 let got = task.end_step(0);
                 let world = task.world_mut();
                 let readings = if from_truth {

@@ -11,7 +11,7 @@ use crate::scenario::{Scenario, TestMode, faulty_label};
 
 /// Per run, the mean fault-free reward over the unseen arenas as a share of the training
 /// arena's (Sarsa on).
-pub fn kept_in_unseen(s: &ExperimentSummary, m: Subnodes) -> Vec<f64> {
+pub(crate) fn kept_in_unseen(s: &ExperimentSummary, m: Subnodes) -> Vec<f64> {
     let clean = Measure::new(TRAINING, "clean", FaultOrder::Paper, TestMode::Learning, 0);
     let home = s.values(m, &clean).to_vec();
     let away = s.unseen_mean(m, &clean);

@@ -18,7 +18,7 @@
 mod goals;
 mod paper;
 
-pub use goals::kept_in_unseen;
+pub(super) use goals::kept_in_unseen;
 
 use super::summary::ExperimentSummary;
 use crate::config::Subnodes;
@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 pub(super) const SGNP: Subnodes = Subnodes::Fixed(1);
 
 /// The significance level, after correction.
-pub const ALPHA: f64 = 0.05;
+pub(super) const ALPHA: f64 = 0.05;
 
 /// How a claim, or one of its cells, stands.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

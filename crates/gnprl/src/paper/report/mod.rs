@@ -102,7 +102,7 @@ fn published_note(order: FaultOrder) -> &'static str {
 }
 
 /// Table 3 (Simulation I) in `order`.
-pub fn table3(summary: &ExperimentSummary, order: FaultOrder) -> String {
+pub(super) fn table3(summary: &ExperimentSummary, order: FaultOrder) -> String {
     let paper = published_note(order);
     table_markdown(
         summary,
@@ -120,7 +120,7 @@ pub fn table3(summary: &ExperimentSummary, order: FaultOrder) -> String {
 }
 
 /// Table 4 (Simulation II) in `order`.
-pub fn table4(summary: &ExperimentSummary, order: FaultOrder) -> String {
+pub(super) fn table4(summary: &ExperimentSummary, order: FaultOrder) -> String {
     let paper = published_note(order);
     table_markdown(
         summary,
@@ -167,7 +167,11 @@ pub(super) fn claims_table(s: &mut String, claims: &[&Claim]) {
 }
 
 /// `report.md`.
-pub fn report_markdown(summary: &ExperimentSummary, claims: &[Claim], command: &str) -> String {
+pub(super) fn report_markdown(
+    summary: &ExperimentSummary,
+    claims: &[Claim],
+    command: &str,
+) -> String {
     let mut s = String::from("# Reproduction report\n\n");
     let _ = writeln!(
         s,
@@ -334,7 +338,7 @@ pub fn command_line(reproduction: &Reproduction) -> String {
 }
 
 /// Writes every result file of the experiment into `out`.
-pub fn write_all(
+pub(super) fn write_all(
     out: &Path,
     reproduction: &Reproduction,
     summary: &ExperimentSummary,
