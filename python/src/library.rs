@@ -173,7 +173,7 @@ pub fn train(
     }
     let outcome = result.map_err(|e| match &e {
         gnprl::Error::Io { .. } | gnprl::Error::InFile { .. } => from_library("out", e),
-        gnprl::Error::Invalid(m) if m.contains("already holds") => from_library("out", e),
+        gnprl::Error::RunExists { .. } => from_library("out", e),
         _ => from_library("config", e),
     })?;
     let json = serde_json::json!({

@@ -68,9 +68,10 @@ pub fn layered(base: &ExperimentConfig, file: Option<&Path>) -> Result<Experimen
 
 /// The configuration validated, its error followed by where the values came from.
 pub fn checked(config: ExperimentConfig, source: &str) -> Result<ExperimentConfig, Error> {
-    config
-        .validate()
-        .map_err(|e| Error::Invalid(format!("{e} ({source})")))?;
+    config.validate().map_err(|e| Error::Layered {
+        error: Box::new(e),
+        origin: source.to_string(),
+    })?;
     Ok(config)
 }
 
@@ -138,14 +139,18 @@ impl EpisodeArgs {
         let Some(text) = &self.faults else {
             return Ok(self.scenario.clone().unwrap_or(Scenario::Sim1));
         };
-        let faults: FaultSchedule = text
-            .parse()
-            .map_err(|e: String| Error::Invalid(format!("--faults {text:?}: {e}")))?;
-        Scenario::custom(faults, self.length).map_err(|e| {
-            Error::Invalid(match self.length {
-                Some(n) => format!("--faults {text:?} --length {n}: {e}"),
-                None => format!("--faults {text:?}: {e}"),
-            })
+        let faults: FaultSchedule = text.parse().map_err(|e: String| Error::Flag {
+            flag: "--faults",
+            value: format!("{text:?}"),
+            expected: e,
+        })?;
+        Scenario::custom(faults, self.length).map_err(|e| Error::Flag {
+            flag: "--faults",
+            value: match self.length {
+                Some(n) => format!("{text:?} --length {n}"),
+                None => format!("{text:?}"),
+            },
+            expected: e,
         })
     }
 
@@ -178,10 +183,10 @@ impl EpisodeArgs {
 /// `X,Y,THETA_DEG`: metres and degrees.
 pub fn parse_pose(text: &str) -> Result<Pose, Error> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    let bad = || {
-        Error::Invalid(format!(
-            "--pose {text:?}: expected X,Y,THETA_DEG, three finite numbers (metres, degrees)"
-        ))
+    let bad = || Error::Flag {
+        flag: "--pose",
+        value: format!("{text:?}"),
+        expected: "expected X,Y,THETA_DEG, three finite numbers (metres, degrees)".into(),
     };
     if parts.len() != 3 {
         return Err(bad());

@@ -151,7 +151,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Sense(args) => arena::sense_command(args),
         Command::Tileworld(args) => {
             let size: tileworld::ExperimentSize =
-                args.size.parse().map_err(|e: String| Error::Invalid(e))?;
+                args.size.parse().map_err(|_| Error::UnknownName {
+                    what: "size",
+                    name: args.size.clone(),
+                    expected: "one of tiny, quick, full".into(),
+                })?;
             let out = args
                 .out
                 .unwrap_or_else(|| PathBuf::from("out").join(format!("tileworld-{}", args.size)));
@@ -176,14 +180,25 @@ fn use_scheduler_threads() -> anyhow::Result<()> {
     let Ok(text) = std::env::var("SLURM_CPUS_PER_TASK") else {
         return Ok(());
     };
-    let threads: usize = text.trim().parse().ok().filter(|&n| n > 0).ok_or_else(|| {
-        Error::Invalid(format!(
-            "environment variable SLURM_CPUS_PER_TASK={text:?}: expected a number of cores"
-        ))
-    })?;
+    let threads: usize = text
+        .trim()
+        .parse()
+        .ok()
+        .filter(|&n| n > 0)
+        .ok_or_else(|| Error::from(gnprl_sweep_error(text.clone())))?;
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build_global()
         .context("setting up the thread pool")?;
     Ok(())
+}
+
+/// A `SLURM_CPUS_PER_TASK` that is not a number of cores, in the sweep's words for the
+/// scheduler's environment.
+fn gnprl_sweep_error(value: String) -> gnprl::SweepError {
+    gnprl::SweepError::Environment {
+        variable: "SLURM_CPUS_PER_TASK",
+        value: format!("{value:?}"),
+        expected: "expected a number of cores".into(),
+    }
 }

@@ -32,7 +32,7 @@ pub struct ReproduceArgs {
 }
 
 pub fn command(args: ReproduceArgs) -> anyhow::Result<()> {
-    let preset: Preset = args.preset.parse().map_err(gnprl::Error::Invalid)?;
+    let preset: Preset = args.preset.parse()?;
     let mut reproduction = Reproduction::new(preset);
     reproduction.config = layered(&reproduction.config, args.overrides.config.as_deref())?;
     args.overrides.apply(&mut reproduction.config);

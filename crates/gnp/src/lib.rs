@@ -4,6 +4,18 @@
 //! programming with reinforcement learning in dynamically changing environments", as a library that
 //! knows nothing about the task it controls.
 //!
+//! ## Where to start
+//! * [`Task`] — implement it for what a program controls: its [`Library`] ([`Library::new`]),
+//!   executing judgments and processings, each step's reward (`examples/seek.rs` is one).
+//! * [`GnpConfig::paper`] — the paper's Table 2 values, to adjust; [`GnpConfig::validate`] before
+//!   use.
+//! * [`evolution::Run`] — a training run: [`Run::new`](evolution::Run::new), then
+//!   [`Run::advance`](evolution::Run::advance) once per generation until
+//!   [`Run::is_finished`](evolution::Run::is_finished); each returns the generation's best program.
+//! * [`run_episode`] — one episode of one program, e.g. a trained one on a test task, with
+//!   [`ExecParams::from_config`] and a stream from [`seed::rng`].
+//! * [`Program::to_json_string`] and [`Program::from_json_str`] — saving and loading a program.
+//!
 //! ## Brief overview
 //!
 //! * [`Program`] — one individual: a directed graph of a start node, judgment nodes and processing

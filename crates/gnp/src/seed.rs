@@ -1,7 +1,7 @@
 //! Random streams and how they are derived.
 //!
 //! Every random decision of a run draws from a [`GnpRng`] created by [`rng`] from a seed that
-//! [`derive`] computes from the run seed and the decision's coordinates (generation, individual
+//! [`derive`](fn@derive) computes from the run seed and the decision's coordinates (generation, individual
 //! index, purpose). No stream is shared between individuals, so the order in which threads evaluate
 //! them cannot change any number.
 

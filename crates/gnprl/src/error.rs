@@ -15,8 +15,60 @@ pub enum Error {
     Toml { path: String, message: String },
     #[error("{0}")]
     Config(#[from] gnp::ConfigError),
-    #[error("{0}")]
-    Invalid(String),
+    /// The simulator's section of a configuration.
+    #[error("sim.{0}")]
+    Sim(khepera::SimConfigError),
+    /// A command-line flag with a value it cannot take.
+    #[error("{flag} {value}: {expected}")]
+    Flag {
+        flag: &'static str,
+        value: String,
+        expected: String,
+    },
+    /// A name that is not one of the known ones (a preset, an experiment size).
+    #[error("{what} {name:?}: expected {expected}")]
+    UnknownName {
+        what: &'static str,
+        name: String,
+        expected: String,
+    },
+    /// A configuration of the paper's experiment (its column name) is not valid as the preset,
+    /// `--config` and the flags make it; `message` names the key and the value.
+    #[error("{message} (configuration {configuration}, from the preset, --config and the flags)")]
+    Configuration {
+        configuration: String,
+        message: String,
+    },
+    /// A configuration that is not valid, and where its values came from (the flags, a file).
+    #[error("{error} ({origin})")]
+    Layered { error: Box<Error>, origin: String },
+    /// `--subnodes` names a configuration twice.
+    #[error("--subnodes lists {configuration} twice: each configuration may appear once")]
+    DuplicateConfiguration { configuration: String },
+    /// An output directory that already holds a run, and the caller did not ask to resume it.
+    #[error("{} already holds {}; pass --resume to {}, or choose another --out", dir.display(), if *finished { "a finished run" } else { "a run" }, if *finished { "use it" } else { "continue it" })]
+    RunExists { dir: PathBuf, finished: bool },
+    /// An output file whose name says another format than the one written.
+    #[error("{}: {expected}", path.display())]
+    OutputName {
+        path: PathBuf,
+        expected: &'static str,
+    },
+    /// A test that ran no episode where one was to be shown.
+    #[error("{scenario}: the test ran no episode")]
+    NoEpisode { scenario: String },
+    /// Node executions counted for a program they do not belong to.
+    #[error(
+        "{unmatched} of the episode's {executions} node executions name a node, subnode or branch the program ({shape}) does not have"
+    )]
+    ForeignUsage {
+        unmatched: u64,
+        executions: usize,
+        shape: String,
+    },
+    /// Runs of an experiment that did not finish (listed as ranges of their indices).
+    #[error("runs {runs} did not finish")]
+    RunsMissing { runs: String },
     #[error("{path}: {message}")]
     InFile { path: String, message: String },
     #[error("{}", arena_message(spec, source))]
@@ -88,7 +140,14 @@ impl Error {
             ),
             Error::Toml { .. }
             | Error::Config(_)
-            | Error::Invalid(_)
+            | Error::Sim(_)
+            | Error::Flag { .. }
+            | Error::UnknownName { .. }
+            | Error::Configuration { .. }
+            | Error::DuplicateConfiguration { .. }
+            | Error::Layered { .. }
+            | Error::RunExists { .. }
+            | Error::OutputName { .. }
             | Error::InFile { .. }
             | Error::Arena { .. }
             | Error::Program { .. }
@@ -106,7 +165,13 @@ impl Error {
                     | gnprl_plot::PlotError::InvalidSize { .. },
                 ),
             ) => true,
-            Error::Plot(_) | Error::Graph(_) | Error::RunsFailed(_) | Error::Interrupted => false,
+            Error::Plot(_)
+            | Error::Graph(_)
+            | Error::RunsFailed(_)
+            | Error::RunsMissing { .. }
+            | Error::NoEpisode { .. }
+            | Error::ForeignUsage { .. }
+            | Error::Interrupted => false,
         }
     }
 
@@ -116,10 +181,6 @@ impl Error {
             Error::Config(e) => Error::InFile {
                 path: path.to_string(),
                 message: e.to_string(),
-            },
-            Error::Invalid(message) => Error::InFile {
-                path: path.to_string(),
-                message,
             },
             Error::Plan(e) => Error::InFile {
                 path: path.to_string(),

@@ -85,14 +85,16 @@ pub fn episode_usage(program: &Program, episode: &EpisodeRecord) -> Result<Usage
         });
     }
     if usage.unmatched() > 0 {
-        return Err(Error::Invalid(format!(
-            "{} of the episode's {} node executions name a node, subnode or branch the program ({} judgment and {} processing nodes of {} subnodes) does not have",
-            usage.unmatched(),
-            visits.len(),
-            program.judgment_nodes(),
-            program.node_count() - 1 - program.judgment_nodes(),
-            program.subnodes()
-        )));
+        return Err(Error::ForeignUsage {
+            unmatched: usage.unmatched(),
+            executions: visits.len(),
+            shape: format!(
+                "{} judgment and {} processing nodes of {} subnodes",
+                program.judgment_nodes(),
+                program.node_count() - 1 - program.judgment_nodes(),
+                program.subnodes()
+            ),
+        });
     }
     Ok(usage)
 }

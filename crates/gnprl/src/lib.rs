@@ -62,6 +62,7 @@ pub use config::{
     TestConfig, flatten as flatten_keys, load_arena,
 };
 pub use error::{Error, Result};
+pub use gnprl_sweep::Error as SweepError;
 
 // The task.
 pub use faults::{FaultOrder, FaultSchedule, MIRROR, PAPER_FAULT_ORDER};

@@ -288,20 +288,20 @@ pub fn train(
         && let Some(outcome) = finished_without_checkpoint(out, config)?
     {
         if !options.resume {
-            return Err(Error::Invalid(format!(
-                "{} already holds a finished run; pass --resume to use it, or choose another --out",
-                out.display()
-            )));
+            return Err(Error::RunExists {
+                dir: out.to_path_buf(),
+                finished: true,
+            });
         }
         return Ok(outcome);
     }
     let existing = load_checkpoint(out, config)?;
     let mut state = match existing {
         Some(_) if !options.resume => {
-            return Err(Error::Invalid(format!(
-                "{} already holds a run; pass --resume to continue it, or choose another --out",
-                out.display()
-            )));
+            return Err(Error::RunExists {
+                dir: out.to_path_buf(),
+                finished: false,
+            });
         }
         Some(checkpoint) => {
             let origin = checkpoint_path(out).display().to_string();
@@ -389,9 +389,7 @@ pub fn train(
         }
     }
     if state.history.is_empty() {
-        return Err(Error::Invalid(
-            "evolution.generations = 0: nothing to train".into(),
-        ));
+        return Err(gnp::ConfigError::new("evolution.generations", 0, "nothing to train").into());
     }
     let best = state
         .last_best

@@ -9,6 +9,15 @@
 //! follow how often they were taken, and what never ran is greyed, so a switch to alternative
 //! subnodes after a fault can be seen.
 //!
+//! ## Where to start
+//!
+//! * [`View::new`] — a program and the task's [`Labels`] ([`Generic`] if it has no words);
+//!   [`View::with_usage`] adds counts, [`View::with_title`] a title.
+//! * [`Usage::new`] with its [`Phase`]s, or [`Usage::single`] — the observer to hand to
+//!   [`gnp::run_episode`] so that the picture shows what ran.
+//! * [`write()`] — the graph to a `.dot`, `.svg` or `.png` file; [`check_path`] before the episode.
+//! * [`svg`], [`dot`], [`diagram`] — the same in memory.
+//!
 //! ## Brief overview
 //!
 //! * [`View`] — what to draw: the program, the task's [`Labels`] (the words for function
@@ -31,7 +40,7 @@
 //! * `layout-rs` 0.1.3 (MIT, no dependencies, releases since 2022): lays out and
 //!   renders in one call through its own backend trait; it ranked the nodes one per rank, routed
 //!   many edges in wide loops around the whole graph and put labels on the lines: a tangle of
-//!   about 3400 × 3400 pixels, also with the edges pre-oriented as below.
+//!   about 3400 × 3400 pixels, also with the edges pre-oriented as `draw.rs` does.
 //! * `rust-sugiyama` 0.4 (MIT, on `petgraph`): node coordinates only: no edge routes and no
 //!   label placement, which is most of the work here.
 //! * `dugong` (a port of dagre.js, MIT/Apache-2.0): needs Rust 1.95; this workspace supports

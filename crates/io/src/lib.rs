@@ -1,8 +1,8 @@
 //! # gnprl-io — the workspace's one way to write and read files
 //!
 //! Every crate of the workspace that writes a file (results, checkpoints, pictures) writes it
-//! through [`write_atomic`], and reads text through [`read_text`], so that two promises hold
-//! everywhere:
+//! through [`write_atomic`] (and most read text through [`read_text`]), so that these promises
+//! hold everywhere:
 //!
 //! * **No partial file.** A file is written to a temporary sibling, flushed to disk and renamed
 //!   over its name. An interrupted writer leaves at most a `*.tmp` file, never half a result.
@@ -14,6 +14,13 @@
 //!
 //! Temporary files are named `.NAME.XXXXXX.tmp`: hidden, and recognisable by
 //! [`remove_stale_temps`].
+//!
+//! ## Where to start
+//! * [`write_atomic`] — a whole file or none, missing parent directories created.
+//! * [`read_text`] — a UTF-8 text file.
+//! * [`IoError`] — every function's error; [`IoError::is_bad_input`] tells the caller's mistake
+//!   from the machine's.
+//! * [`remove_stale_temps`] — what killed writers left in a directory.
 
 use std::fs;
 use std::io::Write;

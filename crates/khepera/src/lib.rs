@@ -1,5 +1,15 @@
 //! A fast, deterministic 2D kinematic simulator of a Khepera I robot, in place of WEBOTS.
 //!
+//! # Where to start
+//! - [`Arena::by_name_or_path`]: a built-in arena ([`Arena::builtin_names`]) or an arena file;
+//!   [`generate`] and [`maze_room`] build one from a seed.
+//! - [`SimConfig`]: its `Default` is WEBOTS' values; a config read from a file goes through
+//!   [`SimConfig::validate`].
+//! - [`World::new`]: a robot at the arena's start. Each control period: [`World::set_wheel_speeds`],
+//!   [`World::step`], then [`World::readings`] (or [`World::reading`] of one sensor).
+//! - [`World::set_faults`] with a [`SensorSet`]: sensors that fail from now on.
+//! - [`World::pose`] and [`World::touching`]: where the robot is, whether it touches a shape.
+//!
 //! # Brief overview
 //! - [`Arena`]: walls (segments with a thickness), round obstacles and a start pose, read from a
 //!   TOML file and validated ([`arena`] documents the format and its limits); three are built in

@@ -1,5 +1,14 @@
 //! The pictures of gnprl: line charts, grids of line charts and arena pictures, written as SVG or PNG.
 //!
+//! # Where to start
+//! * [`line_chart`] with a [`LineChart`] of [`Series`]: one chart; [`panels`] for a grid of them.
+//! * [`arena`] with an [`ArenaPicture`]: an arena and what happened in it; [`arena_rgb`] for the
+//!   bytes of a live view.
+//! * [`diagram`] or [`diagram_svg`] with a [`Diagram`] of [`DiagramBox`]es and [`Arrow`]s: a graph
+//!   the caller laid out, its boxes sized with [`text_width`].
+//! * [`check_picture_path`]: refuses a bad output path before the work; every error is a
+//!   [`PlotError`].
+//!
 //! # Brief overview
 //! * [`LineChart`] with its [`Series`]: curves over a common x axis (fitness per generation), with
 //!   optional shaded spread bands and labelled vertical markers (sensor-failure times). Drawn alone by

@@ -3,6 +3,15 @@
 //! Samples are small (5–20 values, one per independent run), so every routine here favours
 //! exactness and plain, checkable arithmetic over speed.
 //!
+//! # Where to start
+//! - [`MeanSd::of`]: a configuration's mean ± sd over its runs.
+//! - [`mann_whitney`] with an [`Alternative`]: whether one configuration's runs tend to beat
+//!   another's ([`MannWhitney::p`]).
+//! - [`holm_significant`]: the verdicts of a family of such tests at a level ([`holm`] for the
+//!   adjusted p-values).
+//! - [`a12`] and [`Magnitude::of`]: how large the difference is.
+//! - [`bootstrap_mean_ci`]: a confidence interval of a mean.
+//!
 //! # Brief overview
 //! - [`MeanSd`]: mean and sample standard deviation, bit-for-bit the arithmetic that the committed
 //!   result files were written with.
@@ -18,8 +27,9 @@
 //!
 //! # Invariants that hold throughout
 //! - No routine panics on any input: empty samples, NaN values and out-of-range arguments are a
-//!   [`StatsError`] (the one exception is [`MeanSd::of`], whose behaviour on an empty input is
-//!   fixed by the committed result files: it gives `0 ± 0`).
+//!   [`StatsError`], except in the routines without a `Result`: [`MeanSd::of`], whose behaviour
+//!   on an empty input is fixed by the committed result files (it gives `0 ± 0`; NaN propagates),
+//!   [`normal_sf`] (NaN for NaN) and [`Magnitude::of`] (`None` for NaN or outside [0, 1]).
 //! - Every result is a deterministic function of the arguments (the bootstrap's randomness is a
 //!   function of its seed): no threads, no global state. Only IEEE-exact operations (+, −, ×, ÷,
 //!   √) are used, so results are the same on every platform, except that the normal

@@ -13,7 +13,7 @@
 //! agents = [{ x = 1, y = 1, heading = "east" }, { x = 10, y = 10, heading = "west" }, { x = 1, y = 10, heading = "north" }]
 //! ```
 //!
-//! Invariant: a [`Layout`] value exists only after [`Layout::validate`] accepted it (its fields
+//! Invariant: a [`Layout`] value exists only after `Layout::validate` accepted it (its fields
 //! are private): the grid is 3..=64 cells a side, the outer ring of cells is wall, every listed
 //! cell lies inside the wall, no two entries share a cell, there are as many tiles as holes (at most
 //! 16 each) and 1..=16 agents. Errors name the file and the entry at fault (`tiles[1]`).

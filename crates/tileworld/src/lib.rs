@@ -4,6 +4,17 @@
 //! and obstacles, three agents controlled by **one shared program** (each with its own node
 //! pointer) push tiles into holes within 60 steps.
 //!
+//! ## Where to start
+//!
+//! * [`experiment()`] with an [`ExperimentSize`] — the whole committed experiment into a
+//!   directory (`examples/run.rs` calls it); its [`ExperimentSummary`] prints the table.
+//! * [`Layout::fixed`] and [`Layout::random`] — the training and test worlds; [`Layout::load`]
+//!   and [`Layout::from_map`] for others.
+//! * [`TileTask::new`] — the task over some layouts, for [`gnp::evolution::Run`] and
+//!   [`gnp::run_episode`]; [`experiment::gnp_config`] is the experiment's configuration.
+//! * [`experiment::play`] — a trained program on each of some layouts: fitness and tiles dropped.
+//! * [`TileTask::grid`] and [`Grid::render`] — the world during an episode, as an ASCII map.
+//!
 //! ## Brief overview
 //!
 //! * [`Layout`] — a starting world, read from a TOML data file (`layouts/*.toml`, three fixed
@@ -28,7 +39,7 @@
 //!
 //! Documented where they apply: the relative-direction rule and tie-breaks in [`grid`], the
 //! fitness terms in [`task`], the layout format and random generator in [`layout`], the
-//! experiment's sizes and parameters in [`experiment`].
+//! experiment's sizes and parameters in [`mod@experiment`].
 
 mod direction;
 pub mod experiment;

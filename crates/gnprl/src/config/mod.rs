@@ -19,7 +19,10 @@ pub use keys::{KeyError, KeyValue, PSEUDO_KEYS, flatten};
 pub use preset::Preset;
 
 use crate::error::{Error, Result};
-use gnp::{EpisodeConfig, EvolutionConfig, GnpConfig, LearningConfig, ProgramConfig, TimingConfig};
+use gnp::{
+    ConfigError, EpisodeConfig, EvolutionConfig, GnpConfig, LearningConfig, ProgramConfig,
+    TimingConfig,
+};
 use khepera::SimConfig;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -167,36 +170,33 @@ impl ExperimentConfig {
     /// Checks every section; the error names the key and the value.
     pub fn validate(&self) -> Result<(), Error> {
         self.gnp().validate()?;
-        self.sim
-            .validate()
-            .map_err(|e| Error::Invalid(format!("sim.{e}")))?;
+        self.sim.validate().map_err(Error::Sim)?;
         if self.evolution.generations == 0 {
-            return Err(Error::Invalid(
-                "evolution.generations = 0: expected at least 1".into(),
-            ));
+            return Err(ConfigError::new("evolution.generations", 0, "expected at least 1").into());
         }
         if self.test.sim1_segment == 0 || self.test.sim1_segment > u32::MAX / 6 {
-            return Err(Error::Invalid(format!(
-                "test.sim1_segment = {}: expected 1..={}",
+            return Err(ConfigError::new(
+                "test.sim1_segment",
                 self.test.sim1_segment,
-                u32::MAX / 6
-            )));
+                format!("expected 1..={}", u32::MAX / 6),
+            )
+            .into());
         }
         if self.test.sim2_fault_at == 0 || self.test.sim2_fault_at >= self.test.sim2_steps {
-            return Err(Error::Invalid(format!(
-                "test.sim2_fault_at = {}: expected 1..{} (test.sim2_steps)",
-                self.test.sim2_fault_at, self.test.sim2_steps
-            )));
+            return Err(ConfigError::new(
+                "test.sim2_fault_at",
+                self.test.sim2_fault_at,
+                format!("expected 1..{} (test.sim2_steps)", self.test.sim2_steps),
+            )
+            .into());
         }
         if self.run.checkpoint_every == 0 {
-            return Err(Error::Invalid(
-                "run.checkpoint_every = 0: expected at least 1".into(),
-            ));
+            return Err(ConfigError::new("run.checkpoint_every", 0, "expected at least 1").into());
         }
         if self.task.arena.trim().is_empty() {
-            return Err(Error::Invalid(
-                "task.arena = \"\": expected an arena name or path".into(),
-            ));
+            return Err(
+                ConfigError::new("task.arena", "\"\"", "expected an arena name or path").into(),
+            );
         }
         Ok(())
     }

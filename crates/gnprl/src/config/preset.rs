@@ -69,10 +69,13 @@ impl Preset {
 }
 
 impl std::str::FromStr for Preset {
-    type Err = String;
+    type Err = crate::error::Error;
 
-    fn from_str(name: &str) -> Result<Preset, String> {
-        Preset::parse(name)
-            .ok_or_else(|| format!("preset = {name:?}: expected \"tiny\", \"quick\" or \"paper\""))
+    fn from_str(name: &str) -> Result<Preset, crate::error::Error> {
+        Preset::parse(name).ok_or_else(|| crate::error::Error::UnknownName {
+            what: "preset",
+            name: name.to_string(),
+            expected: "\"tiny\", \"quick\" or \"paper\"".into(),
+        })
     }
 }

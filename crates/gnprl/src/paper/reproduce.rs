@@ -125,9 +125,11 @@ impl Reproduction {
     /// set (a flag, or a key of `--config`), not the sweep that runs it.
     pub fn plan(&self) -> Result<Planned> {
         if self.configurations.is_empty() {
-            return Err(Error::Invalid(
-                "--subnodes: no configurations to run".into(),
-            ));
+            return Err(Error::Flag {
+                flag: "--subnodes",
+                value: "\"\"".into(),
+                expected: "no configurations to run; give at least one".into(),
+            });
         }
         let spec = self.sweep_spec();
         let sweep = spec
@@ -142,19 +144,20 @@ impl Reproduction {
 
     fn in_flags_terms(&self, e: PlanError<Error>) -> Error {
         match e {
-            PlanError::NoRuns => {
-                Error::Invalid(format!("--runs {}: expected at least 1", self.runs))
-            }
-            PlanError::DuplicateValue { label, .. } => Error::Invalid(format!(
-                "--subnodes lists {} twice: each configuration may appear once",
-                label
+            PlanError::NoRuns => Error::Flag {
+                flag: "--runs",
+                value: self.runs.to_string(),
+                expected: "expected at least 1".into(),
+            },
+            PlanError::DuplicateValue { label, .. } => Error::DuplicateConfiguration {
+                configuration: label
                     .parse::<Subnodes>()
-                    .map_or(label, Subnodes::column_name)
-            )),
-            PlanError::InvalidPoint { point, message, .. } => Error::Invalid(format!(
-                "{message} (configuration {}, from the preset, --config and the flags)",
-                self.configurations[point].column_name()
-            )),
+                    .map_or(label, Subnodes::column_name),
+            },
+            PlanError::InvalidPoint { point, message, .. } => Error::Configuration {
+                configuration: self.configurations[point].column_name(),
+                message,
+            },
             PlanError::Resolve { source, .. } => *source,
             other => other.into(),
         }
@@ -167,7 +170,10 @@ impl Reproduction {
             .preset
             .as_deref()
             .and_then(Preset::parse)
-            .ok_or_else(|| Error::Invalid("the paper report needs a preset".into()))?;
+            .ok_or_else(|| Error::InFile {
+                path: dir.join(gnprl_sweep::PLAN_FILE).display().to_string(),
+                message: "the paper report needs a preset".into(),
+            })?;
         let mut config = plan.job(task, dir, 0)?.config;
         config.run.seed = plan.seed;
         let mut extra_orders = Vec::new();
@@ -186,8 +192,10 @@ impl Reproduction {
                 .labels
                 .iter()
                 .map(|l| {
-                    l.parse::<Subnodes>()
-                        .map_err(|e| Error::Invalid(e.to_string()))
+                    l.parse::<Subnodes>().map_err(|e| Error::InFile {
+                        path: dir.join(gnprl_sweep::PLAN_FILE).display().to_string(),
+                        message: format!("axis subnodes: {e}"),
+                    })
                 })
                 .collect::<Result<_>>()?,
             extra_orders,

@@ -86,11 +86,8 @@ pub fn reproduce(
         )));
     }
     let (merged, summary) = super::merge(out)?;
-    let summary = summary.ok_or_else(|| {
-        Error::Invalid(format!(
-            "runs {} did not finish",
-            sweep::ranges(&merged.missing)
-        ))
+    let summary = summary.ok_or_else(|| Error::RunsMissing {
+        runs: sweep::ranges(&merged.missing),
     })?;
     gnprl_io::write_atomic(
         &out.join("timing.json"),

@@ -69,10 +69,10 @@ pub fn check_replay_path(path: &Path) -> Result<()> {
         .map(str::to_ascii_lowercase);
     match extension.as_deref() {
         Some("html" | "htm") => Ok(()),
-        _ => Err(Error::Invalid(format!(
-            "{}: a replay is an HTML page; the file name must end in .html",
-            path.display()
-        ))),
+        _ => Err(Error::OutputName {
+            path: path.to_path_buf(),
+            expected: "a replay is an HTML page; the file name must end in .html",
+        }),
     }
 }
 
@@ -107,8 +107,9 @@ pub fn write_run_replay(
         &TestOptions::default(),
         seed,
     );
-    let episode = shown_episode(&result)
-        .ok_or_else(|| Error::Invalid(format!("{scenario}: the test ran no episode")))?;
+    let episode = shown_episode(&result).ok_or_else(|| Error::NoEpisode {
+        scenario: scenario.to_string(),
+    })?;
     let mut data = replay_of(program, arena, config, episode, title);
     data.subtitle = test_subtitle(scenario, episode, &TestOptions::default(), seed);
     data.graph_svg = Some(program_graph_svg(program)?);

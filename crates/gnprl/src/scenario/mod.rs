@@ -385,12 +385,14 @@ impl TestSetup {
         if config.program.subnodes.is_adaptive()
             && program.subnodes() <= config.adaptive.base_subnodes
         {
-            return Err(Error::Invalid(format!(
-                "{}: the individual has {} subnodes per node, but the adaptive configuration keeps {} selectable (adaptive.base_subnodes); test it with the config.toml of its own run",
-                individual.display(),
-                program.subnodes(),
-                config.adaptive.base_subnodes
-            )));
+            return Err(Error::InFile {
+                path: individual.display().to_string(),
+                message: format!(
+                    "the individual has {} subnodes per node, but the adaptive configuration keeps {} selectable (adaptive.base_subnodes); test it with the config.toml of its own run",
+                    program.subnodes(),
+                    config.adaptive.base_subnodes
+                ),
+            });
         }
         let arena = load_arena(&config.task.arena)?;
         Ok(TestSetup {
@@ -434,11 +436,12 @@ pub fn test_config(
     if let Some(a) = arena {
         c.task.arena = a.to_string();
     }
-    c.validate().map_err(|e| {
-        Error::Invalid(match &file {
-            Some(path) => format!("{e} (the test configuration {})", path.display()),
-            None => format!("{e} (the test configuration)"),
-        })
+    c.validate().map_err(|e| Error::InFile {
+        path: match &file {
+            Some(path) => format!("the test configuration {}", path.display()),
+            None => "the test configuration".to_string(),
+        },
+        message: e.to_string(),
     })?;
     Ok(c)
 }

@@ -131,9 +131,7 @@ impl gnprl_sweep::Task for WallSweep {
     }
 
     fn base_config(&self, preset: Option<&str>, base: Option<&Path>) -> Result<ExperimentConfig> {
-        let preset = preset
-            .map(|name| name.parse::<Preset>().map_err(Error::Invalid))
-            .transpose()?;
+        let preset = preset.map(|name| name.parse::<Preset>()).transpose()?;
         let config = preset.map_or_else(ExperimentConfig::default, Preset::config);
         match base {
             Some(path) => config.overlaid_with_file_unvalidated(path),
