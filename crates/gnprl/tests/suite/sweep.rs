@@ -124,15 +124,18 @@ fn the_shipped_paper_sweep_is_the_reproduction() {
     assert_eq!(load("subnodes-epsilon.toml").total_runs(), 45);
 }
 
-/// A sweep directory of trained programs in their committed form (no checkpoint, no
-/// `result.json`) merges by itself: `status` calls its runs trained, `merge` tests them and
-/// writes the same files as the merge of the runs that were tested when they were trained.
-#[test]
-fn a_directory_of_trained_programs_is_tested_by_merge() {
-    use gnprl::{RunOptions, RunState, Selection};
-    let s = spec(
-        "[set]\n\"evolution.generations\" = 2\n[grid]\nsubnodes = [1, 2]\n[[custom]]\nname = \"late\"\nfaults = \"50:3\"\nsteps = 100\n",
-    );
+/// The merged files of a sweep directory.
+fn merged(dir: &Path) -> [Vec<u8>; 3] {
+    ["runs.csv", "summary.csv", "summary.md"].map(|f| std::fs::read(dir.join(f)).unwrap())
+}
+
+/// A tiny sweep over `subnodes` (2 runs each, Simulation I and II and a custom test), run and
+/// merged in a new directory; with its merged files.
+fn merged_tiny_sweep(subnodes: &str) -> (WallSweep, SweepPlan, tempfile::TempDir, [Vec<u8>; 3]) {
+    use gnprl::{RunOptions, Selection};
+    let s = spec(&format!(
+        "[set]\n\"evolution.generations\" = 2\n[grid]\nsubnodes = {subnodes}\n[[custom]]\nname = \"late\"\nfaults = \"50:3\"\nsteps = 100\n"
+    ));
     let t = task();
     let plan = plan(&s);
     let dir = tempfile::tempdir().unwrap();
@@ -140,10 +143,17 @@ fn a_directory_of_trained_programs_is_tested_by_merge() {
     t.run(dir.path(), Selection::ALL, &RunOptions::default())
         .unwrap();
     t.merge(dir.path()).unwrap();
-    let merged = |d: &Path| {
-        ["runs.csv", "summary.csv", "summary.md"].map(|f| std::fs::read(d.join(f)).unwrap())
-    };
-    let first = merged(dir.path());
+    let files = merged(dir.path());
+    (t, plan, dir, files)
+}
+
+/// A sweep directory of trained programs in their committed form (no checkpoint, no
+/// `result.json`) merges by itself: `status` calls its runs trained, `merge` tests them and
+/// writes the same files as the merge of the runs that were tested when they were trained.
+#[test]
+fn a_directory_of_trained_programs_is_tested_by_merge() {
+    use gnprl::RunState;
+    let (t, plan, dir, first) = merged_tiny_sweep("[1, 2]");
     for i in 0..plan.total_runs() {
         let job = plan.job(&t, dir.path(), i).unwrap();
         for f in [
@@ -166,4 +176,49 @@ fn a_directory_of_trained_programs_is_tested_by_merge() {
     assert_eq!(merged(dir.path()), first);
     let (_, states) = t.status(dir.path(), gnprl::DEFAULT_LEASE).unwrap();
     assert!(states.iter().all(|s| *s == RunState::Done));
+}
+
+/// A `result.json` written by an earlier version (the paper's tests as fields of their own, the
+/// others in `custom`, the kind of program as a number with 0 for adaptive) still reads: the
+/// merge of a directory of such files writes what the merge of this version's files writes.
+#[test]
+fn an_earlier_versions_result_files_still_merge() {
+    let (t, plan, dir, first) = merged_tiny_sweep("[1, \"adaptive\"]");
+    for i in 0..plan.total_runs() {
+        let path = plan.job(&t, dir.path(), i).unwrap().dir.join("result.json");
+        let new: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let rows = |name: &str| {
+            new["tests"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|t| t["name"] == name)
+                .unwrap()["rows"]
+                .clone()
+        };
+        let code = match &new["subnodes"] {
+            serde_json::Value::String(_) => serde_json::json!(0),
+            m => m.clone(),
+        };
+        let old = serde_json::json!({
+            "subnodes": code,
+            "run": new["run"],
+            "seed": new["seed"],
+            "history": new["history"],
+            "sim1": rows("sim1"),
+            "sim2": rows("sim2"),
+            "sim1_rewards": new["sim1_rewards"],
+            "sim2_k5_rewards": new["sim2_k5_rewards"],
+            "custom": [{"name": "late", "rows": rows("late")}],
+        });
+        std::fs::write(&path, old.to_string()).unwrap();
+    }
+    let again = t.merge(dir.path()).unwrap();
+    assert!(
+        again.complete() && again.failed.is_empty(),
+        "{:?}",
+        again.failed
+    );
+    assert_eq!(merged(dir.path()), first);
 }
