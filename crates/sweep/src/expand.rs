@@ -53,6 +53,12 @@ impl SweepSpec {
         base: &T::Config,
         spec_dir: &Path,
     ) -> Result<SweepPlan<T>, PlanError<T::Error>> {
+        if let Some(name) = self.task.as_deref().filter(|&n| n != T::NAME) {
+            return Err(PlanError::Spec(format!(
+                "task = {name:?}: this is a sweep of the task {:?}",
+                T::NAME
+            )));
+        }
         if self.runs == 0 {
             return Err(PlanError::NoRuns);
         }
@@ -84,7 +90,10 @@ impl SweepSpec {
         let plan = SweepPlan {
             format: PLAN_FORMAT.into(),
             version: PLAN_VERSION,
-            task: self.task.clone(),
+            task: match self.task.as_deref() {
+                None if T::UNNAMED_PLANS => None,
+                _ => Some(T::NAME.to_string()),
+            },
             name: self.name.clone(),
             seed: self.seed,
             runs_per_point: self.runs,

@@ -55,12 +55,12 @@ pub use claim::{DEFAULT_LEASE, Found, Holder};
 pub use error::Error;
 pub use expand::{PlanError, flatten};
 pub use merge::{Merged, merge};
-pub use plan::{PLAN_FILE, SPEC_FILE, run_seed};
+pub use plan::{PLAN_FILE, SPEC_FILE};
 pub use run::{Progress, RunOptions, RunReport, execute, run_plan};
 pub use select::{Selection, ranges};
 pub use spec::{Section, SweepSpec};
 pub use status::{RunState, status};
 pub use task::{
     Axis, Column, Control, Job, KeyError, KeyValue, Metric, Outcome, Point, Read, Report,
-    RunResult, SweepPlan, Task, TestRows,
+    RunResult, SweepPlan, Task, TestRows, run_seed,
 };

@@ -13,7 +13,6 @@
 
 use crate::error::Error;
 use crate::task::{Job, SweepPlan, Task};
-use gnp::seed::derive;
 use std::path::{Path, PathBuf};
 
 pub const PLAN_FILE: &str = "plan.json";
@@ -37,19 +36,6 @@ pub(crate) fn safe_name(name: &str) -> String {
         .collect()
 }
 
-/// A stable 64-bit hash of a point name (FNV-1a), the point's coordinate in its runs' seeds.
-fn name_key(name: &str) -> u64 {
-    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
-/// The seed of run `run` of the point named `point`: derived from the master seed, the point's
-/// name and the run number, so that growing a grid or adding runs keeps every existing run's.
-pub fn run_seed(master: u64, point: &str, run: u32) -> u64 {
-    derive(master, &[name_key(point), u64::from(run)])
-}
-
 impl<T: Task> SweepPlan<T> {
     pub fn total_runs(&self) -> usize {
         self.points.len() * self.runs_per_point as usize
@@ -65,7 +51,7 @@ impl<T: Task> SweepPlan<T> {
         let (point, run) = (index % points, (index / points) as u32);
         let p = &self.points[point];
         let mut config = task.config_from_toml(&p.config, PLAN_FILE)?;
-        let seed = run_seed(self.seed, &p.name, run);
+        let seed = task.run_seed(self.seed, &p.name, run);
         task.set_seed(&mut config, seed);
         Ok(Job {
             index,
@@ -92,6 +78,25 @@ impl<T: Task> SweepPlan<T> {
             .into());
         }
         let text = gnprl_io::read_text(&path).map_err(Error::from)?;
+        #[derive(serde::Deserialize)]
+        struct Head {
+            #[serde(default)]
+            task: Option<String>,
+        }
+        let head: Head =
+            serde_json::from_str(&text).map_err(|e| in_file(format!("not a sweep plan: {e}")))?;
+        let ours = match head.task.as_deref() {
+            None => T::UNNAMED_PLANS,
+            Some(name) => name == T::NAME,
+        };
+        if !ours {
+            return Err(in_file(format!(
+                "a plan of the task {}, not of {}",
+                head.task.as_deref().unwrap_or("(none named)"),
+                T::NAME
+            ))
+            .into());
+        }
         let plan: SweepPlan<T> =
             serde_json::from_str(&text).map_err(|e| in_file(format!("not a sweep plan: {e}")))?;
         if plan.format != PLAN_FORMAT || plan.version != PLAN_VERSION {

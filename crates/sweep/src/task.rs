@@ -10,6 +10,7 @@
 //! followed by `config_from_toml` gives the same configuration back; a task writes into a run's
 //! directory only while [`Task::execute`] runs (the sweep holds the run's claim then).
 
+use gnp::seed::derive;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::fmt::Debug;
@@ -163,6 +164,19 @@ pub struct Outcome<T: Task> {
     pub rows: Vec<Vec<T::Row>>,
 }
 
+/// A stable 64-bit hash of a point name (FNV-1a), the point's coordinate in its runs' seeds.
+fn name_key(name: &str) -> u64 {
+    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// The seed of run `run` of the point named `point`: derived from the master seed, the point's
+/// name and the run number, so that growing a grid or adding runs keeps every existing run's.
+pub fn run_seed(master: u64, point: &str, run: u32) -> u64 {
+    derive(master, &[name_key(point), u64::from(run)])
+}
+
 /// How a metric or column reads a finished run.
 pub type Read<T, V> = Box<dyn Fn(&RunResult<T>) -> V>;
 
@@ -192,6 +206,12 @@ pub trait Task: Sync + Sized {
     /// The task's errors; the sweep's own convert into them.
     type Error: std::error::Error + From<crate::Error> + Send + Sync + 'static;
 
+    /// The task's name, as a plan's `task` says it.
+    const NAME: &'static str;
+    /// Whether this task reads plans that name no task (the wall's: plans written before plans
+    /// named their task have none).
+    const UNNAMED_PLANS: bool = false;
+
     /// The key of a configuration's run seed (`run.seed`): every run's seed derives from the
     /// spec's master seed, so it is neither set nor swept.
     const SEED_KEY: &'static str;
@@ -220,6 +240,12 @@ pub trait Task: Sync + Sized {
     /// Reads (and validates) a configuration; `origin` names the text in errors.
     fn config_from_toml(&self, text: &str, origin: &str) -> Result<Self::Config, Self::Error>;
     fn set_seed(&self, config: &mut Self::Config, seed: u64);
+    /// The seed of run `run` of the point named `point` under the master seed: [`run_seed`]
+    /// unless the task's experiment pairs its runs otherwise (the same seed for run `r` of
+    /// every point).
+    fn run_seed(&self, master: u64, point: &str, run: u32) -> u64 {
+        run_seed(master, point, run)
+    }
     /// Generations a run of `config` trains, for progress.
     fn generations(&self, config: &Self::Config) -> u64;
     /// The reports plans may ask for by name (`report = "paper"`).

@@ -75,6 +75,7 @@ impl Task for Counter {
     type Row = f64;
     type Trained = Trained;
     type Error = CounterError;
+    const NAME: &'static str = "counter";
     const SEED_KEY: &'static str = "seed";
 
     fn tests(&self, section: &toml::Table) -> Result<Vec<Scale>, String> {

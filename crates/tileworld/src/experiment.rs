@@ -1,6 +1,6 @@
 //! The committed experiment: SGNP (m = 1) against GNP-RL (m = 2) on Tileworld.
 //!
-//! Procedure ([`experiment`]):
+//! Procedure ([`experiment`]), a sweep of [`TileSweep`] over `subnodes = [1, 2]` in `out/sweep/`:
 //! 1. for each configuration and each of `R` runs (run seed `derive(MASTER_SEED, [run])`, the same
 //!    for both configurations — paired runs), evolve with `gnp::evolution::Run` on the three fixed
 //!    layouts (`episode.episodes = 3`, episode `e` plays layout `e % 3`, fitness = the mean);
@@ -19,93 +19,20 @@
 //! Invariant: every number written is a pure function of the [`ExperimentSize`] (thread count
 //! and clock never enter; no timing file is written).
 
+use crate::Error;
 use crate::layout::Layout;
-use crate::task::{self, EPISODE_STEPS, TileTask};
-use crate::{Error, purpose};
-use gnp::evolution::Run;
-use gnp::seed::derive;
-use gnp::{ExecParams, GnpConfig, Program, Task, run_episode};
+pub use crate::setup::{
+    ExperimentSize, JUDGMENT_NODES, MASTER_SEED, PROCESSING_NODES, SizeParams, TEST_OBSTACLES,
+    TEST_SIDE, gnp_config, play, test_layout_seeds, write_atomic,
+};
+use crate::sweep::{SweepError, TileRow, TileSweep};
+use crate::task::EPISODE_STEPS;
 use gnprl_plot::{LineChart, Series, line_chart};
 pub use gnprl_stats::MeanSd;
-use rayon::prelude::*;
+use gnprl_sweep::{RunOptions, Section, Selection, SweepSpec, merge, run_plan};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
-use std::str::FromStr;
-
-/// The master seed every run and test layout derives from.
-pub const MASTER_SEED: u64 = 2007;
-/// Judgment nodes per program (decision: 4 per judgment function).
-pub const JUDGMENT_NODES: u32 = 32;
-/// Processing nodes per program (decision: 4 per processing function).
-pub const PROCESSING_NODES: u32 = 16;
-/// Obstacle cells of a random test layout (the fixed layouts have 6-14).
-pub const TEST_OBSTACLES: usize = 10;
-/// Side of the random test layouts, walls included (like the fixed ones).
-pub const TEST_SIDE: i32 = 12;
-
-/// How much to compute.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ExperimentSize {
-    /// About a second: for tests.
-    Tiny,
-    /// About a minute or two on 2 cores.
-    Quick,
-    /// About ten minutes on 2 cores: the committed result.
-    Full,
-}
-
-/// The numbers behind an [`ExperimentSize`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct SizeParams {
-    pub population: u32,
-    pub generations: u32,
-    pub runs: u32,
-    pub test_layouts: u32,
-}
-
-impl ExperimentSize {
-    pub fn params(self) -> SizeParams {
-        let (population, generations, runs, test_layouts) = match self {
-            ExperimentSize::Tiny => (20, 3, 2, 3),
-            ExperimentSize::Quick => (300, 300, 3, 100),
-            ExperimentSize::Full => (600, 500, 8, 200),
-        };
-        SizeParams {
-            population,
-            generations,
-            runs,
-            test_layouts,
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            ExperimentSize::Tiny => "tiny",
-            ExperimentSize::Quick => "quick",
-            ExperimentSize::Full => "full",
-        }
-    }
-}
-
-impl FromStr for ExperimentSize {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "tiny" => Ok(ExperimentSize::Tiny),
-            "quick" => Ok(ExperimentSize::Quick),
-            "full" => Ok(ExperimentSize::Full),
-            other => Err(format!("size {other:?}: expected one of tiny, quick, full")),
-        }
-    }
-}
-
-impl fmt::Display for ExperimentSize {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
 
 /// `mean ± sd` with one decimal, as the table shows fitness.
 fn one_decimal(v: &MeanSd) -> String {
@@ -212,151 +139,104 @@ impl fmt::Display for ExperimentSummary {
     }
 }
 
-/// The gnp configuration of one configuration of the experiment.
-pub fn gnp_config(params: &SizeParams, subnodes: u32, training_layouts: u32) -> GnpConfig {
-    let mut config = GnpConfig::paper(subnodes);
-    config.program.judgment_nodes = JUDGMENT_NODES;
-    config.program.processing_nodes = PROCESSING_NODES;
-    config.timing = task::timing();
-    config.episode.steps = EPISODE_STEPS;
-    config.episode.episodes = training_layouts;
-    let e = &mut config.evolution;
-    e.population = params.population;
-    e.elite = 1;
-    e.crossover = params.population * 2 / 5;
-    e.mutation = params.population - 1 - e.crossover;
-    e.tournament = e.tournament.min(params.population);
-    e.generations = params.generations;
-    config
-}
-
-/// The seeds of the random test layouts.
-pub fn test_layout_seeds(count: u32) -> Vec<u64> {
-    (0..count)
-        .map(|i| derive(MASTER_SEED, &[purpose::TEST, u64::from(i)]))
-        .collect()
-}
-
-/// Plays `program` once on each layout from a fresh copy (Sarsa as configured); returns
-/// `(fitness, tiles dropped)` per layout. Deterministic: the ε-greedy stream of layout `i`
-/// is derived from `seed` and `i`.
-pub fn play(
-    program: &Program,
-    layouts: &[Layout],
-    config: &GnpConfig,
-    seed: u64,
-) -> Result<Vec<(f64, u32)>, Error> {
-    let params = ExecParams::from_config(config);
-    layouts
-        .par_iter()
-        .enumerate()
-        .map(|(i, layout)| {
-            let mut task = TileTask::new(vec![layout.clone()])?;
-            let mut program = program.clone();
-            task.reset_episode(derive(seed, &[i as u64]), 0);
-            let mut rng = gnp::seed::rng(derive(seed, &[purpose::TEST_CHOICES, i as u64]));
-            let outcome = run_episode(&mut program, &mut task, &params, &mut rng, &mut ());
-            Ok((outcome.fitness, task.dropped()))
-        })
-        .collect()
-}
-
-/// Writes `bytes` to `path` through the workspace's one atomic writer ([`gnprl_io::write_atomic`]).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    gnprl_io::write_atomic(path, bytes).map_err(|e| Error::Io {
-        path: e.path,
-        source: e.source,
-    })
-}
+/// The names of the experiment's two configurations, by subnodes.
+const CONFIGURATIONS: [(&str, u32); 2] = [("SGNP (m=1)", 1), ("GNP-RL (m=2)", 2)];
 
 /// Runs the experiment of `size` and writes its files into `out` (created if missing); `progress`
-/// receives one line per finished run and every tenth generation.
+/// receives a line per finished run. The runs are a sweep of [`TileSweep`] over `subnodes = [1,
+/// 2]` in `out/sweep/` (a sweep directory: finished runs are kept when the experiment is run
+/// again, and `gnprl sweep status` reads it).
 pub fn experiment(
     out: &Path,
     size: ExperimentSize,
-    progress: &dyn Fn(&str),
-) -> Result<ExperimentSummary, Error> {
+    progress: &(dyn Fn(&str) + Sync),
+) -> Result<ExperimentSummary, SweepError> {
     std::fs::create_dir_all(out).map_err(|e| Error::Io {
         path: out.to_path_buf(),
         source: e,
     })?;
     let params = size.params();
     let fixed = Layout::fixed();
-    let training = TileTask::new(fixed.clone())?;
     let seeds = test_layout_seeds(params.test_layouts);
-    let tests: Vec<Layout> = seeds
-        .iter()
-        .map(|&s| Layout::random(s, TEST_SIDE, TEST_SIDE, TEST_OBSTACLES))
-        .collect::<Result<_, _>>()?;
+    let task = TileSweep;
+    let mut grid = toml::Table::new();
+    grid.insert(
+        "subnodes".into(),
+        toml::Value::Array(
+            CONFIGURATIONS
+                .iter()
+                .map(|&(_, m)| toml::Value::Integer(i64::from(m)))
+                .collect(),
+        ),
+    );
+    let spec = SweepSpec {
+        name: format!("tileworld ({size} size)"),
+        task: Some("tileworld".into()),
+        preset: Some(size.name().into()),
+        base: None,
+        seed: MASTER_SEED,
+        runs: params.runs,
+        section: Section::default(),
+        set: toml::Table::new(),
+        grid,
+        report: None,
+    };
+    let dir = out.join("sweep");
+    let plan = spec
+        .plan(&task, &TileSweep::base(&params), out)
+        .map_err(|e| SweepError::Config {
+            origin: "the tileworld sweep".into(),
+            message: e.to_string(),
+        })?;
+    plan.write(&task, &dir, Some(&spec.to_toml()), true)?;
+    let last_runs = std::sync::atomic::AtomicU64::new(0);
+    let report = |p: &gnprl_sweep::Progress| {
+        if last_runs.swap(p.runs_done, std::sync::atomic::Ordering::Relaxed) != p.runs_done {
+            progress(&format!(
+                "tileworld: {}/{} runs, {}/{} generations",
+                p.runs_done, p.runs_total, p.generations_done, p.generations_total
+            ));
+        }
+    };
+    let ran = run_plan(
+        &task,
+        &plan,
+        &dir,
+        Selection::ALL,
+        &RunOptions {
+            progress: &report,
+            log: progress,
+            ..RunOptions::default()
+        },
+    )?;
+    if let Some((index, message)) = ran.failed.first() {
+        return Err(SweepError::Config {
+            origin: format!("run {index}"),
+            message: message.clone(),
+        });
+    }
+    let merged = merge(&task, &dir)?;
 
     let mut csv =
         String::from("configuration,subnodes,run,seed,generation,best,mean,median,worst\n");
     let mut configurations = Vec::new();
-    for (name, subnodes) in [("SGNP (m=1)", 1u32), ("GNP-RL (m=2)", 2)] {
-        let config = gnp_config(&params, subnodes, fixed.len() as u32);
-        config.validate()?;
+    for (name, subnodes) in CONFIGURATIONS {
+        let mut results: Vec<&gnprl_sweep::RunResult<TileSweep>> = merged
+            .results
+            .iter()
+            .map(|(_, r)| r)
+            .filter(|r| r.trained.subnodes == gnp::Subnodes::Fixed(subnodes))
+            .collect();
+        results.sort_by_key(|r| r.run);
         let mut runs = Vec::new();
-        for run in 0..params.runs {
-            let seed = derive(MASTER_SEED, &[u64::from(run)]);
-            let mut evolution = Run::new(config.clone(), task::library(), seed);
-            let mut best_per_generation = Vec::new();
-            let mut last = None;
-            while !evolution.is_finished() {
-                let report = evolution.advance(&training);
-                let s = report.stats;
+        for r in results {
+            for (g, [best, mean, median, worst]) in r.trained.history.iter().enumerate() {
                 csv.push_str(&format!(
-                    "{name},{subnodes},{run},{seed},{},{},{},{},{}\n",
-                    report.generation, s.best, s.mean, s.median, s.worst
+                    "{name},{subnodes},{},{},{g},{best},{mean},{median},{worst}\n",
+                    r.run, r.seed
                 ));
-                best_per_generation.push(s.best);
-                if (report.generation + 1).is_multiple_of(10) {
-                    progress(&format!(
-                        "{name} run {}/{}: generation {}/{} best {:.1} mean {:.1}",
-                        run + 1,
-                        params.runs,
-                        report.generation + 1,
-                        params.generations,
-                        s.best,
-                        s.mean
-                    ));
-                }
-                last = Some(report);
             }
-            let last = last.expect("at least one generation");
-            let test_seed = derive(seed, &[purpose::TEST]);
-            let test = play(&last.best, &tests, &config, test_seed)?;
-            let train = play(
-                &last.best,
-                &fixed,
-                &config,
-                derive(seed, &[purpose::TRAIN_REPLAY]),
-            )?;
-            let mean = |v: &[(f64, u32)], f: &dyn Fn(&(f64, u32)) -> f64| {
-                v.iter().map(f).sum::<f64>() / v.len().max(1) as f64
-            };
-            let result = RunResult {
-                run,
-                seed,
-                train_fitness: last.stats.best,
-                best_ever: best_per_generation
-                    .iter()
-                    .copied()
-                    .fold(f64::NEG_INFINITY, f64::max),
-                train_tiles: mean(&train, &|r| f64::from(r.1)),
-                test_fitness: mean(&test, &|r| r.0),
-                test_tiles: mean(&test, &|r| f64::from(r.1)),
-                test_solved: test.iter().filter(|r| r.1 == 3).count() as u32,
-                best_per_generation,
-            };
-            progress(&format!(
-                "{name} run {}/{}: training {:.1}, test {:.1} ({:.2} tiles)",
-                run + 1,
-                params.runs,
-                result.train_fitness,
-                result.test_fitness,
-                result.test_tiles
-            ));
-            runs.push(result);
+            runs.push(run_result(r));
         }
         let of = |f: &dyn Fn(&RunResult) -> f64| MeanSd::of(runs.iter().map(f));
         let mean_best_per_generation = (0..params.generations as usize)
@@ -414,7 +294,30 @@ pub fn experiment(
         band: vec![],
     };
     for file in ["fitness.svg", "fitness.png"] {
-        line_chart(&out.join(file), &chart, (900, 600))?;
+        line_chart(&out.join(file), &chart, (900, 600)).map_err(Error::from)?;
     }
     Ok(summary)
+}
+
+/// A finished sweep run as the experiment tabulates it.
+fn run_result(r: &gnprl_sweep::RunResult<TileSweep>) -> RunResult {
+    let best_per_generation: Vec<f64> = r.trained.history.iter().map(|h| h[0]).collect();
+    let mean = |rows: &[TileRow], f: &dyn Fn(&TileRow) -> f64| {
+        rows.iter().map(f).sum::<f64>() / rows.len().max(1) as f64
+    };
+    let (test, train) = (r.rows("test"), r.rows("train"));
+    RunResult {
+        run: r.run,
+        seed: r.seed,
+        train_fitness: best_per_generation.last().copied().unwrap_or(0.0),
+        best_ever: best_per_generation
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max),
+        train_tiles: mean(train, &|row| f64::from(row.tiles)),
+        test_fitness: mean(test, &|row| row.fitness),
+        test_tiles: mean(test, &|row| f64::from(row.tiles)),
+        test_solved: test.iter().filter(|row| row.tiles == 3).count() as u32,
+        best_per_generation,
+    }
 }

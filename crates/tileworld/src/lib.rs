@@ -45,6 +45,8 @@ mod direction;
 pub mod experiment;
 pub mod grid;
 pub mod layout;
+mod setup;
+pub mod sweep;
 pub mod task;
 
 /// The purposes of this crate's random streams (beside `gnp::seed::purpose`), so that two uses of
@@ -65,6 +67,8 @@ pub use experiment::{
 };
 pub use grid::{Agent, Cell, Grid, Heading, Move, Relative, manhattan};
 pub use layout::{AgentStart, Layout, LayoutError};
+pub use setup::{TEST_OBSTACLES, TEST_SIDE};
+pub use sweep::{SweepError, TileConfig, TileRow, TileSweep, TileTest, TileTrained};
 pub use task::{EPISODE_STEPS, TileTask};
 
 use std::path::PathBuf;

@@ -628,9 +628,9 @@ mod experiment {
     #[test]
     fn the_tiny_experiment_writes_every_file_deterministically() {
         let dir = tempfile::tempdir().unwrap();
-        let lines = std::cell::RefCell::new(Vec::new());
+        let lines = std::sync::Mutex::new(Vec::new());
         let summary = tileworld::experiment(dir.path(), ExperimentSize::Tiny, &|l| {
-            lines.borrow_mut().push(l.to_string())
+            lines.lock().unwrap().push(l.to_string())
         })
         .unwrap();
         for file in [
@@ -668,11 +668,24 @@ mod experiment {
         .unwrap();
         assert_eq!(json.configurations.len(), 2);
         assert_eq!(json.configurations[1].runs.len(), p.runs as usize);
+        let lines = lines.into_inner().unwrap();
         assert!(
-            lines
-                .borrow()
-                .iter()
-                .any(|l| l.contains("GNP-RL (m=2) run 2/2"))
+            lines.iter().any(|l| l.contains("tileworld: 4/4 runs")),
+            "{lines:?}"
+        );
+        // The runs are a sweep directory: its plan and every run's result; run again into the
+        // same directory, the finished runs are kept and the files come out the same.
+        assert!(dir.path().join("sweep/plan.json").is_file());
+        assert!(
+            dir.path()
+                .join("sweep/runs/subnodes=2/run01/result.json")
+                .is_file()
+        );
+        let table_before = std::fs::read(dir.path().join("table.md")).unwrap();
+        tileworld::experiment(dir.path(), ExperimentSize::Tiny, &|_| {}).unwrap();
+        assert_eq!(
+            std::fs::read(dir.path().join("table.md")).unwrap(),
+            table_before
         );
 
         let again = tempfile::tempdir().unwrap();

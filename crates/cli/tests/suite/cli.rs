@@ -644,6 +644,16 @@ fn the_tileworld_command_runs_its_tiny_experiment() {
     ] {
         assert!(out.join(f).is_file(), "{f}");
     }
+    // Its runs are a sweep of the tileworld task, which `gnprl sweep` (the wall task's) names
+    // and refuses rather than misreading.
+    let plan = out.join("sweep");
+    assert!(plan.join("plan.json").is_file());
+    let (code, _, err) = gnprl(&["sweep", "status", "--dir", plan.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("a plan of the task tileworld, not of wall"),
+        "{err}"
+    );
 }
 
 #[test]

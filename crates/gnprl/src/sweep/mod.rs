@@ -121,6 +121,8 @@ impl gnprl_sweep::Task for WallSweep {
     type Trained = WallRun;
     type Error = Error;
 
+    const NAME: &'static str = "wall";
+    const UNNAMED_PLANS: bool = true;
     const SEED_KEY: &'static str = "run.seed";
 
     fn tests(&self, section: &toml::Table) -> std::result::Result<Vec<Test>, String> {

@@ -163,7 +163,13 @@ fn the_crate_graph_has_no_arrow_back_up() {
         ),
         (
             "crates/tileworld",
-            &["gnp", "gnprl-plot", "gnprl-io", "gnprl-stats"],
+            &[
+                "gnp",
+                "gnprl-plot",
+                "gnprl-io",
+                "gnprl-stats",
+                "gnprl-sweep",
+            ],
         ),
         (
             "crates/gnprl",
