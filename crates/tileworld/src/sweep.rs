@@ -1,7 +1,7 @@
 //! Tileworld as a task of the sweep ([`gnprl_sweep::Task`]): [`TileSweep`] trains one run with
 //! `gnp::evolution::Run` on the fixed layouts and tests its best program on the unseen random
 //! layouts (`test`) and again on the fixed ones (`train`), one row per layout. The committed
-//! experiment ([`crate::experiment`]) is a sweep of this task over `subnodes = [1, 2]`.
+//! experiment ([`fn@crate::experiment`]) is a sweep of this task over `subnodes = [1, 2]`.
 //!
 //! Invariants: a run is a pure function of its configuration and seed; run `r` of every
 //! configuration has the same seed, `derive(master, [r])` (paired runs, as the experiment has
