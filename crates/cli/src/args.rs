@@ -139,10 +139,10 @@ impl EpisodeArgs {
         let Some(text) = &self.faults else {
             return Ok(self.scenario.clone().unwrap_or(Scenario::Sim1));
         };
-        let faults: FaultSchedule = text.parse().map_err(|e: String| Error::Flag {
+        let faults: FaultSchedule = text.parse().map_err(|e: gnprl::FaultsError| Error::Flag {
             flag: "--faults",
             value: format!("{text:?}"),
-            expected: e,
+            expected: e.to_string(),
         })?;
         Scenario::custom(faults, self.length).map_err(|e| Error::Flag {
             flag: "--faults",
@@ -150,7 +150,7 @@ impl EpisodeArgs {
                 Some(n) => format!("{text:?} --length {n}"),
                 None => format!("{text:?}"),
             },
-            expected: e,
+            expected: e.to_string(),
         })
     }
 

@@ -80,16 +80,32 @@ impl fmt::Display for FaultOrder {
     }
 }
 
-impl FromStr for FaultOrder {
-    type Err = String;
+/// Why a text is not a fault order or a fault schedule; the message quotes the text at fault.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum FaultsError {
+    #[error("{0:?} is not a fault order; expected paper, mirror, matched or usage")]
+    Order(String),
+    #[error("fault entry {entry:?}: expected STEP:SENSORS, e.g. \"1000:2\" or \"500:2+5\"")]
+    Entry { entry: String },
+    #[error("fault entry {entry:?}: step {step:?} is not a whole number")]
+    Step { entry: String, step: String },
+    #[error("fault entry {entry:?}: sensor {sensor:?} is not a number")]
+    SensorText { entry: String, sensor: String },
+    #[error("fault entry {entry:?}: {source}")]
+    Sensor {
+        entry: String,
+        source: khepera::SensorIndexError,
+    },
+}
 
-    fn from_str(text: &str) -> Result<FaultOrder, String> {
+impl FromStr for FaultOrder {
+    type Err = FaultsError;
+
+    fn from_str(text: &str) -> Result<FaultOrder, FaultsError> {
         FaultOrder::ALL
             .into_iter()
             .find(|o| o.name() == text.trim())
-            .ok_or_else(|| {
-                format!("{text:?} is not a fault order; expected paper, mirror, matched or usage")
-            })
+            .ok_or_else(|| FaultsError::Order(text.to_string()))
     }
 }
 
@@ -168,32 +184,33 @@ impl FaultSchedule {
 
 /// Parses `"1000:2,2000:5"` or `"500:2+5+6"`: after `STEP` steps, the listed sensors fail too.
 impl FromStr for FaultSchedule {
-    type Err = String;
+    type Err = FaultsError;
 
-    fn from_str(text: &str) -> Result<Self, String> {
+    fn from_str(text: &str) -> Result<Self, FaultsError> {
         let text = text.trim();
         if text.is_empty() || text == "none" {
             return Ok(FaultSchedule::none());
         }
         let mut entries = Vec::new();
         for entry in text.split(',') {
-            let (step, sensors) = entry.split_once(':').ok_or_else(|| {
-                format!(
-                    "fault entry {entry:?}: expected STEP:SENSORS, e.g. \"1000:2\" or \"500:2+5\""
-                )
+            let (step, sensors) = entry.split_once(':').ok_or_else(|| FaultsError::Entry {
+                entry: entry.to_string(),
             })?;
-            let step: u32 = step.trim().parse().map_err(|_| {
-                format!("fault entry {entry:?}: step {step:?} is not a whole number")
+            let step: u32 = step.trim().parse().map_err(|_| FaultsError::Step {
+                entry: entry.to_string(),
+                step: step.to_string(),
             })?;
             let mut set = SensorSet::empty();
             for s in sensors.split('+') {
                 let s = s.trim();
-                let index: usize = s
-                    .parse()
-                    .map_err(|_| format!("fault entry {entry:?}: sensor {s:?} is not a number"))?;
-                set = set
-                    .with(index)
-                    .map_err(|e| format!("fault entry {entry:?}: {e}"))?;
+                let index: usize = s.parse().map_err(|_| FaultsError::SensorText {
+                    entry: entry.to_string(),
+                    sensor: s.to_string(),
+                })?;
+                set = set.with(index).map_err(|source| FaultsError::Sensor {
+                    entry: entry.to_string(),
+                    source,
+                })?;
             }
             entries.push((step, set));
         }

@@ -65,7 +65,7 @@ pub use error::{Error, Result};
 pub use gnprl_sweep::Error as SweepError;
 
 // The task.
-pub use faults::{FaultOrder, FaultSchedule, MIRROR, PAPER_FAULT_ORDER};
+pub use faults::{FaultOrder, FaultSchedule, FaultsError, MIRROR, PAPER_FAULT_ORDER};
 pub use wall::{
     SET_LEFT_WHEEL, SET_RIGHT_WHEEL, StepTrace, Traced, WallLabels, WallTask, best_open_loop,
     library as wall_library, load_individual, near_a_wall, open_loop_fitness, reward, speed_term,
@@ -73,9 +73,9 @@ pub use wall::{
 
 // Training and testing.
 pub use scenario::{
-    EpisodeRecord, Probe, Row, STEPS_AFTER_LAST_FAULT, Scenario, ScenarioResult, Segment, TestMode,
-    TestOptions, TestSetup, Visit, WallSide, faulty_label, probe, rewards_csv, run_scenario,
-    run_test_episode, segments, test_config,
+    EpisodeRecord, Probe, Row, STEPS_AFTER_LAST_FAULT, Scenario, ScenarioError, ScenarioResult,
+    Segment, TestMode, TestOptions, TestSetup, Visit, WallSide, faulty_label, probe, rewards_csv,
+    run_scenario, run_test_episode, segments, test_config,
 };
 pub use train::{
     CHECKPOINT_FORMAT, CHECKPOINT_VERSION, Checkpoint, GenerationRow, Progress as TrainProgress,

@@ -66,9 +66,9 @@ enum ScenarioFile {
 }
 
 impl TryFrom<ScenarioFile> for Scenario {
-    type Error = String;
+    type Error = ScenarioError;
 
-    fn try_from(file: ScenarioFile) -> Result<Scenario, String> {
+    fn try_from(file: ScenarioFile) -> Result<Scenario, ScenarioError> {
         match file {
             ScenarioFile::Sim1 => Ok(Scenario::Sim1),
             ScenarioFile::Sim2 => Ok(Scenario::Sim2),
@@ -84,21 +84,24 @@ impl Scenario {
     /// A custom test, with its length rule: `steps`, or [`STEPS_AFTER_LAST_FAULT`] after the
     /// last failure. Refused: an empty episode, and a failure at or after its end (it would
     /// never happen, so the test would silently not be the one asked for).
-    pub fn custom(faults: FaultSchedule, steps: Option<u32>) -> Result<Scenario, String> {
+    pub fn custom(faults: FaultSchedule, steps: Option<u32>) -> Result<Scenario, ScenarioError> {
         let last = faults.last_step().unwrap_or(0);
         let steps = steps.unwrap_or(last.saturating_add(STEPS_AFTER_LAST_FAULT));
         if steps == 0 {
-            return Err("length 0: expected at least 1 step".into());
+            return Err(ScenarioError::Empty);
         }
         if let Some(&(step, sensors)) = faults.entries().iter().find(|&&(s, _)| s >= steps) {
-            return Err(format!(
-                "the failure {step}:{} is outside the episode of {steps} steps (a failure at step s needs a length above s)",
-                sensors
-                    .iter()
-                    .map(|s| s.to_string())
-                    .collect::<Vec<_>>()
-                    .join("+")
-            ));
+            return Err(ScenarioError::AfterTheEnd {
+                failure: format!(
+                    "{step}:{}",
+                    sensors
+                        .iter()
+                        .map(|s| s.to_string())
+                        .collect::<Vec<_>>()
+                        .join("+")
+                ),
+                steps,
+            });
         }
         Ok(Scenario::Custom { faults, steps })
     }
@@ -137,17 +140,28 @@ impl fmt::Display for Scenario {
     }
 }
 
+/// Why a test cannot be made as asked; the message names the value at fault.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("{0:?} is not a test; expected \"sim1\" or \"sim2\" (or a fault schedule)")]
+    NotATest(String),
+    #[error("length 0: expected at least 1 step")]
+    Empty,
+    #[error(
+        "the failure {failure} is outside the episode of {steps} steps (a failure at step s needs a length above s)"
+    )]
+    AfterTheEnd { failure: String, steps: u32 },
+}
+
 /// `sim1` or `sim2` (a custom test needs its schedule: [`Scenario::custom`]).
 impl std::str::FromStr for Scenario {
-    type Err = String;
+    type Err = ScenarioError;
 
-    fn from_str(text: &str) -> Result<Scenario, String> {
+    fn from_str(text: &str) -> Result<Scenario, ScenarioError> {
         match text.trim() {
             "sim1" => Ok(Scenario::Sim1),
             "sim2" => Ok(Scenario::Sim2),
-            other => Err(format!(
-                "{other:?} is not a test; expected \"sim1\" or \"sim2\" (or a fault schedule)"
-            )),
+            other => Err(ScenarioError::NotATest(other.to_string())),
         }
     }
 }

@@ -106,7 +106,7 @@ impl TryFrom<TestFile> for Test {
             } => {
                 let faults: FaultSchedule = faults
                     .parse()
-                    .map_err(|e: String| format!("custom test {name}: {e}"))?;
+                    .map_err(|e| format!("custom test {name}: {e}"))?;
                 let scenario = Scenario::custom(faults, Some(steps))
                     .map_err(|e| format!("custom test {name}: {e}"))?;
                 Test {
@@ -189,9 +189,7 @@ impl WallTests {
         }
         let mut orders: Vec<FaultOrder> = Vec::new();
         for name in &self.fault_orders {
-            let order: FaultOrder = name
-                .parse()
-                .map_err(|e: String| format!("fault_orders: {e}"))?;
+            let order: FaultOrder = name.parse().map_err(|e| format!("fault_orders: {e}"))?;
             if orders.contains(&order) {
                 return Err(format!("fault_orders lists {name:?} twice"));
             }
@@ -236,7 +234,7 @@ fn custom_test(i: usize, c: &CustomTest, before: &[CustomTest]) -> Result<Test, 
     let faults: FaultSchedule = c
         .faults
         .parse()
-        .map_err(|e: String| format!("custom[{i}].faults: {e}"))?;
+        .map_err(|e| format!("custom[{i}].faults: {e}"))?;
     let scenario = Scenario::custom(faults, c.steps).map_err(|e| match c.steps {
         Some(_) => format!("custom[{i}].steps: {e}"),
         None => format!("custom[{i}].faults: {e}"),

@@ -108,8 +108,9 @@ fn custom_schedules_give_a_row_per_interval() {
 #[test]
 fn a_custom_test_keeps_every_failure_inside_its_episode() {
     let schedule = |text: &str| text.parse().unwrap();
-    let err =
-        Scenario::custom(schedule("1000:2,2000:5,3000:6,4000:4,5000:7"), Some(1000)).unwrap_err();
+    let err = Scenario::custom(schedule("1000:2,2000:5,3000:6,4000:4,5000:7"), Some(1000))
+        .unwrap_err()
+        .to_string();
     assert!(
         err.contains("1000:2 is outside the episode of 1000 steps"),
         "{err}"
