@@ -86,6 +86,7 @@ struct BenchArgs {
 
 /// Runs the tool and maps the outcome to an exit code.
 fn main() -> ExitCode {
+    restore_sigpipe();
     let cli = Cli::parse();
     // Only the commands that read STOP between generations can honour the promise below; for the
     // others the default action of SIGINT (quit at once) is the truthful one.
@@ -200,5 +201,17 @@ fn gnprl_sweep_error(value: String) -> gnprl::SweepError {
         variable: "SLURM_CPUS_PER_TASK",
         value: format!("{value:?}"),
         expected: "expected a number of cores".into(),
+    }
+}
+
+/// Rust ignores SIGPIPE, so printing to a closed pipe (`gnprl sweep status | head`) would panic
+/// inside `println!` with a backtrace. Restoring the default action ends the process quietly
+/// instead, as other command-line tools do; files are never written through a pipe here.
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first in `main`, before any thread starts; `signal` with `SIG_DFL` installs
+    // no handler of ours.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }

@@ -692,3 +692,23 @@ fn reproduce_with_one_and_two_rayon_threads_writes_identical_files() {
         assert!(a == b, "{name} differs between RAYON_NUM_THREADS=1 and 2");
     }
 }
+
+/// Output into a pipe whose reader has gone (`gnprl sweep status | head -1`) ends the process
+/// quietly, as SIGPIPE does other tools, instead of a panic and a backtrace from `println!`.
+#[test]
+#[cfg(unix)]
+fn a_closed_pipe_ends_the_output_quietly() {
+    use std::os::unix::process::ExitStatusExt;
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/results/paper");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gnprl"))
+        .args(["sweep", "status", "--dir", committed.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.signal(), Some(13), "{:?}: {err}", out.status);
+}
