@@ -127,6 +127,20 @@ pub struct Episode {
     pub result: ScenarioResult,
 }
 
+impl Episode {
+    /// `"3 subnodes"`, or `"adaptive subnodes"` when the configuration runs the program
+    /// adaptively: the program's own count otherwise, since a configuration that is not the
+    /// run's own (the default, a generic --config) may name another.
+    pub fn subnodes_phrase(&self) -> String {
+        let subnodes = self.config.program.subnodes;
+        if subnodes.is_adaptive() {
+            subnodes.phrase()
+        } else {
+            gnprl::Subnodes::Fixed(self.program.subnodes()).phrase()
+        }
+    }
+}
+
 impl EpisodeArgs {
     /// Whether the flags name a scenario (`--scenario` or `--faults`) rather than leave the
     /// default; `show` draws the bare program without one.

@@ -24,7 +24,7 @@ pub fn command(args: ReplayArgs) -> anyhow::Result<()> {
     let title = format!(
         "{}: {}",
         args.episode.individual.display(),
-        run.config.program.subnodes.phrase()
+        run.subnodes_phrase()
     );
     let mut data = gnprl::replay_of(&run.program, &run.arena, &run.config, episode, &title);
     data.subtitle = gnprl::test_subtitle(

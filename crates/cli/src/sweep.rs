@@ -1,4 +1,5 @@
-//! `gnprl sweep plan|run|merge|status`: the command line of [`gnprl::sweep`]. The same `run`
+//! `gnprl sweep plan|run|merge|status|upgrade`: the command line of the wall task's sweeps
+//! ([`gnprl::WallSweep`], on the machinery of the `gnprl-sweep` crate). The same `run`
 //! command line works as a Slurm array task, a Kubernetes Indexed Job pod or a GNU parallel job:
 //! the selection comes from a flag, else from the scheduler's environment, else it is every run.
 //! `merge` also writes the paper's report for a spec that asks for it ([`gnprl::merge_paper`]).

@@ -52,7 +52,7 @@ pub fn test_command(args: TestArgs) -> anyhow::Result<()> {
     println!(
         "{title} — {} with {}, Sarsa {}, arena {}{order}",
         args.episode.individual.display(),
-        episode.config.program.subnodes.phrase(),
+        episode.subnodes_phrase(),
         if args.episode.no_learning {
             "off"
         } else {
@@ -79,7 +79,7 @@ pub fn trajectory_command(args: TrajectoryArgs) -> anyhow::Result<()> {
     let mean = episode.rewards().sum::<f64>() / episode.trace.len().max(1) as f64;
     let title = format!(
         "{}, {} ({} steps, mean reward {mean:.3})",
-        run.config.program.subnodes.phrase(),
+        run.subnodes_phrase(),
         match &run.result.scenario {
             Scenario::Sim1 => "Simulation I".to_string(),
             Scenario::Sim2 => "Simulation II, 5 faults".to_string(),

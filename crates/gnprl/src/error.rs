@@ -103,7 +103,6 @@ pub enum Error {
 impl From<gnprl_sweep::Error> for Error {
     fn from(e: gnprl_sweep::Error) -> Error {
         match e {
-            gnprl_sweep::Error::Interrupted => Error::Interrupted,
             gnprl_sweep::Error::Io(e) => e.into(),
             gnprl_sweep::Error::InFile { path, message } => Error::InFile { path, message },
             gnprl_sweep::Error::Plot(e) => Error::Plot(e),
@@ -165,13 +164,11 @@ impl Error {
                     | gnprl_plot::PlotError::InvalidSize { .. },
                 ),
             ) => true,
-            Error::Plot(_)
-            | Error::Graph(_)
-            | Error::RunsFailed(_)
-            | Error::RunsMissing { .. }
-            | Error::NoEpisode { .. }
-            | Error::ForeignUsage { .. }
-            | Error::Interrupted => false,
+            Error::Plot(_) | Error::Graph(_) | Error::RunsFailed(_) | Error::Interrupted => false,
+            // Exit code 2 as before these had variants of their own.
+            Error::RunsMissing { .. } | Error::NoEpisode { .. } | Error::ForeignUsage { .. } => {
+                true
+            }
         }
     }
 
@@ -179,6 +176,10 @@ impl Error {
     pub fn in_file(self, path: &str) -> Error {
         match self {
             Error::Config(e) => Error::InFile {
+                path: path.to_string(),
+                message: e.to_string(),
+            },
+            e @ (Error::Sim(_) | Error::UnknownName { .. }) => Error::InFile {
                 path: path.to_string(),
                 message: e.to_string(),
             },

@@ -135,7 +135,8 @@ fn load_checkpoint(out: &Path, config: &ExperimentConfig) -> Result<Option<Check
 /// [`ExperimentConfig::same_as_toml`]), allowing an arena path relative to this directory, as
 /// runs written before arena paths were made absolute hold.
 fn made_with(config: &ExperimentConfig, checkpoint: &Checkpoint) -> bool {
-    let Ok(mut old) = toml::from_str::<ExperimentConfig>(&checkpoint.config) else {
+    // Read as every configuration is, so that a checkpoint of an earlier version resumes.
+    let Ok(mut old) = crate::config::parse(&checkpoint.config) else {
         return false;
     };
     if &old == config {

@@ -27,9 +27,6 @@ pub enum Error {
     /// A picture of the merge could not be drawn or written.
     #[error(transparent)]
     Plot(#[from] gnprl_plot::PlotError),
-    /// A run was stopped by the caller (Ctrl-C, a signal).
-    #[error("interrupted")]
-    Interrupted,
 }
 
 impl Error {
@@ -42,7 +39,7 @@ impl Error {
                 gnprl_plot::PlotError::UnsupportedExtension { .. }
                 | gnprl_plot::PlotError::InvalidSize { .. },
             ) => true,
-            Error::Plot(_) | Error::Interrupted => false,
+            Error::Plot(_) => false,
         }
     }
 

@@ -11,6 +11,11 @@ use crate::task::{Axis, KeyError, KeyValue, Point, SweepPlan, Task};
 use std::path::Path;
 use thiserror::Error;
 
+/// The keys of a spec that the sweep reads itself; the rest are the task's.
+const SPEC_KEYS: [&str; 9] = [
+    "name", "task", "preset", "base", "seed", "runs", "report", "[set]", "[grid]",
+];
+
 /// Why a spec cannot be planned, in the spec's terms (`grid.learning.alpha: ...`). A caller
 /// that built the spec itself (the paper's reproduction) matches on the variants to speak in
 /// its own (the flags).
@@ -62,9 +67,17 @@ impl SweepSpec {
         if self.runs == 0 {
             return Err(PlanError::NoRuns);
         }
-        let tests = task
-            .tests(&self.section.to_table())
-            .map_err(PlanError::Spec)?;
+        let tests = task.tests(&self.section.to_table()).map_err(|message| {
+            // A key the task does not know either may be a misspelt key of the spec's own.
+            PlanError::Spec(if message.contains("unknown field") {
+                format!(
+                    "{message}; or one of the sweep's own keys: {}",
+                    SPEC_KEYS.join(", ")
+                )
+            } else {
+                message
+            })
+        })?;
         let fixed = self.fixed_keys(T::SEED_KEY)?;
         if !fixed.is_empty() {
             // Checked alone first, so that a bad fixed key is named as such.
@@ -104,6 +117,7 @@ impl SweepSpec {
             points,
         };
         plan.check_report(task).map_err(PlanError::Spec)?;
+        plan.check_columns(task).map_err(PlanError::Spec)?;
         Ok(plan)
     }
 

@@ -33,7 +33,8 @@
 //!
 //! ## Invariants
 //! * Run `i` is a pure function of (plan, i): its seed derives from the master seed, its point's
-//!   name and its run number, never from `i`, so growing a grid keeps every finished run.
+//!   name and its run number ([`run_seed`]; a task that pairs its runs leaves out the name,
+//!   [`Task::run_seed`]), never from `i`, so growing a grid keeps every finished run.
 //! * Merged files depend only on the finished runs' `result.json`, never on which process,
 //!   shard or thread count produced them.
 //! * Every file is written atomically ([`gnprl_io::write_atomic`]); a worker writes only into a

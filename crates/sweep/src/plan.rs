@@ -142,7 +142,34 @@ impl<T: Task> SweepPlan<T> {
                 return Err(format!("point {p}: bad or repeated name {:?}", point.name));
             }
         }
-        self.check_report(task)
+        self.check_report(task)?;
+        self.check_columns(task)
+    }
+
+    /// No two of the merged files' columns share a name: the training metrics' and each test's
+    /// (`{test}_{letter}{i}`, `{test}_mean`).
+    pub(crate) fn check_columns(&self, task: &T) -> Result<(), String> {
+        let mut seen: Vec<(String, String)> = task
+            .training_metrics()
+            .into_iter()
+            .map(|m| (m.name, "the training".to_string()))
+            .collect();
+        for test in &self.tests {
+            let name = task.test_name(test);
+            let (rows, letter) = task.rows_of(test);
+            let columns = (0..rows)
+                .map(|i| format!("{name}_{letter}{i}"))
+                .chain([format!("{name}_mean")]);
+            for column in columns {
+                if let Some((_, owner)) = seen.iter().find(|(c, _)| *c == column) {
+                    return Err(format!(
+                        "test {name:?}: its column {column} is also {owner}'s; name the test otherwise"
+                    ));
+                }
+                seen.push((column, format!("test {name:?}")));
+            }
+        }
+        Ok(())
     }
 
     /// The plan's report is one the task's layer registered, and the plan has the shape it

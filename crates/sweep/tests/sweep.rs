@@ -285,6 +285,14 @@ fn a_bad_spec_is_named_in_its_own_terms() {
         ("[grid]\nseed = [1, 2]\n", "grid.seed: seeds are not swept"),
         ("[set]\nseed = 3\n", "set.seed: every run's seed derives"),
         ("bogus = 1\n", "unknown field `bogus`"),
+        (
+            "rns = 1\n",
+            "or one of the sweep's own keys: name, task, preset, base, seed, runs,",
+        ),
+        (
+            "[[scales]]\nname = \"a\"\nfactor = 1.0\nrows = 1\n[[scales]]\nname = \"a\"\nfactor = 2.0\nrows = 1\n",
+            "test \"a\": its column a_r0 is also test \"a\"'s",
+        ),
         ("report = \"odd\"\n", "report = \"odd\": expected \"even\""),
         (
             "report = \"even\"\n[grid]\ngain = [1]\n",

@@ -144,8 +144,8 @@ const CONFIGURATIONS: [(&str, u32); 2] = [("SGNP (m=1)", 1), ("GNP-RL (m=2)", 2)
 
 /// Runs the experiment of `size` and writes its files into `out` (created if missing); `progress`
 /// receives a line per finished run. The runs are a sweep of [`TileSweep`] over `subnodes = [1,
-/// 2]` in `out/sweep/` (a sweep directory: finished runs are kept when the experiment is run
-/// again, and `gnprl sweep status` reads it).
+/// 2]` in `out/sweep/`: finished runs are kept when the experiment is run again, and a directory
+/// holding another size's runs is refused before anything is written.
 pub fn experiment(
     out: &Path,
     size: ExperimentSize,
@@ -188,6 +188,14 @@ pub fn experiment(
             origin: "the tileworld sweep".into(),
             message: e.to_string(),
         })?;
+    // Another size's runs in `out` would fail at the first look; refuse them before anything
+    // is written.
+    for index in 0..plan.total_runs() {
+        let job = plan.job(&task, &dir, index)?;
+        if job.config_file().is_file() {
+            job.check_config_file(&task)?;
+        }
+    }
     plan.write(&task, &dir, Some(&spec.to_toml()), true)?;
     let last_runs = std::sync::atomic::AtomicU64::new(0);
     let report = |p: &gnprl_sweep::Progress| {
@@ -216,6 +224,15 @@ pub fn experiment(
         });
     }
     let merged = merge(&task, &dir)?;
+    if !merged.complete() {
+        return Err(SweepError::Config {
+            origin: dir.display().to_string(),
+            message: format!(
+                "runs {} did not finish (another worker may hold them)",
+                gnprl_sweep::ranges(&merged.missing)
+            ),
+        });
+    }
 
     let mut csv =
         String::from("configuration,subnodes,run,seed,generation,best,mean,median,worst\n");
@@ -305,7 +322,7 @@ fn run_result(r: &gnprl_sweep::RunResult<TileSweep>) -> RunResult {
     let mean = |rows: &[TileRow], f: &dyn Fn(&TileRow) -> f64| {
         rows.iter().map(f).sum::<f64>() / rows.len().max(1) as f64
     };
-    let (test, train) = (r.rows("test"), r.rows("train"));
+    let (test, train) = (r.rows("test"), r.rows("fixed"));
     RunResult {
         run: r.run,
         seed: r.seed,

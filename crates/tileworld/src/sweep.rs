@@ -1,6 +1,6 @@
 //! Tileworld as a task of the sweep ([`gnprl_sweep::Task`]): [`TileSweep`] trains one run with
 //! `gnp::evolution::Run` on the fixed layouts and tests its best program on the unseen random
-//! layouts (`test`) and again on the fixed ones (`train`), one row per layout. The committed
+//! layouts (`test`) and again on the fixed ones (`fixed`), one row per layout. The committed
 //! experiment ([`fn@crate::experiment`]) is a sweep of this task over `subnodes = [1, 2]`.
 //!
 //! Invariants: a run is a pure function of its configuration and seed; run `r` of every
@@ -197,7 +197,7 @@ impl gnprl_sweep::Task for TileSweep {
     fn test_name(&self, test: &TileTest) -> String {
         match test {
             TileTest::Test => "test".into(),
-            TileTest::Train => "train".into(),
+            TileTest::Train => "fixed".into(),
         }
     }
 

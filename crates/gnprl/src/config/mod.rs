@@ -284,7 +284,7 @@ impl ExperimentConfig {
 
 /// Reads a configuration's TOML text, in this version's form or an earlier one's
 /// ([`upgrade_legacy`]); the error is the TOML reader's message for the text as given.
-fn parse(text: &str) -> std::result::Result<ExperimentConfig, String> {
+pub(crate) fn parse(text: &str) -> std::result::Result<ExperimentConfig, String> {
     let error = match toml::from_str::<ExperimentConfig>(text) {
         Ok(config) => return Ok(config),
         Err(e) => e.to_string(),

@@ -450,12 +450,12 @@ pub fn test_config(
     if let Some(a) = arena {
         c.task.arena = a.to_string();
     }
-    c.validate().map_err(|e| Error::InFile {
-        path: match &file {
+    c.validate().map_err(|e| Error::Layered {
+        error: Box::new(e),
+        origin: match &file {
             Some(path) => format!("the test configuration {}", path.display()),
             None => "the test configuration".to_string(),
         },
-        message: e.to_string(),
     })?;
     Ok(c)
 }

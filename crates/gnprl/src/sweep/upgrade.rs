@@ -13,7 +13,7 @@ use super::WallSweep;
 use crate::config::ExperimentConfig;
 use crate::error::{Error, Result};
 use crate::train::TrainSummary;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// What an upgrade rewrote.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -32,7 +32,9 @@ impl Upgraded {
     }
 }
 
-/// Rewrites the sweep in `dir` in this version's form; see the module documentation.
+/// Rewrites the sweep in `dir` in this version's form; see the module documentation. Every file
+/// is read and checked before the first is written, so a directory that cannot be upgraded is
+/// left as it was.
 pub fn upgrade(task: &WallSweep, dir: &Path) -> Result<Upgraded> {
     let mut plan = task.load_plan(dir)?;
     let mut upgraded = Upgraded::default();
@@ -44,15 +46,15 @@ pub fn upgrade(task: &WallSweep, dir: &Path) -> Result<Upgraded> {
             upgraded.plan = true;
         }
     }
-    if upgraded.plan {
-        plan.write(task, dir, None, true)?;
-    }
-    if upgrade_config(&dir.join("config.toml"), None)? {
+    let mut writes: Vec<(PathBuf, String)> = Vec::new();
+    if let Some(text) = upgraded_config(&dir.join("config.toml"), None)? {
+        writes.push((dir.join("config.toml"), text));
         upgraded.configs += 1;
     }
     for index in 0..plan.total_runs() {
         let job = plan.job(task, dir, index)?;
-        if upgrade_config(&job.config_file(), Some(&job.config))? {
+        if let Some(text) = upgraded_config(&job.config_file(), Some(&job.config))? {
+            writes.push((job.config_file(), text));
             upgraded.configs += 1;
         }
         let summary_path = job.dir.join("summary.json");
@@ -67,31 +69,33 @@ pub fn upgrade(task: &WallSweep, dir: &Path) -> Result<Upgraded> {
         summary.subnodes = job.config.program.subnodes;
         let current = serde_json::to_string_pretty(&summary).expect("a summary serialises");
         if current != text {
-            gnprl_io::write_atomic(&summary_path, current.as_bytes())?;
+            writes.push((summary_path, current));
             upgraded.summaries += 1;
         }
+    }
+    if upgraded.plan {
+        plan.write(task, dir, None, true)?;
+    }
+    for (path, text) in writes {
+        gnprl_io::write_atomic(&path, text.as_bytes())?;
     }
     Ok(upgraded)
 }
 
-/// Rewrites the configuration file at `path`, if there is one and its form is not this
-/// version's; with `expected`, the file must hold that configuration. Returns whether it wrote.
-fn upgrade_config(path: &Path, expected: Option<&ExperimentConfig>) -> Result<bool> {
+/// The configuration file at `path` in this version's form, if there is one and its form is
+/// not this version's; with `expected`, the file must hold that configuration.
+fn upgraded_config(path: &Path, expected: Option<&ExperimentConfig>) -> Result<Option<String>> {
     if !path.is_file() {
-        return Ok(false);
+        return Ok(None);
     }
     let text = gnprl_io::read_text(path)?;
     let config = ExperimentConfig::from_toml_str(&text, &path.display().to_string())?;
     if expected.is_some_and(|e| e != &config) {
         return Err(Error::InFile {
             path: path.display().to_string(),
-            message: "this run was made with a different configuration than the plan gives it; it is left as it is".into(),
+            message: "this run was made with a different configuration than the plan gives it; nothing was upgraded".into(),
         });
     }
     let current = config.to_toml();
-    if current == text {
-        return Ok(false);
-    }
-    gnprl_io::write_atomic(path, current.as_bytes())?;
-    Ok(true)
+    Ok((current != text).then_some(current))
 }

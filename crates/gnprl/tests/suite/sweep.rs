@@ -222,3 +222,74 @@ fn an_earlier_versions_result_files_still_merge() {
     );
     assert_eq!(merged(dir.path()), first);
 }
+
+/// A sweep directory in an earlier version's form (an adaptive program as `enabled = true`
+/// beside `subnodes = 4` in plan.json and config.toml, `"subnodes": 4` in summary.json) reads
+/// as it is, and `upgrade` rewrites it into exactly the files this version writes; a second
+/// upgrade changes nothing.
+#[test]
+fn an_earlier_versions_directory_reads_and_upgrades_to_this_versions_bytes() {
+    let (t, plan, dir, first) = merged_tiny_sweep("[2, \"adaptive\"]");
+    let files = |d: &Path| {
+        let mut paths = vec![d.join("plan.json")];
+        for i in 0..plan.total_runs() {
+            let job = plan.job(&t, d, i).unwrap();
+            paths.push(job.config_file());
+            paths.push(job.dir.join("summary.json"));
+        }
+        paths
+    };
+    let now: Vec<Vec<u8>> = files(dir.path())
+        .iter()
+        .map(|p| std::fs::read(p).unwrap())
+        .collect();
+    let old_form = |text: &str| {
+        text.replace("subnodes = \\\"adaptive\\\"", "subnodes = 4")
+            .replace("[adaptive]\\n", "[adaptive]\\nenabled = false\\n")
+            .replace("subnodes = \"adaptive\"", "subnodes = 4")
+            .replace("[adaptive]\n", "[adaptive]\nenabled = false\n")
+            .replace("\"subnodes\": \"adaptive\"", "\"subnodes\": 4")
+    };
+    for path in files(dir.path()) {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mut old = old_form(&text);
+        if text.contains("subnodes = \"adaptive\"") {
+            old = old.replace("enabled = false", "enabled = true");
+        }
+        std::fs::write(&path, old).unwrap();
+    }
+    // The adaptive point's configuration in plan.json says enabled = true too.
+    let plan_path = dir.path().join("plan.json");
+    let mut value: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&plan_path).unwrap()).unwrap();
+    let point = &mut value["points"][1]["config"];
+    *point = serde_json::Value::String(
+        point
+            .as_str()
+            .unwrap()
+            .replace("enabled = false", "enabled = true"),
+    );
+    std::fs::write(
+        &plan_path,
+        serde_json::to_string_pretty(&value).unwrap() + "\n",
+    )
+    .unwrap();
+    // It reads as it is: every run done, and the merge writes the same files.
+    let again = t.merge(dir.path()).unwrap();
+    assert!(
+        again.complete() && again.failed.is_empty(),
+        "{:?}",
+        again.failed
+    );
+    assert_eq!(merged(dir.path()), first);
+    let upgraded = gnprl::upgrade(&t, dir.path()).unwrap();
+    assert!(upgraded.plan);
+    assert_eq!(upgraded.configs, plan.total_runs());
+    assert_eq!(upgraded.summaries, plan.runs_per_point as usize);
+    let after: Vec<Vec<u8>> = files(dir.path())
+        .iter()
+        .map(|p| std::fs::read(p).unwrap())
+        .collect();
+    assert!(after == now, "the upgrade writes this version's bytes");
+    assert!(!gnprl::upgrade(&t, dir.path()).unwrap().changed());
+}

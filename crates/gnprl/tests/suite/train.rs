@@ -310,3 +310,37 @@ fn a_finished_run_in_its_committed_form_resumes_without_training() {
         "{err}"
     );
 }
+
+/// A checkpoint written by an earlier version, whose configuration says `[adaptive] enabled`,
+/// still resumes: an adaptive run's (`enabled = true` beside `subnodes = 4`) and a fixed one's.
+#[test]
+fn an_earlier_versions_checkpoint_resumes() {
+    let arena = load_arena("default").unwrap();
+    let options = TrainOptions {
+        resume: true,
+        ..TrainOptions::default()
+    };
+    for adaptive in [false, true] {
+        let mut c = small();
+        if adaptive {
+            c.program.subnodes = gnprl::Subnodes::Adaptive;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let straight = train(&c, &arena, dir.path(), &TrainOptions::default()).unwrap();
+        let path = dir.path().join("checkpoint.json");
+        let mut checkpoint: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let text = checkpoint["config"].as_str().unwrap().to_string();
+        let old = if adaptive {
+            text.replace("subnodes = \"adaptive\"", "subnodes = 4")
+                .replace("[adaptive]\n", "[adaptive]\nenabled = true\n")
+        } else {
+            text.replace("[adaptive]\n", "[adaptive]\nenabled = false\n")
+        };
+        assert_ne!(old, text);
+        checkpoint["config"] = serde_json::Value::String(old);
+        std::fs::write(&path, checkpoint.to_string()).unwrap();
+        let resumed = train(&c, &arena, dir.path(), &options).unwrap();
+        assert_eq!(resumed.history, straight.history, "adaptive: {adaptive}");
+    }
+}
