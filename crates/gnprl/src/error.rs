@@ -153,18 +153,9 @@ impl Error {
             | Error::Plan(_) => true,
             Error::Sweep(e) => e.is_bad_input(),
             // The picture's path or size is what the user asked for; a failed write is not.
-            Error::Plot(
-                gnprl_plot::PlotError::UnsupportedExtension { .. }
-                | gnprl_plot::PlotError::InvalidSize { .. },
-            ) => true,
-            Error::Graph(
-                gnp_graph::GraphError::UnsupportedExtension { .. }
-                | gnp_graph::GraphError::Plot(
-                    gnprl_plot::PlotError::UnsupportedExtension { .. }
-                    | gnprl_plot::PlotError::InvalidSize { .. },
-                ),
-            ) => true,
-            Error::Plot(_) | Error::Graph(_) | Error::RunsFailed(_) | Error::Interrupted => false,
+            Error::Plot(e) | Error::Graph(gnp_graph::GraphError::Plot(e)) => e.is_bad_input(),
+            Error::Graph(gnp_graph::GraphError::UnsupportedExtension { .. }) => true,
+            Error::Graph(_) | Error::RunsFailed(_) | Error::Interrupted => false,
             // Exit code 2 as before these had variants of their own.
             Error::RunsMissing { .. } | Error::NoEpisode { .. } | Error::ForeignUsage { .. } => {
                 true

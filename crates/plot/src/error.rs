@@ -52,3 +52,14 @@ pub enum PlotError {
         message: String,
     },
 }
+
+impl PlotError {
+    /// Whether the error is what the caller asked for (a picture's name or size), not a failed
+    /// write or drawing.
+    pub fn is_bad_input(&self) -> bool {
+        matches!(
+            self,
+            PlotError::UnsupportedExtension { .. } | PlotError::InvalidSize { .. }
+        )
+    }
+}

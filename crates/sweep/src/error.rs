@@ -35,11 +35,7 @@ impl Error {
         match self {
             Error::Io(e) => e.is_bad_input(),
             Error::InFile { .. } | Error::NoSuchRun { .. } | Error::Environment { .. } => true,
-            Error::Plot(
-                gnprl_plot::PlotError::UnsupportedExtension { .. }
-                | gnprl_plot::PlotError::InvalidSize { .. },
-            ) => true,
-            Error::Plot(_) => false,
+            Error::Plot(e) => e.is_bad_input(),
         }
     }
 

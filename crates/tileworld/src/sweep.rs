@@ -118,8 +118,14 @@ impl gnprl_sweep::Task for TileSweep {
     fn base_config(
         &self,
         preset: Option<&str>,
-        _base: Option<&Path>,
+        base: Option<&Path>,
     ) -> Result<TileConfig, SweepError> {
+        if let Some(path) = base {
+            return Err(SweepError::Config {
+                origin: format!("base = {:?}", path.display().to_string()),
+                message: "a tileworld sweep starts from a size's preset (tiny, quick, full); set keys in [set] instead".into(),
+            });
+        }
         let size: crate::ExperimentSize =
             preset
                 .unwrap_or("quick")
