@@ -129,6 +129,17 @@ fn merged(dir: &Path) -> [Vec<u8>; 3] {
     ["runs.csv", "summary.csv", "summary.md"].map(|f| std::fs::read(dir.join(f)).unwrap())
 }
 
+/// Merging the sweep in `dir` finds every run finished and writes the merged files `expected`.
+fn merges_to(t: &WallSweep, dir: &Path, expected: &[Vec<u8>; 3]) {
+    let again = t.merge(dir).unwrap();
+    assert!(
+        again.complete() && again.failed.is_empty(),
+        "{:?}",
+        again.failed
+    );
+    assert_eq!(&merged(dir), expected);
+}
+
 /// A tiny sweep over `subnodes` (2 runs each, Simulation I and II and a custom test), run and
 /// merged in a new directory; with its merged files.
 fn merged_tiny_sweep(subnodes: &str) -> (WallSweep, SweepPlan, tempfile::TempDir, [Vec<u8>; 3]) {
@@ -214,13 +225,7 @@ fn an_earlier_versions_result_files_still_merge() {
         });
         std::fs::write(&path, old.to_string()).unwrap();
     }
-    let again = t.merge(dir.path()).unwrap();
-    assert!(
-        again.complete() && again.failed.is_empty(),
-        "{:?}",
-        again.failed
-    );
-    assert_eq!(merged(dir.path()), first);
+    merges_to(&t, dir.path(), &first);
 }
 
 /// A sweep directory in an earlier version's form (an adaptive program as `enabled = true`
@@ -275,13 +280,7 @@ fn an_earlier_versions_directory_reads_and_upgrades_to_this_versions_bytes() {
     )
     .unwrap();
     // It reads as it is: every run done, and the merge writes the same files.
-    let again = t.merge(dir.path()).unwrap();
-    assert!(
-        again.complete() && again.failed.is_empty(),
-        "{:?}",
-        again.failed
-    );
-    assert_eq!(merged(dir.path()), first);
+    merges_to(&t, dir.path(), &first);
     let upgraded = gnprl::upgrade(&t, dir.path()).unwrap();
     assert!(upgraded.plan);
     assert_eq!(upgraded.configs, plan.total_runs());
