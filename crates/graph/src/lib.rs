@@ -170,8 +170,8 @@ fn format_of(path: &Path) -> Option<Format> {
 
 /// Writes the graph to `path` in the format its extension names (any case): `.dot` (or `.gv`)
 /// as [`dot`], `.svg` as [`svg`], `.png` the same drawing as a bitmap. Atomic as every picture
-/// of `gnprl-plot`: written to `<path>.tmp`, then renamed; missing parent directories are
-/// created.
+/// of `gnprl-plot`: written to a temporary sibling with a name unique to the writer, then
+/// renamed (`gnprl-io`); missing parent directories are created.
 pub fn write(path: &Path, view: &View) -> Result<(), GraphError> {
     match format_of(path) {
         Some(Format::Dot) => Ok(gnprl_plot::write_atomically(path, dot(view)?.as_bytes())?),

@@ -32,8 +32,8 @@
 //! * The algorithm is `gnp`'s, untouched: this crate only implements [`gnp::Task`] and calls
 //!   `gnp::evolution::Run` and `gnp::run_episode`, the same code path as the Khepera task.
 //! * A run is a pure function of (size, master seed): no clock, no thread-dependent randomness;
-//!   the only IO is in [`experiment()`] (writing results, every file atomically) and in reading a
-//!   layout file.
+//!   the only IO is writing results, every file atomically ([`experiment()`], its sweep's run
+//!   files), and reading a layout file.
 //!
 //! ## Decisions (where the sources are unclear)
 //!
