@@ -18,7 +18,7 @@ pub struct SweepSpec {
     /// A name for the report. Default "sweep".
     #[serde(default = "default_name")]
     pub name: String,
-    /// The task the sweep trains, when it is not the default one (the wall).
+    /// The task the sweep trains; a spec without one is for the task that plans it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub task: Option<String>,
     /// Start from a preset's configuration instead of the task's defaults.

@@ -32,7 +32,7 @@ pub struct Point {
     pub name: String,
     /// Its value index on each axis.
     pub coordinates: Vec<usize>,
-    /// The full configuration (TOML) of its runs; `run.seed` is replaced per run.
+    /// The full configuration (TOML) of its runs; the seed is set per run ([`Task::set_seed`]).
     pub config: String,
 }
 
@@ -42,7 +42,8 @@ pub struct Point {
 pub struct SweepPlan<T: Task> {
     pub format: String,
     pub version: u32,
-    /// The task the plan is for, when it is not the reader's default one (the wall).
+    /// The task the plan is for ([`Task::NAME`]); none in plans of a task that reads unnamed
+    /// plans ([`Task::UNNAMED_PLANS`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub task: Option<String>,
     pub name: String,
