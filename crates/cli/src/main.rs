@@ -15,6 +15,7 @@ mod test;
 mod train;
 
 use anyhow::{Context, anyhow};
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
 use gnprl::{Error, load_arena};
 use std::path::PathBuf;
@@ -67,8 +68,12 @@ enum Command {
 #[derive(Args)]
 struct TileworldArgs {
     /// Size: tiny (a second), quick (about a minute), full (several minutes)
-    #[arg(long, default_value = "quick", value_parser = ["tiny", "quick", "full"])]
-    size: String,
+    #[arg(
+        long,
+        default_value = "quick",
+        value_parser = PossibleValuesParser::new(["tiny", "quick", "full"]).try_map(|s| s.parse::<tileworld::ExperimentSize>())
+    )]
+    size: tileworld::ExperimentSize,
     /// Output directory [default: out/tileworld-<size>]
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
@@ -151,12 +156,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Sweep(cmd) => sweep::command(cmd),
         Command::Sense(args) => arena::sense_command(args),
         Command::Tileworld(args) => {
-            let size: tileworld::ExperimentSize =
-                args.size.parse().map_err(|_| Error::UnknownName {
-                    what: "size",
-                    name: args.size.clone(),
-                    expected: "one of tiny, quick, full".into(),
-                })?;
+            let size = args.size;
             let out = args
                 .out
                 .unwrap_or_else(|| PathBuf::from("out").join(format!("tileworld-{}", args.size)));
@@ -181,27 +181,18 @@ fn use_scheduler_threads() -> anyhow::Result<()> {
     let Ok(text) = std::env::var("SLURM_CPUS_PER_TASK") else {
         return Ok(());
     };
-    let threads: usize = text
-        .trim()
-        .parse()
-        .ok()
-        .filter(|&n| n > 0)
-        .ok_or_else(|| Error::from(gnprl_sweep_error(text.clone())))?;
+    let threads: usize = text.trim().parse().ok().filter(|&n| n > 0).ok_or_else(|| {
+        Error::from(gnprl::SweepError::Environment {
+            variable: "SLURM_CPUS_PER_TASK",
+            value: format!("{text:?}"),
+            expected: "expected a number of cores".into(),
+        })
+    })?;
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build_global()
         .context("setting up the thread pool")?;
     Ok(())
-}
-
-/// A `SLURM_CPUS_PER_TASK` that is not a number of cores, in the sweep's words for the
-/// scheduler's environment.
-fn gnprl_sweep_error(value: String) -> gnprl::SweepError {
-    gnprl::SweepError::Environment {
-        variable: "SLURM_CPUS_PER_TASK",
-        value: format!("{value:?}"),
-        expected: "expected a number of cores".into(),
-    }
 }
 
 /// Rust ignores SIGPIPE, so printing to a closed pipe (`gnprl sweep status | head`) would panic

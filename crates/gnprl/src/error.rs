@@ -166,18 +166,12 @@ impl Error {
     /// The same error, prefixed with the file it came from.
     pub fn in_file(self, path: &str) -> Error {
         match self {
-            Error::Config(e) => Error::InFile {
-                path: path.to_string(),
-                message: e.to_string(),
-            },
-            e @ (Error::Sim(_) | Error::UnknownName { .. }) => Error::InFile {
-                path: path.to_string(),
-                message: e.to_string(),
-            },
-            Error::Plan(e) => Error::InFile {
-                path: path.to_string(),
-                message: e.to_string(),
-            },
+            e @ (Error::Config(_) | Error::Sim(_) | Error::UnknownName { .. } | Error::Plan(_)) => {
+                Error::InFile {
+                    path: path.to_string(),
+                    message: e.to_string(),
+                }
+            }
             other => other,
         }
     }

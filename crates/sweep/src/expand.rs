@@ -264,6 +264,41 @@ fn in_section(e: &KeyError, section: &str, shown: &str) -> String {
     }
 }
 
+/// Why a dotted key could not be laid over a table ([`set_key`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum KeyPathError {
+    /// The table has no section of this name on the key's path.
+    NoSection(String),
+    /// The section has no such key.
+    NoKey,
+}
+
+/// Sets the dotted `key` of `table`, which must already hold it: a configuration's keys are
+/// its own, and a new one is a typo. TOML tells 1 from 1.0; an integer given for a float key
+/// means the float.
+pub fn set_key(
+    table: &mut toml::Table,
+    key: &str,
+    value: &toml::Value,
+) -> Result<(), KeyPathError> {
+    let parts: Vec<&str> = key.split('.').collect();
+    let (leaf, sections) = parts.split_last().expect("split yields one part");
+    let mut node = table;
+    for part in sections {
+        node = match node.get_mut(*part) {
+            Some(toml::Value::Table(t)) => t,
+            _ => return Err(KeyPathError::NoSection(part.to_string())),
+        };
+    }
+    let value = match (node.get(*leaf), value) {
+        (None, _) => return Err(KeyPathError::NoKey),
+        (Some(toml::Value::Float(_)), toml::Value::Integer(i)) => toml::Value::Float(*i as f64),
+        _ => value.clone(),
+    };
+    node.insert((*leaf).to_string(), value);
+    Ok(())
+}
+
 /// A table's keys as dotted paths (`learning.alpha`) with their values, in the table's order.
 pub fn flatten(table: &toml::Table) -> Vec<KeyValue> {
     fn walk(prefix: &str, table: &toml::Table, out: &mut Vec<KeyValue>) {

@@ -47,6 +47,7 @@ mod merge;
 mod plan;
 mod plots;
 mod run;
+pub mod seed_toml;
 mod select;
 mod spec;
 mod status;
@@ -54,7 +55,7 @@ mod task;
 
 pub use claim::{DEFAULT_LEASE, Found, Holder};
 pub use error::Error;
-pub use expand::{PlanError, flatten};
+pub use expand::{KeyPathError, PlanError, flatten, set_key};
 pub use merge::{Merged, merge};
 pub use plan::{PLAN_FILE, SPEC_FILE};
 pub use run::{Progress, RunOptions, RunReport, execute, run_plan};

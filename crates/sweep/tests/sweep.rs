@@ -519,3 +519,24 @@ fn slurm_and_kubernetes_environments_select_the_runs() {
         assert!(Selection::parse_shard(bad).is_err(), "{bad}");
     }
 }
+
+/// `set_key` lays a dotted key over a table that already has it, and nothing else: a missing
+/// section or key is named; an integer for a float key is the float.
+#[test]
+fn set_key_sets_only_keys_the_table_has() {
+    use gnprl_sweep::{KeyPathError, set_key};
+    let mut table: toml::Table = toml::from_str("[learning]\nalpha = 0.9\nsteps = 3\n").unwrap();
+    set_key(&mut table, "learning.alpha", &toml::Value::Integer(1)).unwrap();
+    assert_eq!(table["learning"]["alpha"], toml::Value::Float(1.0));
+    set_key(&mut table, "learning.steps", &toml::Value::Integer(5)).unwrap();
+    assert_eq!(table["learning"]["steps"], toml::Value::Integer(5));
+    assert_eq!(
+        set_key(&mut table, "learning.alpah", &toml::Value::Integer(1)),
+        Err(KeyPathError::NoKey)
+    );
+    assert_eq!(
+        set_key(&mut table, "learnin.alpha", &toml::Value::Integer(1)),
+        Err(KeyPathError::NoSection("learnin".into()))
+    );
+    assert_eq!(table["learning"]["alpha"], toml::Value::Float(1.0));
+}

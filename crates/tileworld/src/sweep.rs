@@ -25,25 +25,12 @@ use std::sync::atomic::Ordering;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TileConfig {
-    /// The run's seed, written as a decimal string (a seed may exceed TOML's integers).
-    #[serde(with = "seed_text")]
+    /// The run's seed (quoted above `i64::MAX`, where TOML's integers stop).
+    #[serde(with = "gnprl_sweep::seed_toml")]
     pub seed: u64,
     /// Unseen random layouts the trained program is tested on.
     pub test_layouts: u32,
     pub gnp: GnpConfig,
-}
-
-mod seed_text {
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    pub(super) fn serialize<S: Serializer>(seed: &u64, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(&seed.to_string())
-    }
-
-    pub(super) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<u64, D::Error> {
-        let text = String::deserialize(d)?;
-        text.parse().map_err(serde::de::Error::custom)
-    }
 }
 
 /// A test of a trained program.
@@ -142,24 +129,13 @@ impl gnprl_sweep::Task for TileSweep {
         let mut table =
             toml::Table::try_from(config).expect("a tileworld configuration serialises");
         for (key, value) in keys {
-            let path: Vec<&str> = match key.as_str() {
-                "subnodes" => vec!["gnp", "program", "subnodes"],
-                "test_layouts" => vec!["test_layouts"],
-                k if k.starts_with("gnp.") => k.split('.').collect(),
-                k => std::iter::once("gnp").chain(k.split('.')).collect(),
+            let path = match key.as_str() {
+                "subnodes" => "gnp.program.subnodes".to_string(),
+                k if k == "test_layouts" || k.starts_with("gnp.") => k.to_string(),
+                k => format!("gnp.{k}"),
             };
-            let (last, parents) = path.split_last().expect("a key has a name");
-            let mut at = &mut table;
-            for part in parents {
-                at = match at.get_mut(*part) {
-                    Some(toml::Value::Table(inner)) => inner,
-                    _ => return Err(KeyError::Key(format!("{key}: not a tileworld key"))),
-                };
-            }
-            if !at.contains_key(*last) {
-                return Err(KeyError::Key(format!("{key}: not a tileworld key")));
-            }
-            at.insert(last.to_string(), value.clone());
+            gnprl_sweep::set_key(&mut table, &path, value)
+                .map_err(|_| KeyError::Key(format!("{key}: not a tileworld key")))?;
         }
         toml::Value::Table(table)
             .try_into()

@@ -21,8 +21,8 @@ pub const PSEUDO_KEYS: [&str; 2] = ["subnodes", "population"];
 const SECTIONS: &str =
     "run, task, program, timing, learning, evolution, episode, sim, test, adaptive";
 
-/// A key and its value.
-pub type KeyValue = (String, toml::Value);
+/// A key and its value: the sweep's.
+pub use gnprl_sweep::KeyValue;
 
 /// Why keys could not be laid over a configuration. Messages start with the key.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -107,34 +107,22 @@ fn bad_pseudo(key: &str, value: &toml::Value) -> KeyError {
     }
 }
 
-/// Sets the dotted `key` of `table`, which must already hold it.
+/// Sets the dotted `key` of `table`, which must already hold it ([`gnprl_sweep::set_key`]); every
+/// key is in a section.
 fn set_path(table: &mut toml::Table, key: &str, value: &toml::Value) -> Result<(), KeyError> {
-    let parts: Vec<&str> = key.split('.').collect();
-    let (leaf, sections) = parts.split_last().expect("split yields one part");
-    let mut node = table;
-    for part in sections {
-        node = match node.get_mut(*part) {
-            Some(toml::Value::Table(t)) => t,
-            _ => {
-                return Err(KeyError::NoSection {
-                    key: key.to_string(),
-                    section: part.to_string(),
-                });
-            }
-        };
-    }
-    if sections.is_empty() || !node.contains_key(*leaf) {
-        return Err(KeyError::NoKey {
-            key: key.to_string(),
-        });
-    }
-    // TOML tells 1 from 1.0; a float key given an integer means the float.
-    let value = match (&node[*leaf], value) {
-        (toml::Value::Float(_), toml::Value::Integer(i)) => toml::Value::Float(*i as f64),
-        _ => value.clone(),
+    let no_key = || KeyError::NoKey {
+        key: key.to_string(),
     };
-    node.insert((*leaf).to_string(), value);
-    Ok(())
+    if !key.contains('.') {
+        return Err(no_key());
+    }
+    gnprl_sweep::set_key(table, key, value).map_err(|e| match e {
+        gnprl_sweep::KeyPathError::NoSection(section) => KeyError::NoSection {
+            key: key.to_string(),
+            section,
+        },
+        gnprl_sweep::KeyPathError::NoKey => no_key(),
+    })
 }
 
 fn get_path<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {

@@ -70,7 +70,7 @@ impl Default for TestConfig {
 #[serde(deny_unknown_fields, default)]
 pub struct RunConfig {
     /// Seed of the run; every random number derives from it. Default 1.
-    #[serde(with = "seed_format")]
+    #[serde(with = "gnprl_sweep::seed_toml")]
     pub seed: u64,
     /// Write a checkpoint every this many generations (and always after the last). Default 10.
     pub checkpoint_every: u32,
@@ -82,44 +82,6 @@ impl Default for RunConfig {
             seed: 1,
             checkpoint_every: 10,
         }
-    }
-}
-
-/// TOML integers are 64-bit signed, and a derived seed is any `u64`: a seed above `i64::MAX` is
-/// written as a quoted decimal string (`seed = "11774779724171252956"`), and both forms are read.
-/// Without this, `config.toml` and the checkpoint of such a run could not be read back.
-mod seed_format {
-    use serde::de::{self, Visitor};
-    use serde::{Deserializer, Serializer};
-    use std::fmt;
-
-    pub(super) fn serialize<S: Serializer>(seed: &u64, serializer: S) -> Result<S::Ok, S::Error> {
-        match i64::try_from(*seed) {
-            Ok(small) => serializer.serialize_i64(small),
-            Err(_) => serializer.serialize_str(&seed.to_string()),
-        }
-    }
-
-    pub(super) fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<u64, D::Error> {
-        struct SeedVisitor;
-        impl Visitor<'_> for SeedVisitor {
-            type Value = u64;
-            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("a whole number from 0 to 18446744073709551615 (above 9223372036854775807 as a quoted string)")
-            }
-            fn visit_u64<E: de::Error>(self, v: u64) -> Result<u64, E> {
-                Ok(v)
-            }
-            fn visit_i64<E: de::Error>(self, v: i64) -> Result<u64, E> {
-                u64::try_from(v).map_err(|_| E::invalid_value(de::Unexpected::Signed(v), &self))
-            }
-            fn visit_str<E: de::Error>(self, v: &str) -> Result<u64, E> {
-                v.trim()
-                    .parse()
-                    .map_err(|_| E::invalid_value(de::Unexpected::Str(v), &self))
-            }
-        }
-        deserializer.deserialize_any(SeedVisitor)
     }
 }
 
