@@ -100,7 +100,7 @@ pub use sweep::{
 
 // The paper's experiment.
 pub use paper::{
-    Cell, Claim, ConfigSummary, ExperimentSummary, Measure, PaperReport, Planned, ReproduceOptions,
-    Reproduction, TRAINING, Verdict, claims, command_line, family_line, merge as merge_paper,
-    moving_average, reproduce, sweep_task,
+    Cell, CellTest, CellVerdict, Claim, ClaimTest, ConfigSummary, ExperimentSummary, Measure,
+    Pairwise, PaperReport, Planned, ReproduceOptions, Reproduction, TRAINING, Verdict, claims,
+    command_line, family_line, merge as merge_paper, moving_average, reproduce, sweep_task,
 };

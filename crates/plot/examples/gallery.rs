@@ -6,7 +6,10 @@
 
 use std::path::PathBuf;
 
-use gnprl_plot::{ArenaPicture, LineChart, Series, arena, line_chart, panels};
+use gnprl_plot::{
+    ArenaPicture, Interval, IntervalChart, IntervalSeries, LineChart, Series, arena,
+    interval_chart, line_chart, panels,
+};
 use khepera::{Arena, SENSOR_COUNT, SensorSet, SimConfig, World};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -85,6 +88,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let wide = Arena::builtin("default").expect("built-in arena");
     arena(&dir.join("arena_wide.png"), &drive(&wide, 300), (1000, 500))?;
+
+    let claims = claims_chart();
+    let rows = claims.categories.len() as u32;
+    let arenas = arenas_chart();
+    for ext in ["png", "svg"] {
+        interval_chart(
+            &dir.join(format!("interval_claims.{ext}")),
+            &claims,
+            (1400, 60 + 34 * rows),
+        )?;
+        interval_chart(
+            &dir.join(format!("interval_arenas.{ext}")),
+            &arenas,
+            (900, 600),
+        )?;
+    }
     println!("wrote pictures to {}", dir.display());
     Ok(())
 }
@@ -134,5 +153,109 @@ fn drive(arena_: &Arena, steps: usize) -> ArenaPicture<'_> {
         markers,
         robot: Some(world.pose()),
         rays,
+    }
+}
+
+/// A forest plot of made-up claims: the effect size A12 and its 95 % interval per claim, coloured
+/// by verdict, over the band of no meaningful effect.
+fn claims_chart() -> IntervalChart {
+    let verdicts = [
+        "supported",
+        "contradicted",
+        "no meaningful effect",
+        "inconclusive",
+    ];
+    let subjects = [
+        "GNP-RL 2sub beats SGNP on wall following",
+        "GNP-RL 4sub beats GNP-RL 2sub after sensor 2 fails",
+        "adaptive learning rate beats the fixed one in the maze arena under every failure order",
+        "SGNP's fitness falls after two sensor failures",
+        "the tileworld score rises with the number of sub-nodes",
+        "Q-learning keeps the robot off the walls",
+    ];
+    let n = 25;
+    let categories: Vec<String> = (0..n)
+        .map(|i| format!("H{}: {}", i + 1, subjects[i % subjects.len()]))
+        .collect();
+    let verdict_of = |i: usize| [0, 0, 2, 1, 3, 0, 2][i % 7];
+    let series = verdicts
+        .iter()
+        .enumerate()
+        .map(|(v, name)| IntervalSeries {
+            name: name.to_string(),
+            points: (0..n)
+                .map(|i| {
+                    (verdict_of(i) == v).then(|| {
+                        let value = match v {
+                            0 => 0.72 + 0.01 * (i % 9) as f64,
+                            1 => 0.25 - 0.01 * (i % 5) as f64,
+                            2 => 0.5 + 0.01 * (i % 7) as f64 - 0.03,
+                            _ => 0.62,
+                        };
+                        let half = 0.05 + 0.01 * (i % 4) as f64 + if v == 3 { 0.1 } else { 0.0 };
+                        Interval {
+                            value,
+                            low: (value - half).max(0.0),
+                            high: (value + half).min(1.0),
+                        }
+                    })
+                })
+                .collect(),
+        })
+        .collect();
+    IntervalChart {
+        title: "Effect sizes of the claims (A12 with 95 % interval)".to_string(),
+        x_label: "A12".to_string(),
+        categories,
+        series,
+        x_range: Some((0.0, 1.0)),
+        reference_lines: vec![(0.5, "no difference".to_string())],
+        band: Some((
+            0.36,
+            0.64,
+            "no meaningful effect (0.36 to 0.64)".to_string(),
+        )),
+        dodge: false,
+    }
+}
+
+/// Mean reward per arena of six configurations, each with its 95 % interval, dodged in the row.
+fn arenas_chart() -> IntervalChart {
+    let configurations = [
+        "SGNP",
+        "GNP-RL 2sub",
+        "GNP-RL 4sub",
+        "GNP-RL 2sub, adaptive",
+        "GNP-RL 4sub, adaptive",
+        "GP",
+    ];
+    let arenas = ["default", "maze", "corridor", "open field"];
+    IntervalChart {
+        title: "Mean reward per arena (95 % bootstrap interval)".to_string(),
+        x_label: "mean reward".to_string(),
+        categories: arenas.iter().map(|a| a.to_string()).collect(),
+        series: configurations
+            .iter()
+            .enumerate()
+            .map(|(k, name)| IntervalSeries {
+                name: name.to_string(),
+                points: (0..arenas.len())
+                    .map(|a| {
+                        let value = 120.0 + 25.0 * k as f64 - 18.0 * a as f64
+                            + 9.0 * ((k * 3 + a) as f64).sin();
+                        let half = 12.0 + 3.0 * ((k + a) % 4) as f64;
+                        Some(Interval {
+                            value,
+                            low: value - half,
+                            high: value + half,
+                        })
+                    })
+                    .collect(),
+            })
+            .collect(),
+        x_range: None,
+        reference_lines: vec![],
+        band: None,
+        dodge: true,
     }
 }

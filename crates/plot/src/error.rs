@@ -27,6 +27,30 @@ pub enum PlotError {
         /// The path as given.
         path: PathBuf,
     },
+    /// [`interval_chart`](crate::interval_chart) was given a chart without categories.
+    #[error("{}: an interval chart needs at least one category", path.display())]
+    NoCategories {
+        /// The path as given.
+        path: PathBuf,
+    },
+    /// A series of an [`IntervalChart`](crate::IntervalChart) does not have one entry per
+    /// category.
+    #[error(
+        "{}: interval series {index} ({name:?}) has {points} points, but the chart has {categories} categories",
+        path.display()
+    )]
+    SeriesLength {
+        /// The path as given.
+        path: PathBuf,
+        /// The series' index in the chart.
+        index: usize,
+        /// The series' name.
+        name: String,
+        /// How many points it has.
+        points: usize,
+        /// How many categories the chart has.
+        categories: usize,
+    },
     /// Creating the directory, writing the temporary file or renaming it failed.
     #[error("cannot write {}: {source}", path.display())]
     Io {
@@ -54,12 +78,15 @@ pub enum PlotError {
 }
 
 impl PlotError {
-    /// Whether the error is what the caller asked for (a picture's name or size), not a failed
-    /// write or drawing.
+    /// Whether the error is what the caller asked for (a picture's name or size, or a chart's
+    /// shape), not a failed write or drawing.
     pub fn is_bad_input(&self) -> bool {
         matches!(
             self,
-            PlotError::UnsupportedExtension { .. } | PlotError::InvalidSize { .. }
+            PlotError::UnsupportedExtension { .. }
+                | PlotError::InvalidSize { .. }
+                | PlotError::NoCategories { .. }
+                | PlotError::SeriesLength { .. }
         )
     }
 }

@@ -1,7 +1,10 @@
-//! The pictures of gnprl: line charts, grids of line charts and arena pictures, written as SVG or PNG.
+//! The pictures of gnprl: line charts, grids of line charts, interval charts, arena pictures and
+//! diagrams, written as SVG or PNG.
 //!
 //! # Where to start
 //! * [`line_chart`] with a [`LineChart`] of [`Series`]: one chart; [`panels`] for a grid of them.
+//! * [`interval_chart`] with an [`IntervalChart`] of [`IntervalSeries`] of [`Interval`]s: a point
+//!   and its interval per category and series (a forest plot).
 //! * [`arena`] with an [`ArenaPicture`]: an arena and what happened in it; [`arena_rgb`] for the
 //!   bytes of a live view.
 //! * [`diagram`] or [`diagram_svg`] with a [`Diagram`] of [`DiagramBox`]es and [`Arrow`]s: a graph
@@ -13,6 +16,11 @@
 //! * [`LineChart`] with its [`Series`]: curves over a common x axis (fitness per generation), with
 //!   optional shaded spread bands and labelled vertical markers (sensor-failure times). Drawn alone by
 //!   [`line_chart`] or as a grid of panels under one title by [`panels`].
+//! * [`IntervalChart`] with its [`IntervalSeries`]: a row per category (labelled at the left, long
+//!   labels cut with "…"), a horizontal value axis, each series' [`Interval`]s as discs with capped
+//!   whiskers (dodged within the row if asked), an optional shaded band and dashed reference lines;
+//!   the legend below the frame. Drawn by [`interval_chart`]; a series without one entry per
+//!   category is [`PlotError::SeriesLength`].
 //! * [`ArenaPicture`]: a [`khepera::Arena`] to scale (walls as capsules of their thickness, obstacles
 //!   as discs, the start pose as an arrow) with a trajectory, labelled markers, the robot and its
 //!   sensor rays laid over it. Drawn by [`arena`], or into RGB bytes in memory by [`arena_rgb`] (a
@@ -38,7 +46,9 @@
 //!   once (idempotent; plotters requires it).
 //!
 //! # Module map
-//! - `chart`: [`LineChart`], [`line_chart`], [`panels`]; clipping, bands, legend placement.
+//! - `chart`: [`LineChart`], [`line_chart`], [`panels`]; clipping, bands, legend placement; and in
+//!   `chart::interval` [`IntervalChart`], [`interval_chart`] (sharing the marker labels and the
+//!   data window's helpers).
 //! - `arena`: [`ArenaPicture`], [`arena`]; capsules, discs, the equal-aspect frame.
 //! - `diagram`: [`Diagram`], [`diagram`], [`diagram_svg`], [`text_width`]; its own SVG writer.
 //! - `style`: [`PALETTE`], text sizes that scale with the picture, tick labels.
@@ -60,7 +70,9 @@ mod output;
 mod style;
 
 pub use arena::{ArenaPicture, arena, arena_rgb};
-pub use chart::{LineChart, Series, line_chart, panels};
+pub use chart::{
+    Interval, IntervalChart, IntervalSeries, LineChart, Series, interval_chart, line_chart, panels,
+};
 pub use diagram::{
     Anchor, Arrow, Diagram, DiagramBox, Label, Rgb, Stripe, diagram, diagram_svg, text_width,
 };

@@ -77,6 +77,101 @@ pub fn bootstrap_mean_ci(
     ))
 }
 
+/// A group of runs made of strata resampled each on its own: e.g. the runs of GNP-RL pooled over
+/// its configurations, whose composition a resample keeps (every configuration's runs are drawn
+/// from that configuration's, as many as it has).
+pub type Strata<'a> = &'a [&'a [f64]];
+
+/// Checks every stratum of a group: at least one stratum, none empty, no NaN or infinity.
+pub(crate) fn check_strata(strata: Strata, which: &'static str) -> Result<(), StatsError> {
+    if strata.is_empty() || strata.iter().any(|s| s.is_empty()) {
+        return Err(StatsError::Empty { which });
+    }
+    let mut index = 0;
+    for stratum in strata {
+        for &value in *stratum {
+            if value.is_nan() {
+                return Err(StatsError::NaN { which, index });
+            }
+            if value.is_infinite() {
+                return Err(StatsError::NonFinite {
+                    which,
+                    index,
+                    value,
+                });
+            }
+            index += 1;
+        }
+    }
+    Ok(())
+}
+
+/// Draws a stratified resample of `strata` into `out`: from each stratum as many values as it
+/// has, uniformly with replacement, stratum after stratum.
+pub(crate) fn resample_into(
+    strata: Strata,
+    per_stratum: Option<usize>,
+    rng: &mut Pcg64Mcg,
+    out: &mut Vec<f64>,
+) {
+    out.clear();
+    for stratum in strata {
+        let n = per_stratum.unwrap_or(stratum.len());
+        for _ in 0..n {
+            out.push(stratum[rng.random_range(0..stratum.len())]);
+        }
+    }
+}
+
+/// The `confidence` percentile-bootstrap interval `(lower, upper)` of the Vargha-Delaney A12 of
+/// the group `x` over the group `y` ([`crate::a12`] of the pooled strata), from `resamples`
+/// stratified resamples drawn with `seed`.
+///
+/// Each resample draws every stratum of `x`, then every stratum of `y`, as many values as the
+/// stratum has, uniformly with replacement (`rng.random_range(0..len)` in that order, the
+/// generator of [`bootstrap_mean_ci`]); its A12 is that of the two pooled resamples; the interval is
+/// the type-7 quantiles of the sorted A12s at `(1 − confidence)/2` and `(1 + confidence)/2`.
+/// Resampling each stratum on its own keeps a pooled group's make-up: a group of four
+/// configurations stays a quarter each.
+///
+/// Invariants: deterministic for the arguments; `lower ≤ upper`, both in [0, 1]; groups that do
+/// not overlap (every x above every y) give `(1, 1)`.
+///
+/// Errors: a group with no strata or an empty stratum ([`StatsError::Empty`]), a NaN or an
+/// infinity ([`StatsError::NaN`], [`StatsError::NonFinite`], the index counted over the group's
+/// strata in order), `resamples = 0`, a `confidence` not in (0, 1).
+pub fn bootstrap_a12_ci(
+    x: Strata,
+    y: Strata,
+    resamples: usize,
+    confidence: f64,
+    seed: u64,
+) -> Result<(f64, f64), StatsError> {
+    check_strata(x, "x")?;
+    check_strata(y, "y")?;
+    if resamples == 0 {
+        return Err(StatsError::NoResamples);
+    }
+    if !(confidence > 0.0 && confidence < 1.0) {
+        return Err(StatsError::InvalidConfidence(confidence));
+    }
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    let mut a12s: Vec<f64> = (0..resamples)
+        .map(|_| {
+            resample_into(x, None, &mut rng, &mut xs);
+            resample_into(y, None, &mut rng, &mut ys);
+            crate::mann_whitney::twice_u_x(&xs, &ys) as f64 / (2 * xs.len() * ys.len()) as f64
+        })
+        .collect();
+    a12s.sort_by(f64::total_cmp);
+    let alpha = 1.0 - confidence;
+    Ok((
+        quantile(&a12s, alpha / 2.0),
+        quantile(&a12s, 1.0 - alpha / 2.0),
+    ))
+}
+
 /// The type-7 (linear interpolation) quantile of the sorted, non-empty `sorted` at `p ∈ [0, 1]`.
 fn quantile(sorted: &[f64], p: f64) -> f64 {
     let h = (sorted.len() - 1) as f64 * p;

@@ -1,6 +1,6 @@
 //! The statistics that decide the verdicts of a reproduction report.
 //!
-//! Samples are small (5–20 values, one per independent run), so every routine here favours
+//! Samples are small (5–120 values, one per independent run), so every routine here favours
 //! exactness and plain, checkable arithmetic over speed.
 //!
 //! # Where to start
@@ -10,7 +10,9 @@
 //! - [`holm_significant`]: the verdicts of a family of such tests at a level ([`holm`] for the
 //!   adjusted p-values).
 //! - [`a12`] and [`Magnitude::of`]: how large the difference is.
-//! - [`bootstrap_mean_ci`]: a confidence interval of a mean.
+//! - [`bootstrap_mean_ci`]: a confidence interval of a mean; [`bootstrap_a12_ci`] one of A12.
+//! - [`resampled_power`] and [`runs_for_power`]: how often a test would decide with `n` runs, and
+//!   how many runs it needs.
 //!
 //! # Brief overview
 //! - [`MeanSd`]: mean and sample standard deviation, bit-for-bit the arithmetic that the committed
@@ -22,7 +24,11 @@
 //! - [`holm`], [`holm_significant`]: Holm-Bonferroni adjusted p-values and the rejections at a
 //!   level.
 //! - [`a12`], [`Magnitude`]: the Vargha-Delaney effect size and its conventional labels.
-//! - [`bootstrap_mean_ci`]: a seeded percentile-bootstrap interval of the mean.
+//! - [`bootstrap_mean_ci`]: a seeded percentile-bootstrap interval of the mean;
+//!   [`bootstrap_a12_ci`] of A12 between two groups, each made of [`Strata`] resampled on their
+//!   own (a pooled group keeps its make-up).
+//! - [`resampled_power`], [`runs_for_power`] with a [`PowerTest`]: the power of a one-sided
+//!   Mann-Whitney test at `n` runs per stratum, estimated by resampling the observed runs.
 //! - [`normal_sf`]: the standard normal survival function.
 //!
 //! # Invariants that hold throughout
@@ -43,7 +49,8 @@
 //!   stable `erfc`).
 //! - `holm`: the step-down adjustment.
 //! - `effect`: A12 and its magnitude labels.
-//! - `bootstrap`: the resampling and the percentile rule.
+//! - `bootstrap`: the resampling and the percentile rule, for a mean and for A12.
+//! - `power`: power by resampling, and the runs a wanted power needs.
 //! - `error`: [`StatsError`].
 
 mod bootstrap;
@@ -52,9 +59,10 @@ mod error;
 mod holm;
 mod mann_whitney;
 mod normal;
+mod power;
 mod summary;
 
-pub use bootstrap::bootstrap_mean_ci;
+pub use bootstrap::{Strata, bootstrap_a12_ci, bootstrap_mean_ci};
 pub use effect::{Magnitude, a12};
 pub use error::StatsError;
 pub use holm::{holm, holm_significant};
@@ -63,4 +71,5 @@ pub use mann_whitney::{
     mann_whitney_with,
 };
 pub use normal::normal_sf;
+pub use power::{PowerTest, resampled_power, runs_for_power};
 pub use summary::MeanSd;

@@ -186,20 +186,19 @@ pub fn mann_whitney_with(
     })
 }
 
-/// `2·U_x = 2·#{xᵢ > yⱼ} + #{xᵢ = yⱼ}`, counted over the pairs: doubled so that it stays an
-/// integer (exact whatever the ties).
+/// `2·U_x = 2·#{xᵢ > yⱼ} + #{xᵢ = yⱼ}` over the pairs: doubled so that it stays an integer (exact
+/// whatever the ties).
+///
+/// Counted per x by two binary searches in a sorted copy of `y` (`#{y < a} + #{y ≤ a}` is each
+/// pair's 2, 1 or 0), so O((n1 + n2) log n2) instead of the n1·n2 pairs: the same integer. `y`
+/// sorted by `total_cmp` is also sorted for `<` and `≤` on numbers (it only orders −0.0 before
+/// +0.0, which both predicates treat alike), so both predicates are monotone along it.
 pub(crate) fn twice_u_x(x: &[f64], y: &[f64]) -> usize {
-    let mut twice = 0;
-    for &a in x {
-        for &b in y {
-            if a > b {
-                twice += 2;
-            } else if a == b {
-                twice += 1;
-            }
-        }
-    }
-    twice
+    let mut sorted = y.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    x.iter()
+        .map(|&a| sorted.partition_point(|&b| b < a) + sorted.partition_point(|&b| b <= a))
+        .sum()
 }
 
 /// An empty sample or a NaN is an error; `which` names the sample.

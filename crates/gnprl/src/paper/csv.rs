@@ -1,7 +1,7 @@
 //! The CSV files behind the figures and the claims: `fig8|fig9|fig10.csv`, `cells.csv` (every
 //! measure of every configuration: mean, sd, the 95 % bootstrap interval and the values per run),
-//! `claims.csv` (every cell of every claim with its test), `mechanism.csv` (per run and segment)
-//! and `study_runs.csv` (per run: the wall side and the sensors `matched` and `usage` failed).
+//! `claims.csv` (every claim's test and verdict), `claim_cells.csv` (every cell of every claim
+//! with its exploratory test), `mechanism.csv` (per run and segment) and `study_runs.csv` (per run: the wall side and the sensors `matched` and `usage` failed).
 //!
 //! Invariant: numbers are written as Rust prints them, so they read back to the same bits.
 
@@ -125,19 +125,84 @@ pub(super) fn cells_csv(summary: &ExperimentSummary) -> String {
     s
 }
 
-/// `claims.csv`.
+/// `claims.csv`: a row per claim (its test and verdict), then a row per configuration of a
+/// pooled group against the other group (`scope = configuration`: exploratory, no correction,
+/// no verdict).
 pub(super) fn claims_csv(claims: &[Claim]) -> String {
     let mut s = String::from(
-        "family,claim,verdict,cell,higher,lower,mean_higher,mean_lower,p,p_holm,p_against,p_against_holm,a12,cell_verdict\n",
+        "family,claim,scope,comparison,statistic,runs_higher,runs_lower,mean_higher,mean_lower,a12,a12_low,a12_high,p,p_holm,p_against,p_against_holm,verdict,power,power_level,runs_for_80\n",
+    );
+    for claim in claims {
+        let comparison = format!("{} > {}", claim.higher, claim.lower);
+        match &claim.test {
+            Some(t) => {
+                let _ = writeln!(
+                    s,
+                    "{},{},claim,\"{comparison}\",\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                    claim.family,
+                    claim.id,
+                    claim.statistic,
+                    t.runs_higher,
+                    t.runs_lower,
+                    t.mean_higher,
+                    t.mean_lower,
+                    t.a12,
+                    t.a12_ci.0,
+                    t.a12_ci.1,
+                    t.p,
+                    t.p_adjusted,
+                    t.p_against,
+                    t.p_against_adjusted,
+                    claim.verdict.word(),
+                    t.power,
+                    t.power_level,
+                    t.runs_for_power.map_or(String::new(), |n| n.to_string())
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    s,
+                    "{},{},claim,\"{comparison}\",\"{}\",,,,,,,,,,,,{},,,",
+                    claim.family,
+                    claim.id,
+                    claim.statistic,
+                    claim.verdict.word()
+                );
+            }
+        }
+        for p in &claim.by_configuration {
+            let _ = writeln!(
+                s,
+                "{},{},configuration,\"{}\",\"{}\",,,{},{},{},{},{},{},,,,,,,",
+                claim.family,
+                claim.id,
+                p.label,
+                claim.statistic,
+                p.mean_higher,
+                p.mean_lower,
+                p.a12,
+                p.a12_ci.0,
+                p.a12_ci.1,
+                p.p
+            );
+        }
+    }
+    s
+}
+
+/// `claim_cells.csv`: every table cell a claim speaks of, with its exploratory test (Holm over
+/// the family's cells).
+pub(super) fn claim_cells_csv(claims: &[Claim]) -> String {
+    let mut s = String::from(
+        "family,claim,cell,higher,lower,mean_higher,mean_lower,p,p_holm,p_against,p_against_holm,a12,cell_verdict\n",
     );
     for claim in claims {
         for c in &claim.cells {
             let _ = writeln!(
                 s,
-                "{},{},{},\"{}\",{},{},{},{},{},{},{},{},{},{}",
+                "{},{},\"{}\",{},{},{},{},{},{},{},{},{},{}",
                 claim.family,
                 claim.id,
-                claim.verdict.word(),
                 c.label,
                 c.higher,
                 c.lower,

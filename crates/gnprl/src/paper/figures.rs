@@ -1,7 +1,9 @@
-//! The reproduction's figures (paper Figs. 8-10), as SVG and PNG.
+//! The reproduction's figures (paper Figs. 8-10), the study's (the mechanism, the unseen arenas)
+//! and every claim's effect size with its interval (`claims`), as SVG and PNG.
 //!
 //! Only turns the summary's numbers ([`super::summary`]) into [`gnprl_plot`] charts.
 
+use super::claims::{Claim, NO_EFFECT_BAND, Verdict};
 use super::csv::{moving_average, windows};
 use super::reproduce::Reproduction;
 use super::study::{Measure, TRAINING};
@@ -10,7 +12,7 @@ use crate::error::Result;
 use crate::faults::{FaultOrder, PAPER_FAULT_ORDER};
 use crate::scenario::TestMode;
 use crate::trajectory::svg_and_png;
-use gnprl_plot::{LineChart, Series};
+use gnprl_plot::{Interval, IntervalChart, IntervalSeries, LineChart, Series};
 use std::path::Path;
 
 const CHART_SIZE: (u32, u32) = (900, 600);
@@ -172,48 +174,106 @@ fn mechanism_figure(summary: &ExperimentSummary) -> Vec<LineChart> {
     ]
 }
 
-/// Simulation III: the fault-free reward in the training arena and each unseen arena, one line
-/// per configuration.
-fn unseen_figure(summary: &ExperimentSummary) -> LineChart {
+/// Simulation III: the fault-free reward in the training arena and each unseen arena, per
+/// configuration, with the 95 % bootstrap interval of its mean (arenas are categories, not an
+/// axis: nothing joins them).
+fn unseen_figure(summary: &ExperimentSummary) -> IntervalChart {
     let places: Vec<&str> = std::iter::once(TRAINING)
         .chain(summary.unseen.iter().map(String::as_str))
         .collect();
-    let names: Vec<&str> = std::iter::once(summary.arena.as_str())
-        .chain(summary.unseen.iter().map(String::as_str))
+    let names: Vec<String> = std::iter::once(format!("{} (training)", summary.arena))
+        .chain(summary.unseen.iter().cloned())
         .collect();
-    LineChart {
+    IntervalChart {
         title: format!(
-            "Simulation III — fault-free reward in arenas no training saw ({} runs)",
+            "Simulation III — fault-free reward per arena ({} runs, 95 % intervals)",
             summary.runs
         ),
-        x_label: format!("arena ({})", names.join(", ")),
-        y_label: "mean reward".into(),
+        x_label: "mean reward".into(),
+        categories: names,
         series: summary
             .configs
             .iter()
-            .map(|c| Series {
+            .map(|c| IntervalSeries {
                 name: c.subnodes.column_name(),
                 points: places
                     .iter()
-                    .enumerate()
-                    .filter_map(|(i, place)| {
+                    .map(|place| {
                         let measure =
                             Measure::new(place, "clean", FaultOrder::Paper, TestMode::Learning, 0);
-                        summary
-                            .cell(c.subnodes, &measure)
-                            .map(|cell| (i as f64, cell.mean))
+                        summary.cell(c.subnodes, &measure).map(|cell| Interval {
+                            value: cell.mean,
+                            low: cell.ci.0,
+                            high: cell.ci.1,
+                        })
                     })
                     .collect(),
             })
             .collect(),
-        y_range: None,
-        vertical_markers: Vec::new(),
-        band: Vec::new(),
+        x_range: None,
+        reference_lines: Vec::new(),
+        band: None,
+        dodge: true,
     }
 }
 
-/// Writes the study's figures: `mechanism.{svg,png}` and `unseen.{svg,png}`.
-pub(super) fn write_study_figures(out: &Path, summary: &ExperimentSummary) -> Result<()> {
+/// Every tested claim's A12 with its 95 % interval, one colour per verdict, over the band of
+/// no meaningful effect.
+fn claims_figure(claims: &[Claim], runs: u32) -> IntervalChart {
+    let shown: Vec<&Claim> = claims.iter().filter(|c| c.test.is_some()).collect();
+    let verdicts = [
+        Verdict::Supported,
+        Verdict::Contradicted,
+        Verdict::NoMeaningfulEffect,
+        Verdict::Inconclusive,
+    ];
+    IntervalChart {
+        title: format!(
+            "The claims: A12 of the paper's direction, 95 % bootstrap interval ({runs} runs per configuration)"
+        ),
+        x_label: "A12 (> 0.5: the runs point the paper's way)".into(),
+        categories: shown
+            .iter()
+            .map(|c| format!("{}: {}", c.family, c.statement))
+            .collect(),
+        series: verdicts
+            .iter()
+            .map(|&v| IntervalSeries {
+                name: v.word().to_string(),
+                points: shown
+                    .iter()
+                    .map(|c| {
+                        let t = c.test.as_ref().filter(|_| c.verdict == v)?;
+                        Some(Interval {
+                            value: t.a12,
+                            low: t.a12_ci.0,
+                            high: t.a12_ci.1,
+                        })
+                    })
+                    .collect(),
+            })
+            .collect(),
+        x_range: Some((0.0, 1.0)),
+        reference_lines: vec![(0.5, "no difference".into())],
+        band: Some((
+            NO_EFFECT_BAND.0,
+            NO_EFFECT_BAND.1,
+            format!(
+                "no meaningful effect ({:.2} to {:.2})",
+                NO_EFFECT_BAND.0, NO_EFFECT_BAND.1
+            ),
+        )),
+        dodge: false,
+    }
+}
+
+/// Writes the study's figures: `mechanism.{svg,png}`, `unseen.{svg,png}` (when there are unseen
+/// arenas) and `claims.{svg,png}` (when a claim was tested).
+pub(super) fn write_study_figures(
+    out: &Path,
+    summary: &ExperimentSummary,
+    claims: &[Claim],
+) -> Result<()> {
     let panels = mechanism_figure(summary);
     let title = format!(
         "How programs cope — Simulation I, matched order ({} runs)",
@@ -225,7 +285,15 @@ pub(super) fn write_study_figures(out: &Path, summary: &ExperimentSummary) -> Re
     if !summary.unseen.is_empty() {
         let chart = unseen_figure(summary);
         svg_and_png(out, "unseen", |p| {
-            Ok(gnprl_plot::line_chart(p, &chart, CHART_SIZE)?)
+            Ok(gnprl_plot::interval_chart(p, &chart, (1000, 800))?)
+        })?;
+    }
+    // Drawn when a claim was tested (with some configurations left out, none may be).
+    let chart = claims_figure(claims, summary.runs);
+    if !chart.categories.is_empty() {
+        let height = 120 + 34 * chart.categories.len() as u32;
+        svg_and_png(out, "claims", |p| {
+            Ok(gnprl_plot::interval_chart(p, &chart, (1400, height))?)
         })?;
     }
     Ok(())

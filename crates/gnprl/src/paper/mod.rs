@@ -17,7 +17,7 @@ mod run;
 mod study;
 mod summary;
 
-pub use claims::{Claim, Verdict, claims};
+pub use claims::{CellTest, CellVerdict, Claim, ClaimTest, Pairwise, Verdict, claims};
 pub use csv::moving_average;
 pub use report::{command_line, family_line};
 pub use reproduce::{Planned, Reproduction};

@@ -2,7 +2,7 @@
 
 use super::{is_timing, snapshot};
 use gnprl::{
-    Cell, ConfigSummary, ExperimentSummary, FaultOrder, Measure, Preset, ReproduceOptions,
+    Cell, Claim, ConfigSummary, ExperimentSummary, FaultOrder, Measure, Preset, ReproduceOptions,
     Reproduction, Subnodes, TRAINING, TestMode, Verdict, claims, moving_average, reproduce,
 };
 use std::path::Path;
@@ -62,6 +62,9 @@ fn the_tiny_preset_runs_end_to_end_and_writes_every_file() {
         "table4_matched.md",
         "cells.csv",
         "claims.csv",
+        "claim_cells.csv",
+        "claims.png",
+        "claims.svg",
         "mechanism.csv",
         "study_runs.csv",
         "mechanism.png",
@@ -163,14 +166,15 @@ fn one_and_two_threads_write_byte_identical_results() {
     }
 }
 
-/// A synthetic reproduction of 10 runs per configuration in which every claim of the paper
+/// A synthetic reproduction of `runs` runs per configuration in which every claim of the paper
 /// holds by a wide margin: each measure is a level per configuration plus a small per-run
-/// jitter, the levels far enough apart that the runs of two configurations never overlap.
-fn synthetic() -> ExperimentSummary {
+/// jitter (the same for every configuration), the levels far enough apart that the runs of two
+/// configurations never overlap.
+fn synthetic(runs: u32) -> ExperimentSummary {
     let configs: Vec<Subnodes> = Subnodes::PAPER.to_vec();
     let mut cells = Vec::new();
     let mut push = |m: Subnodes, measure: Measure, level: f64| {
-        let values: Vec<f64> = (0..10).map(|r| level + 0.001 * r as f64).collect();
+        let values = jittered(level, runs);
         let stats = gnprl_stats::MeanSd::of(values.iter().copied());
         cells.push(Cell {
             subnodes: m,
@@ -221,7 +225,7 @@ fn synthetic() -> ExperimentSummary {
     }
     ExperimentSummary {
         preset: "synthetic".into(),
-        runs: 10,
+        runs,
         population: 600,
         generations: 500,
         steps: 1000,
@@ -232,7 +236,7 @@ fn synthetic() -> ExperimentSummary {
             .iter()
             .map(|&m| ConfigSummary {
                 subnodes: m,
-                runs: 10,
+                runs,
                 final_best: gnprl_stats::MeanSd::exact(0.8),
                 best_per_generation: vec![gnprl_stats::MeanSd::exact(0.8)],
                 sim1: Vec::new(),
@@ -250,176 +254,223 @@ fn synthetic() -> ExperimentSummary {
     }
 }
 
-fn verdict_of(summary: &ExperimentSummary, family: &str, id: &str) -> Verdict {
+/// `runs` values spread evenly over [level, level + 0.005), in run order.
+fn jittered(level: f64, runs: u32) -> Vec<f64> {
+    (0..runs)
+        .map(|r| level + 0.005 * f64::from(r) / f64::from(runs))
+        .collect()
+}
+
+fn claim_of(summary: &ExperimentSummary, family: &str, id: &str) -> Claim {
     claims(summary)
         .into_iter()
         .find(|c| c.id == id && c.family == family)
         .unwrap_or_else(|| panic!("no claim {family}/{id}"))
-        .verdict
 }
 
-/// Sets the per-run values of one measure of one configuration to `level` + the jitter.
-fn set(s: &mut ExperimentSummary, m: u32, measure: &Measure, level: f64) {
-    let cell = s
-        .cells
-        .iter_mut()
-        .find(|c| c.subnodes == F(m) && &c.measure == measure)
-        .unwrap();
-    cell.values = (0..10).map(|r| level + 0.001 * r as f64).collect();
+fn verdict_of(summary: &ExperimentSummary, family: &str, id: &str) -> Verdict {
+    claim_of(summary, family, id).verdict
+}
+
+/// Sets the per-run values of one measure of the configurations `ms` to `level` + the jitter.
+fn set(s: &mut ExperimentSummary, ms: &[u32], measure: &Measure, level: f64) {
+    let runs = s.runs;
+    for &m in ms {
+        let cell = s
+            .cells
+            .iter_mut()
+            .find(|c| c.subnodes == F(m) && &c.measure == measure)
+            .unwrap();
+        cell.values = jittered(level, runs);
+    }
 }
 
 #[test]
 fn runs_that_bear_a_claim_out_by_a_wide_margin_support_it() {
-    let summary = synthetic();
+    let summary = synthetic(10);
     let all = claims(&summary);
+    let count = |family: &str| all.iter().filter(|c| c.family == family).count();
+    // The four claims on fault-free rows and training are the paper order's only.
     assert_eq!(
-        all.len(),
-        10 + 10 + 1,
-        "two orders of the paper's claims and the unseen one"
+        (count("paper"), count("matched"), count("unseen")),
+        (10, 6, 1)
     );
     for claim in &all {
+        let t = claim.test.as_ref().expect("every configuration ran");
         assert_eq!(
             claim.verdict,
             Verdict::Supported,
-            "{}/{}: {}",
+            "{}/{}: {t:?}",
             claim.family,
-            claim.id,
-            claim.ours
+            claim.id
         );
+        assert_eq!((t.a12, t.a12_ci), (1.0, (1.0, 1.0)), "{}", claim.id);
+        assert_eq!(t.power, 1.0, "{}", claim.id);
+        assert!(t.runs_for_power.is_some_and(|n| n <= 10), "{}", claim.id);
+        // Holm's first step over the family's claims is the power's level.
+        let m = if claim.family == "paper" {
+            10.0
+        } else {
+            count(&claim.family) as f64
+        };
+        assert_eq!(t.power_level, 0.05 / m, "{}", claim.id);
         assert!(claim.cells.iter().all(|c| c.a12 == 1.0), "{}", claim.id);
+        assert!(claim.by_configuration.iter().all(|c| c.a12 == 1.0));
     }
+    // A pooled group is compared configuration by configuration too.
+    let pooled = claim_of(&summary, "paper", "gnprl-beats-sgnp-sim1");
+    assert_eq!(pooled.higher, "GNP-RL 2–5sub pooled");
+    assert_eq!(pooled.test.as_ref().unwrap().runs_higher, 40);
+    assert_eq!(pooled.by_configuration.len(), 4);
 }
 
-/// Each claim flips to "not significant" when its runs tie and to "contradicted" when they
-/// reverse; the other fault order's verdicts do not move.
-#[test]
-fn each_verdict_flips_among_supported_not_significant_and_contradicted() {
+type Edit = Box<dyn Fn(&mut ExperimentSummary)>;
+
+/// `(family, claim, the edit that makes its groups alike, the edit that reverses it)`.
+fn verdict_cases() -> Vec<(&'static str, &'static str, Edit, Edit)> {
     let table = |test, row| Measure::table(test, FaultOrder::Paper, row);
+    let matched = |row| Measure::table("sim1", FaultOrder::Matched, row);
     let train = || Measure::new(TRAINING, "train", FaultOrder::Paper, TestMode::Learning, 0);
     let unseen = || Measure::new("u", "clean", FaultOrder::Paper, TestMode::Learning, 0);
-    // (family, claim, the edit that ties it, the edit that reverses it)
-    type Edit = Box<dyn Fn(&mut ExperimentSummary)>;
-    let cases: Vec<(&str, &str, Edit, Edit)> = vec![
+    vec![
         (
             "paper",
             "sgnp-best-no-fault-sim1",
-            Box::new(move |s| set(s, 1, &table("sim1", 0), 0.5)),
-            Box::new(move |s| set(s, 1, &table("sim1", 0), 0.2)),
-        ),
-        (
-            "paper",
-            "sgnp-best-no-fault-sim2",
-            Box::new(move |s| set(s, 1, &table("sim2", 0), 0.5)),
-            Box::new(move |s| set(s, 1, &table("sim2", 0), 0.2)),
+            Box::new(move |s| set(s, &[1, 2, 3, 4, 5], &table("sim1", 0), 0.5)),
+            Box::new(move |s| set(s, &[1], &table("sim1", 0), 0.2)),
         ),
         (
             "paper",
             "training-2-3-beat-sgnp",
-            Box::new(move |s| {
-                set(s, 2, &train(), 0.8);
-                set(s, 3, &train(), 0.8)
-            }),
-            Box::new(move |s| set(s, 1, &train(), 0.95)),
-        ),
-        (
-            "paper",
-            "training-4-5-below-sgnp",
-            Box::new(move |s| {
-                set(s, 4, &train(), 0.8);
-                set(s, 5, &train(), 0.8)
-            }),
-            Box::new(move |s| set(s, 1, &train(), 0.6)),
+            Box::new(move |s| set(s, &[1, 2, 3], &train(), 0.8)),
+            Box::new(move |s| set(s, &[1], &train(), 0.95)),
         ),
         (
             "paper",
             "four-subnodes-best-5-faults-sim1",
-            Box::new(move |s| {
-                set(s, 4, &table("sim1", 5), 0.46);
-                set(s, 5, &table("sim1", 5), 0.46)
-            }),
-            Box::new(move |s| set(s, 4, &table("sim1", 5), 0.05)),
+            Box::new(move |s| set(s, &[1, 2, 3, 4, 5], &table("sim1", 5), 0.46)),
+            Box::new(move |s| set(s, &[4], &table("sim1", 5), 0.05)),
         ),
         (
             "paper",
             "gnprl-beats-sgnp-sim2",
             Box::new(move |s| {
                 for r in 1..6 {
-                    set(s, 1, &table("sim2", r), 0.45)
+                    set(s, &[1, 2, 3], &table("sim2", r), 0.45)
                 }
             }),
             Box::new(move |s| {
                 for r in 1..6 {
-                    set(s, 1, &table("sim2", r), 0.95)
+                    set(s, &[1], &table("sim2", r), 0.95)
                 }
             }),
         ),
         (
+            "matched",
+            "gnprl-degrades-gracefully",
+            Box::new(move |s| {
+                set(s, &[1, 2, 3, 4, 5], &matched(0), 0.5);
+                set(s, &[1, 2, 3, 4, 5], &matched(5), 0.4);
+            }),
+            Box::new(move |s| set(s, &[1], &matched(5), 0.9)),
+        ),
+        (
             "unseen",
             "unseen-arenas-keep-reward",
-            Box::new(move |s| set(s, 1, &unseen(), 0.6)),
-            Box::new(move |s| set(s, 1, &unseen(), 0.79)),
+            Box::new(move |s| set(s, &[1], &unseen(), 0.6)),
+            Box::new(move |s| set(s, &[1], &unseen(), 0.79)),
         ),
-    ];
-    for (family, id, tie, reverse) in cases {
-        let mut s = synthetic();
-        tie(&mut s);
-        assert_eq!(
-            verdict_of(&s, family, id),
-            Verdict::NotSignificant,
-            "{id} tied"
-        );
-        if family == "paper" && !id.starts_with("training") {
-            // An edit of the paper order's tables leaves the matched order's claim alone.
+    ]
+}
+
+/// Alike groups are *inconclusive* with 10 runs (the A12 interval is wide) and *no meaningful
+/// effect* with 80 (it is narrow, around 0.5); reversed groups are *contradicted*. The other
+/// families' verdicts do not move.
+#[test]
+fn synthetic_runs_reach_each_of_the_four_verdicts() {
+    for (family, id, alike, reverse) in verdict_cases() {
+        let mut s = synthetic(10);
+        alike(&mut s);
+        let claim = claim_of(&s, family, id);
+        let t = claim.test.as_ref().unwrap();
+        assert_eq!(claim.verdict, Verdict::Inconclusive, "{id} alike: {t:?}");
+        assert!(t.a12_ci.0 < 0.36 || t.a12_ci.1 > 0.64, "{id}: {t:?}");
+        assert!(t.power < 0.5, "{id}: {t:?}");
+        if family == "paper" && !id.starts_with("training") && !id.contains("no-fault") {
             assert_eq!(
                 verdict_of(&s, "matched", id),
                 Verdict::Supported,
                 "{id} in matched"
             );
         }
-        let mut s = synthetic();
-        reverse(&mut s);
+        let mut s = synthetic(150);
+        alike(&mut s);
+        let claim = claim_of(&s, family, id);
+        let t = claim.test.as_ref().unwrap();
         assert_eq!(
-            verdict_of(&s, family, id),
-            Verdict::Contradicted,
-            "{id} reversed"
+            claim.verdict,
+            Verdict::NoMeaningfulEffect,
+            "{id} alike, 150 runs: {t:?}"
         );
+        assert!(0.36 <= t.a12_ci.0 && t.a12_ci.1 <= 0.64, "{id}: {t:?}");
+        let mut s = synthetic(10);
+        reverse(&mut s);
+        let claim = claim_of(&s, family, id);
+        assert_eq!(claim.verdict, Verdict::Contradicted, "{id} reversed");
+        let t = claim.test.as_ref().unwrap();
+        assert!(t.a12 < 0.5 && !t.power_along_paper, "{id}: {t:?}");
     }
-    // A claim over many cells is summarised cell by cell.
-    let mut s = synthetic();
-    set(&mut s, 2, &table("sim1", 3), 0.1);
-    let claim = claims(&s)
-        .into_iter()
-        .find(|c| c.family == "paper" && c.id == "gnprl-beats-sgnp-sim1")
-        .unwrap();
-    assert_eq!(
-        (claim.supported(), claim.contradicted(), claim.cells.len()),
-        (19, 0, 20)
-    );
-    assert_eq!(claim.verdict, Verdict::NotSignificant);
-    assert!(
-        claim.ours.starts_with("19 of 20 supported, 0 contradicted"),
-        "{}",
-        claim.ours
-    );
+}
+
+/// An effect too small for the runs at hand: significant at 40 runs, not at 10, and the power
+/// estimate of the 10 says how many would do.
+#[test]
+fn the_runs_for_80_percent_power_find_a_small_effect() {
+    let row5 = Measure::table("sim1", FaultOrder::Paper, 5);
+    // GNP-RL 4sub's runs at row 5 spread as the others', a third of them a little higher
+    // (A12 about 0.65).
+    let shift = |s: &mut ExperimentSummary| {
+        let runs = s.runs as usize;
+        set(s, &[1, 2, 3, 5], &row5, 0.46);
+        let cell = s
+            .cells
+            .iter_mut()
+            .find(|c| c.subnodes == F(4) && c.measure == row5)
+            .unwrap();
+        cell.values = (0..runs)
+            .map(|r| {
+                0.46 + 0.005 * ((r * 7919) % runs) as f64 / runs as f64
+                    + if r % 3 == 0 { 0.002 } else { 0.0 }
+            })
+            .collect();
+    };
+    let mut few = synthetic(10);
+    shift(&mut few);
+    let small = claim_of(&few, "paper", "four-subnodes-best-5-faults-sim1");
+    let t = small.test.as_ref().unwrap();
+    assert_eq!(small.verdict, Verdict::Inconclusive, "{t:?}");
+    let needed = t.runs_for_power.expect("within the grid");
+    assert!(needed > 10, "{t:?}");
+    let mut many = synthetic(needed);
+    shift(&mut many);
+    let claim = claim_of(&many, "paper", "four-subnodes-best-5-faults-sim1");
+    assert_eq!(claim.verdict, Verdict::Supported, "{:?}", claim.test);
 }
 
 #[test]
 fn claims_needing_a_missing_configuration_are_not_tested() {
-    let mut summary = synthetic();
+    let mut summary = synthetic(10);
     summary.configs.retain(|c| c.subnodes != F(4));
     summary.cells.retain(|c| c.subnodes != F(4));
-    assert_eq!(
-        verdict_of(&summary, "paper", "four-subnodes-best-5-faults-sim1"),
-        Verdict::NotTested
-    );
-    assert_eq!(
-        verdict_of(&summary, "paper", "gnprl-beats-sgnp-sim1"),
-        Verdict::NotTested
-    );
-    assert_eq!(
-        verdict_of(&summary, "paper", "sgnp-best-no-fault-sim1"),
-        Verdict::NotTested
-    );
+    for id in [
+        "four-subnodes-best-5-faults-sim1",
+        "gnprl-beats-sgnp-sim1",
+        "sgnp-best-no-fault-sim1",
+    ] {
+        let claim = claim_of(&summary, "paper", id);
+        assert_eq!(claim.verdict, Verdict::NotTested, "{id}");
+        assert!(claim.test.is_none());
+    }
     assert_eq!(
         verdict_of(&summary, "paper", "training-2-3-beat-sgnp"),
         Verdict::Supported

@@ -1,13 +1,17 @@
-//! Line charts: [`LineChart`] drawn alone ([`line_chart`]) or as a grid of panels ([`panels`]).
+//! Line charts: [`LineChart`] drawn alone ([`line_chart`]) or as a grid of panels ([`panels`]); and
+//! interval charts ([`IntervalChart`], [`interval_chart`]), which share their marker labels and
+//! window helpers.
 //!
 //! Invariants: series `i` is drawn in [`palette_color`](crate::palette_color)`(i)`; everything is
-//! clipped to the plotting area (a fixed `y_range` never lets a curve run over the axes); the legend
-//! goes into the corner the curves cross least.
+//! clipped to the plotting area (a fixed `y_range` never lets a curve run over the axes); a line
+//! chart's legend goes into the corner the curves cross least, an interval chart's below the frame.
 //!
 //! # Files
 //! - `mod.rs`: [`Series`], [`LineChart`], [`line_chart`], [`panels`] and the two pictures they
 //!   render (one chart filling the picture, a grid of charts under a title).
 //! - `draw.rs`: one chart drawn into an area: title, axes, bands, marker lines, curves, legend.
+//! - `interval.rs`: [`IntervalChart`] and [`interval_chart`]: rows of points with whiskers, its
+//!   own layout (label column, legend below the frame) and drawing.
 //! - `markers.rs`: the labels of the vertical markers, stacked in rows above the frame.
 //! - `window.rs`: the data window and what is cut to it: finite points, bands, the legend's
 //!   corner, polyline and polygon clipping.
@@ -23,10 +27,12 @@ use crate::output::{DrawResult, Picture, render};
 use crate::style::{Sizes, anchored, text};
 
 mod draw;
+mod interval;
 mod markers;
 mod window;
 
 use draw::draw_chart;
+pub use interval::{Interval, IntervalChart, IntervalSeries, interval_chart};
 
 /// One named curve: `(x, y)` points in increasing x order. Non-finite points are skipped.
 #[derive(Clone, Debug, Default, PartialEq)]

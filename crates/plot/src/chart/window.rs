@@ -100,7 +100,7 @@ pub(super) fn view(
 }
 
 /// `(min, max)` of `values`, `None` if there are none.
-fn span(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+pub(super) fn span(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     values.fold(None, |acc, v| match acc {
         None => Some((v, v)),
         Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
@@ -109,7 +109,7 @@ fn span(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
 
 /// `lo..hi` grown by `margin` of its length on each side; a single value becomes a unit-wide range
 /// around it (or ±10 % of it).
-fn widen(lo: f64, hi: f64, margin: f64) -> (f64, f64) {
+pub(super) fn widen(lo: f64, hi: f64, margin: f64) -> (f64, f64) {
     if hi > lo {
         let m = (hi - lo) * margin;
         (lo - m, hi + m)

@@ -28,7 +28,7 @@ use std::path::Path;
 use ab_glyph::{Font as _, ScaleFont as _};
 
 use crate::PlotError;
-use crate::font::font;
+use crate::font::{advance, font};
 use crate::output::render_own_svg;
 
 pub use svg::diagram_svg;
@@ -155,22 +155,9 @@ fn glyph_scale(size: f64) -> f64 {
 /// kerning included: how wide both formats draw it (an SVG viewer without DejaVu Sans
 /// substitutes a similar font).
 pub fn text_width(text: &str, size: f64) -> f64 {
-    let Some(font) = font() else {
-        // Cannot happen with the shipped font; a generous estimate keeps layouts usable.
-        return text.chars().count() as f64 * size * 0.65;
-    };
-    let scaled = font.as_scaled(glyph_scale(size) as f32);
-    let mut width = 0.0f32;
-    let mut previous = None;
-    for c in text.chars() {
-        let id = scaled.glyph_id(c);
-        if let Some(prev) = previous {
-            width += scaled.kern(prev, id);
-        }
-        width += scaled.h_advance(id);
-        previous = Some(id);
-    }
-    f64::from(width)
+    // Without the font (cannot happen with the shipped one) a generous estimate keeps layouts
+    // usable.
+    advance(text, glyph_scale(size)).unwrap_or(text.chars().count() as f64 * size * 0.65)
 }
 
 /// The height of the embedded font's capital letters at a font size of `size` pixels.

@@ -18,6 +18,7 @@ mod holm;
 mod mann_whitney;
 mod mean_sd;
 mod normal;
+mod power;
 
 /// Asserts `|got − want| ≤ rel · |want|`; `rel = 0` demands the same number (and NaN matches NaN).
 pub fn assert_close(got: f64, want: f64, rel: f64, what: &str) {

@@ -1,8 +1,8 @@
 //! The claims beyond the paper: that GNP-RL keeps more of its reward than SGNP in arenas no
 //! training saw (Simulation III), and the adaptive configuration's goals.
 
-use super::paper::{kept_share, others, pairs, row_values};
-use super::{Draft, SGNP};
+use super::paper::{Spec, draft, kept_share, others, pairs, row_values};
+use super::{Draft, Group, SGNP};
 use crate::config::Subnodes;
 use crate::faults::FaultOrder;
 use crate::paper::study::{Measure, TRAINING};
@@ -22,23 +22,30 @@ pub(crate) fn kept_in_unseen(s: &ExperimentSummary, m: Subnodes) -> Vec<f64> {
 }
 
 pub(super) fn unseen_claim(s: &ExperimentSummary) -> Draft {
-    Draft {
-        id: "unseen-arenas-keep-reward".into(),
-        statement: format!(
-            "GNP-RL keeps more of its training-arena reward in unseen arenas than SGNP (no fault; {})",
-            s.unseen.join(", ")
-        ),
-        paper: "beyond the paper (its subject, environment change, is not tested there)".into(),
-        cells: pairs(
-            s,
-            &others(SGNP)
-                .into_iter()
-                .map(|m| (m, SGNP, ", share kept".to_string()))
-                .collect::<Vec<_>>(),
-            &|m| kept_in_unseen(s, m),
-        ),
-        beyond_paper: false,
-    }
+    draft(
+        s,
+        Spec {
+            id: "unseen-arenas-keep-reward".into(),
+            statement: format!(
+                "GNP-RL keeps more of its training-arena reward in unseen arenas than SGNP (no fault; {})",
+                s.unseen.join(", ")
+            ),
+            statistic:
+                "fault-free reward in the unseen arenas (their mean) / in the training arena".into(),
+            paper: "beyond the paper (its subject, environment change, is not tested there)".into(),
+            higher: &Subnodes::PAPER[1..],
+            lower: &[SGNP],
+            values: &|m| kept_in_unseen(s, m),
+            cells: pairs(
+                s,
+                &others(SGNP)
+                    .into_iter()
+                    .map(|m| (m, SGNP, ", share kept".to_string()))
+                    .collect::<Vec<_>>(),
+                &|m| kept_in_unseen(s, m),
+            ),
+        },
+    )
 }
 
 /// The adaptive configuration against the best fixed one (by mean) in a table row: with faults
@@ -61,25 +68,37 @@ fn adaptive_goal(
             mean(a).total_cmp(&mean(b))
         });
     let situation = faulty_label(row).to_lowercase();
-    let cells = best.map(|b| {
+    let lower_label = match best {
+        Some(b) if tolerance > 0.0 => {
+            format!("{:.0}% of {}", (1.0 - tolerance) * 100.0, b.column_name())
+        }
+        Some(b) => b.column_name(),
+        None => "the best fixed number of subnodes".into(),
+    };
+    let adaptive = row_values(s, Subnodes::Adaptive, test, FaultOrder::Paper, row);
+    let groups = best.filter(|_| !adaptive.is_empty()).map(|b| {
         let lower: Vec<f64> = row_values(s, b, test, FaultOrder::Paper, row)
             .iter()
             .map(|v| v * (1.0 - tolerance))
             .collect();
-        vec![(
-            if tolerance > 0.0 {
-                format!(
-                    "GNP-RL adaptive > {:.0}% of {}, {situation}",
-                    (1.0 - tolerance) * 100.0,
-                    b.column_name()
-                )
-            } else {
-                format!("GNP-RL adaptive > {}, {situation}", b.column_name())
+        (
+            Group {
+                label: Subnodes::Adaptive.column_name(),
+                members: vec![(Subnodes::Adaptive, adaptive.clone())],
             },
+            Group {
+                label: lower_label.clone(),
+                members: vec![(b, lower)],
+            },
+        )
+    });
+    let cells = groups.as_ref().map(|(h, l)| {
+        vec![(
+            format!("{} > {}, {situation}", h.label, l.label),
             Subnodes::Adaptive,
-            b,
-            row_values(s, Subnodes::Adaptive, test, FaultOrder::Paper, row),
-            lower,
+            l.members[0].0,
+            h.members[0].1.clone(),
+            l.members[0].1.clone(),
         )]
     });
     Draft {
@@ -96,7 +115,10 @@ fn adaptive_goal(
                 sim.title()
             )
         },
+        statistic: format!("reward with {situation} (row {row})"),
         paper: "goal beyond the paper".into(),
+        groups,
+        labels: (Subnodes::Adaptive.column_name(), lower_label),
         cells,
         beyond_paper: true,
     }

@@ -1,6 +1,10 @@
-//! The paper's claims in one fault order, as cells to test (docs/MODEL.md, "The claims").
+//! The paper's claims in one fault order, each with its per-run statistic and groups, and the
+//! table cells it speaks of (docs/MODEL.md, "The claims").
+//!
+//! The four claims on fault-free rows and on training read the same runs in every order; they
+//! are claims of the paper order only (a claim shared by the orders is decided once).
 
-use super::{CellValues, Draft, SGNP};
+use super::{CellValues, Draft, Group, SGNP, group_label};
 use crate::config::Subnodes;
 use crate::faults::FaultOrder;
 use crate::paper::published::{self, PAPER_TABLE3};
@@ -83,7 +87,55 @@ pub(super) fn others(of: Subnodes) -> Vec<Subnodes> {
     Subnodes::PAPER.into_iter().filter(|&m| m != of).collect()
 }
 
-/// The paper's ten claims in one fault order.
+/// The mean over rows `from..=to` of a test's table, per run.
+fn rows_mean(
+    s: &ExperimentSummary,
+    m: Subnodes,
+    test: &str,
+    order: FaultOrder,
+    rows: std::ops::RangeInclusive<usize>,
+) -> Vec<f64> {
+    let columns: Vec<Vec<f64>> = rows.map(|r| row_values(s, m, test, order, r)).collect();
+    let runs = columns.iter().map(Vec::len).min().unwrap_or(0);
+    (0..runs)
+        .map(|r| columns.iter().map(|c| c[r]).sum::<f64>() / columns.len() as f64)
+        .collect()
+}
+
+/// A claim over two groups, with its statistic and cells.
+pub(super) struct Spec<'a> {
+    pub(super) id: String,
+    pub(super) statement: String,
+    pub(super) statistic: String,
+    pub(super) paper: String,
+    pub(super) higher: &'a [Subnodes],
+    pub(super) lower: &'a [Subnodes],
+    pub(super) values: &'a dyn Fn(Subnodes) -> Vec<f64>,
+    pub(super) cells: Option<Vec<CellValues>>,
+}
+
+pub(super) fn draft(s: &ExperimentSummary, spec: Spec) -> Draft {
+    let labels = (group_label(spec.higher), group_label(spec.lower));
+    let groups = Group::of(s, labels.0.clone(), spec.higher, spec.values).zip(Group::of(
+        s,
+        labels.1.clone(),
+        spec.lower,
+        spec.values,
+    ));
+    Draft {
+        id: spec.id,
+        statement: spec.statement,
+        statistic: spec.statistic,
+        paper: spec.paper,
+        groups,
+        labels,
+        cells: spec.cells,
+        beyond_paper: false,
+    }
+}
+
+/// The paper's claims in one fault order: all ten in the paper's, the six that depend on the
+/// order in any other.
 pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
     let o = order;
     let suffix = if o.is_paper() {
@@ -91,27 +143,42 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
     } else {
         format!(", fault order {o}")
     };
+    let gnprl = &Subnodes::PAPER[1..];
+    let sgnp = &[SGNP][..];
+    let fixed = |m: u32| Subnodes::Fixed(m);
     let mut drafts = Vec::new();
-    for (sim, test, table) in [
-        (&Scenario::Sim1, "sim1", published::table(&Scenario::Sim1)),
-        (&Scenario::Sim2, "sim2", published::table(&Scenario::Sim2)),
-    ] {
-        let table = table.expect("Simulation I and II are published");
-        let cells = pairs(
-            s,
-            &others(SGNP)
-                .into_iter()
-                .map(|m| (SGNP, m, String::new()))
-                .collect::<Vec<_>>(),
-            &|m| row_values(s, m, test, o, 0),
-        );
-        drafts.push(Draft {
-            id: format!("sgnp-best-no-fault-{test}"),
-            statement: format!("SGNP is best with no faulty sensor ({})", sim.title()),
-            paper: paper_list(table, 0),
-            cells,
-            beyond_paper: false,
-        });
+    if o.is_paper() {
+        for (sim, test, table) in [
+            (&Scenario::Sim1, "sim1", published::table(&Scenario::Sim1)),
+            (&Scenario::Sim2, "sim2", published::table(&Scenario::Sim2)),
+        ] {
+            let table = table.expect("Simulation I and II are published");
+            let cells = pairs(
+                s,
+                &others(SGNP)
+                    .into_iter()
+                    .map(|m| (SGNP, m, String::new()))
+                    .collect::<Vec<_>>(),
+                &|m| row_values(s, m, test, o, 0),
+            );
+            drafts.push(draft(
+                s,
+                Spec {
+                    id: format!("sgnp-best-no-fault-{test}"),
+                    statement: format!("SGNP is best with no faulty sensor ({})", sim.title()),
+                    statistic: if test == "sim1" {
+                        "reward with no faulty sensor (row 0)".into()
+                    } else {
+                        "reward of the fault-free first half (row 0)".into()
+                    },
+                    paper: paper_list(table, 0),
+                    higher: sgnp,
+                    lower: gnprl,
+                    values: &|m| row_values(s, m, test, o, 0),
+                    cells,
+                },
+            ));
+        }
     }
     let pct = |table: &[[f64; 5]; 6], k: usize, f: fn(f64, f64) -> f64| {
         Subnodes::PAPER
@@ -127,19 +194,28 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    drafts.push(Draft {
-        id: "sgnp-falls-steeply".into(),
-        statement: format!(
-            "SGNP falls steeply after the first fault: its relative drop from 0 to 1 faulty sensor is the largest (Simulation I{suffix})"
-        ),
-        paper: format!("drop {}", pct(&PAPER_TABLE3, 1, drop_share)),
-        cells: pairs(
-            s,
-            &others(SGNP).into_iter().map(|m| (SGNP, m, ", drop".to_string())).collect::<Vec<_>>(),
-            &|m| derived(s, m, o, 1, drop_share),
-        ),
-        beyond_paper: false,
-    });
+    drafts.push(draft(
+        s,
+        Spec {
+            id: "sgnp-falls-steeply".into(),
+            statement: format!(
+                "SGNP falls steeply after the first fault: its relative drop from 0 to 1 faulty sensor is the largest (Simulation I{suffix})"
+            ),
+            statistic: "relative drop from 0 to 1 faulty sensor, (row 0 − row 1) / row 0".into(),
+            paper: format!("drop {}", pct(&PAPER_TABLE3, 1, drop_share)),
+            higher: sgnp,
+            lower: gnprl,
+            values: &|m| derived(s, m, o, 1, drop_share),
+            cells: pairs(
+                s,
+                &others(SGNP)
+                    .into_iter()
+                    .map(|m| (SGNP, m, ", drop".to_string()))
+                    .collect::<Vec<_>>(),
+                &|m| derived(s, m, o, 1, drop_share),
+            ),
+        },
+    ));
     for (test, sim, with) in [
         ("sim1", Scenario::Sim1, &Subnodes::PAPER[1..]),
         ("sim2", Scenario::Sim2, &Subnodes::PAPER[1..3]),
@@ -181,77 +257,114 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
                 published::value(table, row, h) > published::value(table, row, l)
             })
             .count();
-        drafts.push(Draft {
-            id: format!("gnprl-beats-sgnp-{test}"),
-            statement: format!(
-                "{names} beat SGNP once sensors fail, 1 to 5 faulty sensors ({}{suffix})",
-                sim.title()
-            ),
-            paper: format!("higher in {paper_wins} of {} cells", list.len()),
-            cells,
-            beyond_paper: false,
-        });
+        drafts.push(draft(
+            s,
+            Spec {
+                id: format!("gnprl-beats-sgnp-{test}"),
+                statement: format!(
+                    "{names} beat SGNP once sensors fail, 1 to 5 faulty sensors ({}{suffix})",
+                    sim.title()
+                ),
+                statistic: "mean reward over the rows of 1 to 5 faulty sensors".into(),
+                paper: format!("higher in {paper_wins} of {} cells", list.len()),
+                higher: with,
+                lower: sgnp,
+                values: &|m| rows_mean(s, m, test, o, 1..=5),
+                cells,
+            },
+        ));
     }
-    drafts.push(Draft {
-        id: "gnprl-degrades-gracefully".into(),
-        statement: format!(
-            "Every GNP-RL degrades more gracefully than SGNP: it keeps a larger share of its no-fault reward with 5 faulty sensors (Simulation I{suffix})"
-        ),
-        paper: format!("kept {}", pct(&PAPER_TABLE3, 5, kept_share)),
-        cells: pairs(
-            s,
-            &others(SGNP).into_iter().map(|m| (m, SGNP, ", share kept".to_string())).collect::<Vec<_>>(),
-            &|m| derived(s, m, o, 5, kept_share),
-        ),
-        beyond_paper: false,
-    });
-    let fixed = |m: u32| Subnodes::Fixed(m);
-    drafts.push(Draft {
-        id: "training-2-3-beat-sgnp".into(),
-        statement: "In training, GNP-RL 2sub and GNP-RL 3sub reach a higher final fitness than SGNP (Fig. 8)".into(),
-        paper: "stated in §3.4; Fig. 8's values are not in the available text".into(),
-        cells: pairs(
-            s,
-            &[(fixed(2), SGNP, ", final fitness".into()), (fixed(3), SGNP, ", final fitness".into())],
-            &|m| final_best(s, m),
-        ),
-        beyond_paper: false,
-    });
-    drafts.push(Draft {
-        id: "training-4-5-below-sgnp".into(),
-        statement:
-            "In training, GNP-RL 4sub and GNP-RL 5sub learn more slowly and end below SGNP (Fig. 8)"
-                .into(),
-        paper: "stated in §3.4; Fig. 8's values are not in the available text".into(),
-        cells: pairs(
-            s,
-            &[
-                (SGNP, fixed(4), ", final fitness".into()),
-                (SGNP, fixed(5), ", final fitness".into()),
-            ],
-            &|m| final_best(s, m),
-        ),
-        beyond_paper: false,
-    });
-    for (test, sim) in [("sim1", Scenario::Sim1), ("sim2", Scenario::Sim2)] {
-        let table = published::table(&sim).expect("published");
-        drafts.push(Draft {
-            id: format!("four-subnodes-best-5-faults-{test}"),
+    drafts.push(draft(
+        s,
+        Spec {
+            id: "gnprl-degrades-gracefully".into(),
             statement: format!(
-                "GNP-RL with 4 subnodes holds up best with 5 faulty sensors ({}{suffix})",
-                sim.title()
+                "Every GNP-RL degrades more gracefully than SGNP: it keeps a larger share of its no-fault reward with 5 faulty sensors (Simulation I{suffix})"
             ),
-            paper: paper_list(table, 5),
+            statistic: "share kept at 5 faulty sensors, row 5 / row 0".into(),
+            paper: format!("kept {}", pct(&PAPER_TABLE3, 5, kept_share)),
+            higher: gnprl,
+            lower: sgnp,
+            values: &|m| derived(s, m, o, 5, kept_share),
             cells: pairs(
                 s,
-                &others(fixed(4))
+                &others(SGNP)
                     .into_iter()
-                    .map(|m| (fixed(4), m, String::new()))
+                    .map(|m| (m, SGNP, ", share kept".to_string()))
                     .collect::<Vec<_>>(),
-                &|m| row_values(s, m, test, o, 5),
+                &|m| derived(s, m, o, 5, kept_share),
             ),
-            beyond_paper: false,
-        });
+        },
+    ));
+    if o.is_paper() {
+        let two_three = [fixed(2), fixed(3)];
+        let four_five = [fixed(4), fixed(5)];
+        drafts.push(draft(
+            s,
+            Spec {
+                id: "training-2-3-beat-sgnp".into(),
+                statement: "In training, GNP-RL 2sub and GNP-RL 3sub reach a higher final fitness than SGNP (Fig. 8)".into(),
+                statistic: "best fitness of the last generation".into(),
+                paper: "stated in §3.4; Fig. 8's values are not in the available text".into(),
+                higher: &two_three,
+                lower: sgnp,
+                values: &|m| final_best(s, m),
+                cells: pairs(
+                    s,
+                    &[(fixed(2), SGNP, ", final fitness".into()), (fixed(3), SGNP, ", final fitness".into())],
+                    &|m| final_best(s, m),
+                ),
+            },
+        ));
+        drafts.push(draft(
+            s,
+            Spec {
+                id: "training-4-5-below-sgnp".into(),
+                statement:
+                    "In training, GNP-RL 4sub and GNP-RL 5sub learn more slowly and end below SGNP (Fig. 8)"
+                        .into(),
+                statistic: "best fitness of the last generation".into(),
+                paper: "stated in §3.4; Fig. 8's values are not in the available text".into(),
+                higher: sgnp,
+                lower: &four_five,
+                values: &|m| final_best(s, m),
+                cells: pairs(
+                    s,
+                    &[
+                        (SGNP, fixed(4), ", final fitness".into()),
+                        (SGNP, fixed(5), ", final fitness".into()),
+                    ],
+                    &|m| final_best(s, m),
+                ),
+            },
+        ));
+    }
+    let rest = others(fixed(4));
+    for (test, sim) in [("sim1", Scenario::Sim1), ("sim2", Scenario::Sim2)] {
+        let table = published::table(&sim).expect("published");
+        drafts.push(draft(
+            s,
+            Spec {
+                id: format!("four-subnodes-best-5-faults-{test}"),
+                statement: format!(
+                    "GNP-RL with 4 subnodes holds up best with 5 faulty sensors ({}{suffix})",
+                    sim.title()
+                ),
+                statistic: "reward with 5 faulty sensors (row 5)".into(),
+                paper: paper_list(table, 5),
+                higher: &[fixed(4)],
+                lower: &rest,
+                values: &|m| row_values(s, m, test, o, 5),
+                cells: pairs(
+                    s,
+                    &others(fixed(4))
+                        .into_iter()
+                        .map(|m| (fixed(4), m, String::new()))
+                        .collect::<Vec<_>>(),
+                    &|m| row_values(s, m, test, o, 5),
+                ),
+            },
+        ));
     }
     drafts
 }

@@ -8,7 +8,10 @@
 
 mod sections;
 
-use super::claims::{ALPHA, Claim, Verdict, claims};
+use super::claims::{
+    A12_RESAMPLES, ALPHA, Claim, NO_EFFECT_BAND, POWER_GRID, POWER_SIMULATIONS, POWER_TARGET,
+    Pairwise, Verdict, claims,
+};
 use super::csv;
 use super::published;
 use super::reproduce::Reproduction;
@@ -137,33 +140,127 @@ pub(super) fn table4(summary: &ExperimentSummary, order: FaultOrder) -> String {
     )
 }
 
-/// A family's verdicts in one line: `k of n claims supported, j contradicted, r not significant`.
+/// A family's verdicts in one line: `k of n supported, j contradicted, e no meaningful effect,
+/// i inconclusive` (and the claims not tested, if any).
 pub fn family_line(claims: &[&Claim]) -> String {
     let count = |v: Verdict| claims.iter().filter(|c| c.verdict == v).count();
-    let tested = claims
-        .iter()
-        .filter(|c| c.verdict != Verdict::NotTested)
-        .count();
-    format!(
-        "{} of {tested} supported, {} contradicted, {} not significant",
+    let tested = claims.len() - count(Verdict::NotTested);
+    let mut line = format!(
+        "{} of {tested} supported, {} contradicted, {} no meaningful effect, {} inconclusive",
         count(Verdict::Supported),
         count(Verdict::Contradicted),
-        count(Verdict::NotSignificant)
-    )
+        count(Verdict::NoMeaningfulEffect),
+        count(Verdict::Inconclusive)
+    );
+    if count(Verdict::NotTested) > 0 {
+        let _ = write!(line, "; {} not tested", count(Verdict::NotTested));
+    }
+    line
 }
 
-pub(super) fn claims_table(s: &mut String, claims: &[&Claim]) {
-    s.push_str("| Claim | Ours (cells) | Paper | Verdict |\n|---|---|---|---|\n");
+/// A p-value for a table: three significant digits, or `< 0.001`.
+fn p_text(p: f64) -> String {
+    if p < 0.001 {
+        "< 0.001".into()
+    } else {
+        format!("{p:.3}")
+    }
+}
+
+/// `0.73 [0.58, 0.86]`.
+fn a12_text(a12: f64, ci: (f64, f64)) -> String {
+    format!("{a12:.2} [{:.2}, {:.2}]", ci.0, ci.1)
+}
+
+/// The runs per configuration 80 % power needs, or beyond the grid.
+fn runs_needed_text(runs: Option<u32>) -> String {
+    match runs {
+        Some(n) => n.to_string(),
+        None => format!("> {}", POWER_GRID[POWER_GRID.len() - 1]),
+    }
+}
+
+/// The claims of a family: one row each with its statistic, groups, test and verdict.
+pub(super) fn claims_table(s: &mut String, claims: &[&Claim], runs: u32) {
+    let _ = writeln!(
+        s,
+        "| Claim | Statistic per run | Groups (higher > lower) | Means | A12 [95 % CI] | p, Holm: paper's way / against | Verdict | Power at {runs} runs | Runs for 80 % | Cells (exploratory) | Paper |\n|---|---|---|---|---|---|---|---|---|---|---|"
+    );
     for c in claims {
+        let cells = if c.cells.is_empty() {
+            "–".to_string()
+        } else {
+            format!(
+                "{} of {} supported, {} contradicted",
+                c.cells_supported(),
+                c.cells.len(),
+                c.cells_contradicted()
+            )
+        };
+        match &c.test {
+            Some(t) => {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {} > {} | {:.3} vs {:.3} | {} | {} / {} | **{}** | {:.0} %{} | {} | {cells} | {} |",
+                    c.statement,
+                    c.statistic,
+                    c.higher,
+                    c.lower,
+                    t.mean_higher,
+                    t.mean_lower,
+                    a12_text(t.a12, t.a12_ci),
+                    p_text(t.p_adjusted),
+                    p_text(t.p_against_adjusted),
+                    c.verdict.word(),
+                    t.power * 100.0,
+                    if t.power_along_paper {
+                        ""
+                    } else {
+                        " (against)"
+                    },
+                    runs_needed_text(t.runs_for_power),
+                    c.paper
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {} > {} | – | – | – | **{}** | – | – | {cells} | {} |",
+                    c.statement,
+                    c.statistic,
+                    c.higher,
+                    c.lower,
+                    c.verdict.word(),
+                    c.paper
+                );
+            }
+        }
+    }
+}
+
+/// Each pooled group's configurations on their own (exploratory), folded away.
+pub(super) fn by_configuration_table(s: &mut String, claims: &[&Claim]) {
+    let rows: Vec<(&Claim, &Pairwise)> = claims
+        .iter()
+        .flat_map(|c| c.by_configuration.iter().map(move |p| (*c, p)))
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    s.push_str("\n<details><summary>Exploratory: each configuration of a pooled group on its own</summary>\n\n| Claim | Comparison | Means | A12 [95 % CI] | p (uncorrected) |\n|---|---|---|---|---|\n");
+    for (c, p) in rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | **{}** |",
-            c.statement,
-            c.ours,
-            c.paper,
-            c.verdict.word()
+            "| {} | {} | {:.3} vs {:.3} | {} | {} |",
+            c.id,
+            p.label,
+            p.mean_higher,
+            p.mean_lower,
+            a12_text(p.a12, p.a12_ci),
+            p_text(p.p)
         );
     }
+    s.push_str("\n</details>\n");
 }
 
 /// `report.md`.
@@ -203,7 +300,11 @@ pub(super) fn report_markdown(
     }
     let _ = writeln!(
         s,
-        "\nEach claim is decided by tests, not by comparing means: per cell, a one-sided Mann-Whitney U test between the runs of the two configurations it compares (exact without ties), in the paper's direction and against it; Holm-Bonferroni over the cells of all claims of one family (one fault order); **supported** = significant at {ALPHA} after correction in the paper's direction, **contradicted** = significant the other way, **not significant** otherwise. A claim is supported when all its cells are. The effect size of every cell (Vargha-Delaney A12), its p-values and the 95 % bootstrap interval of every mean are in `claims.csv` and `cells.csv`. With {} runs per configuration the smallest one-sided p-value a cell can reach is {:.1e}.\n",
+        "\nEach claim is decided by one test declared before the runs (docs/MODEL.md, \"The claims\"): a per-run statistic, two groups of configurations (a pooled group resampled configuration by configuration), and a one-sided Mann-Whitney U test of the groups' runs, in the paper's direction and against it, with Holm-Bonferroni over the distinct claims of a family (the paper order's ten, the six that depend on the order in any other order: the four on fault-free rows and training are the same runs in every order and are decided once, in the paper order's family). Verdicts, in this order: **supported** = the paper's direction significant at {ALPHA} after correction; **contradicted** = the other direction is; **no meaningful effect** = neither, and the 95 % bootstrap interval of A12 ({A12_RESAMPLES} stratified resamples) lies inside [{:.2}, {:.2}], the effects Vargha & Delaney (2000) call negligible or small; **inconclusive** = neither, and the interval reaches beyond that band. Power is the share of {POWER_SIMULATIONS} resampled experiments (the observed runs standing for their populations) whose test is significant at {ALPHA}/m for a family of m claims, in the direction the runs point (\"against\" when that is against the paper); \"runs for {:.0} %\" is the fewest runs per configuration of {} that reach it. The cell-by-cell tests are exploratory and decide nothing. Every claim's numbers are in `claims.csv` (and each configuration of a pooled group on its own), the cells' in `claim_cells.csv`, every measure per run with the 95 % bootstrap interval of its mean in `cells.csv`; `claims.png` draws every claim's A12 and interval. With {} runs per configuration the smallest one-sided p-value two single configurations can reach is {:.1e}.\n\n![Every claim's A12](claims.png)\n",
+        NO_EFFECT_BAND.0,
+        NO_EFFECT_BAND.1,
+        POWER_TARGET * 100.0,
+        grid_text(),
         summary.runs,
         smallest_p(summary.runs as u64)
     );
@@ -223,7 +324,11 @@ pub(super) fn report_markdown(
     }
     for order in &summary.orders {
         let _ = writeln!(s, "## Claims, {}\n", order_words(*order));
-        claims_table(&mut s, &family(order.name()));
+        if !order.is_paper() {
+            s.push_str("The claims on fault-free rows and on training do not depend on the order: decided once, in the paper order's family.\n\n");
+        }
+        claims_table(&mut s, &family(order.name()), summary.runs);
+        by_configuration_table(&mut s, &family(order.name()));
         s.push('\n');
     }
     sections::unseen(&mut s, summary, &family("unseen"));
@@ -233,22 +338,23 @@ pub(super) fn report_markdown(
     if !beyond.is_empty() {
         let _ = writeln!(
             s,
-            "## Beyond the paper: the adaptive number of subnodes (docs/ADAPTIVE.md)\n\nThe paper's fault order; tested as the claims are. {}.\n\n| Goal | Ours | Verdict |\n|---|---|---|",
+            "## Beyond the paper: the adaptive number of subnodes (docs/ADAPTIVE.md)\n\nThe paper's fault order; tested as the claims are, against the fixed number of subnodes with the best mean in the row. {}.\n",
             family_line(&beyond)
         );
-        for c in beyond {
-            let _ = writeln!(
-                s,
-                "| {} | {} | **{}** |",
-                c.statement,
-                c.ours,
-                c.verdict.word()
-            );
-        }
+        claims_table(&mut s, &beyond, summary.runs);
         s.push('\n');
     }
     s.push_str("A claim is \"not tested\" when a configuration it needs was not run.\n");
     s
+}
+
+/// The runs the power estimate tries: `5, 10, …, 150`.
+fn grid_text() -> String {
+    POWER_GRID
+        .iter()
+        .map(|n| n.to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// 1 / C(2n, n): the exact one-sided p-value of two samples of n that do not overlap at all.
@@ -379,9 +485,10 @@ pub(super) fn write_all(
     )?;
     write("cells.csv", &csv::cells_csv(summary))?;
     write("claims.csv", &csv::claims_csv(&claims))?;
+    write("claim_cells.csv", &csv::claim_cells_csv(&claims))?;
     write("mechanism.csv", &csv::mechanism_csv(studies))?;
     write("study_runs.csv", &csv::study_runs_csv(studies))?;
     super::figures::write_figures(out, reproduction, summary)?;
-    super::figures::write_study_figures(out, summary)?;
+    super::figures::write_study_figures(out, summary, &claims)?;
     Ok(())
 }

@@ -47,7 +47,7 @@ pub(super) fn unseen(s: &mut String, summary: &ExperimentSummary, claims: &[&Cla
         s.push('\n');
     }
     s.push('\n');
-    claims_table(s, claims);
+    claims_table(s, claims, summary.runs);
     s.push_str("\n![Simulation III](unseen.png)\n\n");
 }
 
