@@ -28,7 +28,9 @@
 //!   [`bootstrap_a12_ci`] of A12 between two groups, each made of [`Strata`] resampled on their
 //!   own (a pooled group keeps its make-up).
 //! - [`resampled_power`], [`runs_for_power`] with a [`PowerTest`]: the power of a one-sided
-//!   Mann-Whitney test at `n` runs per stratum, estimated by resampling the observed runs.
+//!   Mann-Whitney test at `n` runs per stratum, estimated by resampling the observed runs;
+//!   [`resampled_power_each`] of a decision over several tests ([`Combine`]: every one
+//!   significant, or any one after Bonferroni).
 //! - [`normal_sf`]: the standard normal survival function.
 //!
 //! # Invariants that hold throughout
@@ -71,5 +73,5 @@ pub use mann_whitney::{
     mann_whitney_with,
 };
 pub use normal::normal_sf;
-pub use power::{PowerTest, resampled_power, runs_for_power};
+pub use power::{Combine, PowerTest, resampled_power, resampled_power_each, runs_for_power};
 pub use summary::MeanSd;

@@ -11,7 +11,11 @@
 //!    (`rng.random_range(0..len)`), and run [`crate::mann_whitney`] on the two pooled draws with
 //!    the `alternative` (draws repeat values, so the p-value is nearly always the normal
 //!    approximation's, tie-corrected).
-//! 3. The power is the share of simulations whose p-value is below `level`.
+//! 3. The power is the share of simulations whose p-value is at most `level` (significant as
+//!    [`crate::holm_significant`] counts it).
+//!
+//! [`resampled_power_each`] tests `x` against several groups in each simulation and combines
+//! the tests into one decision ([`Combine`]).
 //!
 //! [`runs_for_power`] runs this for each `n` of a grid in increasing order and returns the first
 //! that reaches the wanted power. Every `n` restarts the generator from `seed`, so each estimate
@@ -33,7 +37,7 @@ use crate::mann_whitney::{Alternative, mann_whitney};
 pub struct PowerTest {
     /// The one-sided alternative of the Mann-Whitney test (`x` against `y`).
     pub alternative: Alternative,
-    /// Significant means a p-value below this.
+    /// Significant means a p-value at most this.
     pub level: f64,
     /// Resampled experiments per estimate.
     pub simulations: usize,
@@ -52,6 +56,32 @@ pub fn resampled_power(
     n: usize,
     test: &PowerTest,
 ) -> Result<f64, StatsError> {
+    resampled_power_each(x, &[y], n, test, Combine::Every)
+}
+
+/// How the tests of `x` against several groups make one decision.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Combine {
+    /// Significant when every test is (an intersection-union test: "x beats each of them").
+    Every,
+    /// Significant when any test is at `level / k` for `k` groups (Bonferroni: "one of them
+    /// beats x", with `test.alternative` pointing that way).
+    AnyBonferroni,
+}
+
+/// The estimated power of the decision that `combine` makes from `test` of `x` against each of
+/// `ys`, with `n` runs in every stratum: each simulation draws `x`, then each group of `ys` in
+/// order, runs one test per group and decides as `combine` says. With one group both ways of
+/// combining are [`resampled_power`].
+///
+/// Errors: those of [`resampled_power`], and no groups in `ys` ([`StatsError::Empty`]).
+pub fn resampled_power_each(
+    x: Strata,
+    ys: &[Strata],
+    n: usize,
+    test: &PowerTest,
+    combine: Combine,
+) -> Result<f64, StatsError> {
     let &PowerTest {
         alternative,
         level,
@@ -59,7 +89,12 @@ pub fn resampled_power(
         seed,
     } = test;
     check_strata(x, "x")?;
-    check_strata(y, "y")?;
+    if ys.is_empty() {
+        return Err(StatsError::Empty { which: "y" });
+    }
+    for y in ys {
+        check_strata(y, "y")?;
+    }
     if n == 0 || simulations == 0 {
         return Err(StatsError::NoResamples);
     }
@@ -67,32 +102,43 @@ pub fn resampled_power(
         return Err(StatsError::InvalidAlpha(level));
     }
     let mut rng = Pcg64Mcg::seed_from_u64(seed);
-    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    let (mut xs, mut drawn) = (Vec::new(), Vec::new());
     let mut significant = 0usize;
     for _ in 0..simulations {
         resample_into(x, Some(n), &mut rng, &mut xs);
-        resample_into(y, Some(n), &mut rng, &mut ys);
-        if mann_whitney(&xs, &ys, alternative)?.p < level {
+        let mut every = true;
+        let mut any = false;
+        for y in ys {
+            resample_into(y, Some(n), &mut rng, &mut drawn);
+            let p = mann_whitney(&xs, &drawn, alternative)?.p;
+            every &= p <= level;
+            any |= p <= level / ys.len() as f64;
+        }
+        if match combine {
+            Combine::Every => every,
+            Combine::AnyBonferroni => any,
+        } {
             significant += 1;
         }
     }
     Ok(significant as f64 / simulations as f64)
 }
 
-/// The smallest `n` of `grid` (tried in increasing order) at which [`resampled_power`] reaches
+/// The smallest `n` of `grid` (tried in increasing order) at which [`resampled_power_each`] reaches
 /// `target`, with that power; `None` if no `n` of the grid does.
 pub fn runs_for_power(
     x: Strata,
-    y: Strata,
+    ys: &[Strata],
     grid: &[usize],
     target: f64,
     test: &PowerTest,
+    combine: Combine,
 ) -> Result<Option<(usize, f64)>, StatsError> {
     let mut sorted = grid.to_vec();
     sorted.sort_unstable();
     sorted.dedup();
     for n in sorted {
-        let power = resampled_power(x, y, n, test)?;
+        let power = resampled_power_each(x, ys, n, test, combine)?;
         if power >= target {
             return Ok(Some((n, power)));
         }

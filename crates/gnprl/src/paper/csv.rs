@@ -130,7 +130,7 @@ pub(super) fn cells_csv(summary: &ExperimentSummary) -> String {
 /// no verdict).
 pub(super) fn claims_csv(claims: &[Claim]) -> String {
     let mut s = String::from(
-        "family,claim,scope,comparison,statistic,runs_higher,runs_lower,mean_higher,mean_lower,a12,a12_low,a12_high,p,p_holm,p_against,p_against_holm,verdict,power,power_level,runs_for_80\n",
+        "family,claim,scope,comparison,closest,statistic,runs_higher,runs_lower,mean_higher,mean_lower,a12,a12_low,a12_high,p,p_holm,p_against,p_against_holm,verdict,power,power_level,runs_for_80\n",
     );
     for claim in claims {
         let comparison = format!("{} > {}", claim.higher, claim.lower);
@@ -138,9 +138,10 @@ pub(super) fn claims_csv(claims: &[Claim]) -> String {
             Some(t) => {
                 let _ = writeln!(
                     s,
-                    "{},{},claim,\"{comparison}\",\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                    "{},{},claim,\"{comparison}\",{},\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                     claim.family,
                     claim.id,
+                    t.closest.as_deref().unwrap_or(""),
                     claim.statistic,
                     t.runs_higher,
                     t.runs_lower,
@@ -162,7 +163,7 @@ pub(super) fn claims_csv(claims: &[Claim]) -> String {
             None => {
                 let _ = writeln!(
                     s,
-                    "{},{},claim,\"{comparison}\",\"{}\",,,,,,,,,,,,{},,,",
+                    "{},{},claim,\"{comparison}\",,\"{}\",,,,,,,,,,,,{},,,",
                     claim.family,
                     claim.id,
                     claim.statistic,
@@ -173,7 +174,7 @@ pub(super) fn claims_csv(claims: &[Claim]) -> String {
         for p in &claim.by_configuration {
             let _ = writeln!(
                 s,
-                "{},{},configuration,\"{}\",\"{}\",,,{},{},{},{},{},{},,,,,,,",
+                "{},{},configuration,\"{}\",,\"{}\",,,{},{},{},{},{},{},,,,,,,",
                 claim.family,
                 claim.id,
                 p.label,

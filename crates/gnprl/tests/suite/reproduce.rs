@@ -307,13 +307,13 @@ fn runs_that_bear_a_claim_out_by_a_wide_margin_support_it() {
         assert_eq!((t.a12, t.a12_ci), (1.0, (1.0, 1.0)), "{}", claim.id);
         assert_eq!(t.power, 1.0, "{}", claim.id);
         assert!(t.runs_for_power.is_some_and(|n| n <= 10), "{}", claim.id);
-        // Holm's first step over the family's claims is the power's level.
+        // Holm's first step over both directions of the family's claims is the power's level.
         let m = if claim.family == "paper" {
             10.0
         } else {
             count(&claim.family) as f64
         };
-        assert_eq!(t.power_level, 0.05 / m, "{}", claim.id);
+        assert_eq!(t.power_level, 0.05 / (2.0 * m), "{}", claim.id);
         assert!(claim.cells.iter().all(|c| c.a12 == 1.0), "{}", claim.id);
         assert!(claim.by_configuration.iter().all(|c| c.a12 == 1.0));
     }
@@ -322,6 +322,59 @@ fn runs_that_bear_a_claim_out_by_a_wide_margin_support_it() {
     assert_eq!(pooled.higher, "GNP-RL 2–5sub pooled");
     assert_eq!(pooled.test.as_ref().unwrap().runs_higher, 40);
     assert_eq!(pooled.by_configuration.len(), 4);
+    assert_eq!(pooled.test.as_ref().unwrap().closest, None);
+    // "Best" must hold against each configuration: the closest one is named.
+    let best = claim_of(&summary, "paper", "four-subnodes-best-5-faults-sim1");
+    assert_eq!(
+        best.lower,
+        "each of SGNP, GNP-RL 2sub, GNP-RL 3sub, GNP-RL 5sub"
+    );
+    let t = best.test.as_ref().unwrap();
+    // Every comparison has A12 = 1: the first of them is the closest.
+    assert_eq!(t.closest.as_deref(), Some("SGNP"));
+    assert_eq!((t.runs_higher, t.runs_lower), (10, 10));
+}
+
+/// A claim over each configuration fails when one of them breaks it, however far the others
+/// are behind; pooled, the same runs would support it.
+#[test]
+fn a_best_claim_needs_every_comparison() {
+    let row5 = Measure::table("sim1", FaultOrder::Paper, 5);
+    let mut s = synthetic(10);
+    // 5 subnodes just above 4 subnodes' 0.8 at five faults; the others far below.
+    set(&mut s, &[5], &row5, 0.81);
+    let claim = claim_of(&s, "paper", "four-subnodes-best-5-faults-sim1");
+    let t = claim.test.as_ref().unwrap();
+    assert_eq!(claim.verdict, Verdict::Contradicted, "{t:?}");
+    assert_eq!((t.closest.as_deref(), t.a12), (Some("GNP-RL 5sub"), 0.0));
+    let pooled = claim
+        .by_configuration
+        .iter()
+        .filter(|p| p.a12 == 1.0)
+        .count();
+    assert_eq!(pooled, 3, "{:?}", claim.by_configuration);
+}
+
+/// A run whose statistic is not a number leaves the claim untested, not decided.
+#[test]
+fn a_value_that_is_not_a_number_leaves_the_claim_untested() {
+    let row0 = Measure::table("sim1", FaultOrder::Paper, 0);
+    let mut s = synthetic(10);
+    s.cells
+        .iter_mut()
+        .find(|c| c.subnodes == F(2) && c.measure == row0)
+        .unwrap()
+        .values[3] = f64::NAN;
+    let claim = claim_of(&s, "paper", "sgnp-best-no-fault-sim1");
+    assert_eq!(
+        (claim.verdict, claim.test.is_none()),
+        (Verdict::NotTested, true)
+    );
+    // The other claims of the family are still decided.
+    assert_eq!(
+        verdict_of(&s, "paper", "gnprl-beats-sgnp-sim1"),
+        Verdict::Supported
+    );
 }
 
 type Edit = Box<dyn Fn(&mut ExperimentSummary)>;
@@ -372,7 +425,7 @@ fn verdict_cases() -> Vec<(&'static str, &'static str, Edit, Edit)> {
                 set(s, &[1, 2, 3, 4, 5], &matched(0), 0.5);
                 set(s, &[1, 2, 3, 4, 5], &matched(5), 0.4);
             }),
-            Box::new(move |s| set(s, &[1], &matched(5), 0.9)),
+            Box::new(move |s| set(s, &[1], &matched(5), 1.9)),
         ),
         (
             "unseen",

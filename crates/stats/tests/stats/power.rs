@@ -3,8 +3,8 @@
 //! cases whose answer is known (groups that never overlap, groups that are the same).
 
 use gnprl_stats::{
-    Alternative, PowerTest, StatsError, a12, bootstrap_a12_ci, mann_whitney, resampled_power,
-    runs_for_power,
+    Alternative, Combine, PowerTest, StatsError, a12, bootstrap_a12_ci, mann_whitney,
+    resampled_power, resampled_power_each, runs_for_power,
 };
 use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
@@ -178,7 +178,7 @@ fn power_is_the_documented_share_of_significant_resamples() {
         for _ in 0..t.simulations {
             let xs = draw(&[x1, x2], Some(n), &mut rng);
             let ys = draw(&[y], Some(n), &mut rng);
-            if mann_whitney(&xs, &ys, Alternative::Greater).unwrap().p < t.level {
+            if mann_whitney(&xs, &ys, Alternative::Greater).unwrap().p <= t.level {
                 hits += 1;
             }
         }
@@ -200,14 +200,19 @@ fn power_grows_with_runs_and_the_grid_finds_the_first_that_suffices() {
     let large = resampled_power(&[x], &[y], 60, &t).unwrap();
     assert!(small < 0.5 && large > 0.95, "{small} {large}");
     let grid = [5, 10, 20, 30, 40, 60, 80];
-    let (n, power) = runs_for_power(&[x], &[y], &grid, 0.8, &t).unwrap().unwrap();
+    let (n, power) = runs_for_power(&[x], &[&[y]], &grid, 0.8, &t, Combine::Every)
+        .unwrap()
+        .unwrap();
     assert!(power >= 0.8);
     // Every smaller n of the grid falls short, and each estimate is that n's own.
     for &m in grid.iter().filter(|&&m| m < n) {
         assert!(resampled_power(&[x], &[y], m, &t).unwrap() < 0.8, "n = {m}");
     }
     assert_eq!(resampled_power(&[x], &[y], n, &t).unwrap(), power);
-    assert_eq!(runs_for_power(&[x], &[y], &[5], 0.8, &t).unwrap(), None);
+    assert_eq!(
+        runs_for_power(&[x], &[&[y]], &[5], 0.8, &t, Combine::Every).unwrap(),
+        None
+    );
 }
 
 /// With no difference between the groups the test is significant about as often as its level.
@@ -221,5 +226,28 @@ fn without_an_effect_power_is_the_level() {
     assert_eq!(
         resampled_power(&[x], &[&high], 20, &test(0.05, 200)).unwrap(),
         0.0
+    );
+}
+
+/// Against several groups: "every test significant" is as weak as its weakest comparison, "any
+/// test significant after Bonferroni" as strong as its strongest.
+#[test]
+fn several_groups_combine_every_or_any() {
+    let x: &[f64] = &[0.5, 0.62, 0.71, 0.4, 0.66, 0.58, 0.49, 0.7];
+    let low: Vec<f64> = x.iter().map(|v| v - 1.0).collect();
+    let t = test(0.05, 300);
+    let (far, same): (&[&[f64]], &[&[f64]]) = (&[&low], &[x]);
+    // Against a group far below and one like x: not every test succeeds, one always does.
+    let every = resampled_power_each(&[x], &[far, same], 20, &t, Combine::Every).unwrap();
+    let any = resampled_power_each(&[x], &[far, same], 20, &t, Combine::AnyBonferroni).unwrap();
+    assert!(every < 0.15 && any == 1.0, "{every} {any}");
+    // With one group both are the plain power.
+    let one = resampled_power(&[x], far, 5, &t).unwrap();
+    for c in [Combine::Every, Combine::AnyBonferroni] {
+        assert_eq!(resampled_power_each(&[x], &[far], 5, &t, c).unwrap(), one);
+    }
+    assert_eq!(
+        resampled_power_each(&[x], &[], 5, &t, Combine::Every),
+        Err(StatsError::Empty { which: "y" })
     );
 }

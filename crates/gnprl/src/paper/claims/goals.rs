@@ -27,7 +27,7 @@ pub(super) fn unseen_claim(s: &ExperimentSummary) -> Draft {
         Spec {
             id: "unseen-arenas-keep-reward".into(),
             statement: format!(
-                "GNP-RL keeps more of its training-arena reward in unseen arenas than SGNP (no fault; {})",
+                "GNP-RL (2-5 subnodes, pooled) keeps more of its training-arena reward in unseen arenas than SGNP (no fault; {})",
                 s.unseen.join(", ")
             ),
             statistic:
@@ -44,6 +44,7 @@ pub(super) fn unseen_claim(s: &ExperimentSummary) -> Draft {
                     .collect::<Vec<_>>(),
                 &|m| kept_in_unseen(s, m),
             ),
+            each_lower: false,
         },
     )
 }
@@ -120,6 +121,7 @@ fn adaptive_goal(
         groups,
         labels: (Subnodes::Adaptive.column_name(), lower_label),
         cells,
+        each_lower: false,
         beyond_paper: true,
     }
 }

@@ -46,8 +46,8 @@ pub(super) use goals::kept_in_unseen;
 use super::summary::ExperimentSummary;
 use crate::config::Subnodes;
 use gnprl_stats::{
-    Alternative, PowerTest, a12, bootstrap_a12_ci, holm, mann_whitney, resampled_power,
-    runs_for_power,
+    Alternative, Combine, PowerTest, a12, bootstrap_a12_ci, holm, mann_whitney,
+    resampled_power_each, runs_for_power,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -130,6 +130,9 @@ impl CellVerdict {
 /// The test of a claim's statistic between its two groups.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ClaimTest {
+    /// For a claim over each configuration of the lower group: the one its A12 is smallest
+    /// against (the closest competitor), whose runs, mean and A12 the fields below give.
+    pub closest: Option<String>,
     /// Runs in each group (pooled over its configurations).
     pub runs_higher: usize,
     pub runs_lower: usize,
@@ -139,12 +142,16 @@ pub struct ClaimTest {
     /// stratified bootstrap interval.
     pub a12: f64,
     pub a12_ci: (f64, f64),
-    /// One-sided p-values: the paper's direction, and the other; then after Holm over the family.
+    /// One-sided p-values: the paper's direction, and the other; then after Holm over both
+    /// directions of every claim of the family. For a claim over each configuration, `p` is the
+    /// largest of the comparisons' (every one must hold) and `p_against` the smallest times
+    /// their number (Bonferroni: any one may break it).
     pub p: f64,
     pub p_against: f64,
     pub p_adjusted: f64,
     pub p_against_adjusted: f64,
-    /// The level the power is estimated at (`ALPHA / m`), and the direction (`true`: the paper's).
+    /// The level the power is estimated at (`ALPHA / 2m`), and the direction (`true`: the
+    /// paper's).
     pub power_level: f64,
     pub power_along_paper: bool,
     /// The estimated power at the experiment's runs per configuration.
@@ -278,6 +285,9 @@ pub(super) struct Draft {
     pub(super) labels: (String, String),
     /// The cells: `None` if a configuration is missing.
     pub(super) cells: Option<Vec<CellValues>>,
+    /// The claim says the higher group beats *each* configuration of the lower group ("SGNP is
+    /// best"), not the lower group's runs pooled: tested as an intersection-union test.
+    pub(super) each_lower: bool,
     pub(super) beyond_paper: bool,
 }
 
@@ -288,7 +298,7 @@ pub(super) type CellValues = (String, Subnodes, Subnodes, Vec<f64>, Vec<f64>);
 /// 3sub, 5sub` (pooled when more than one).
 pub(super) fn group_label(configurations: &[Subnodes]) -> String {
     match configurations {
-        [one] => one.column_name(),
+        [one] => config_name(*one),
         _ => {
             let fixed: Vec<u32> = configurations
                 .iter()
@@ -308,6 +318,21 @@ pub(super) fn group_label(configurations: &[Subnodes]) -> String {
             }
         }
     }
+}
+
+/// A configuration as the claims name it: `SGNP` for one subnode (the tables' `GNP`).
+pub(super) fn config_name(m: Subnodes) -> String {
+    if m == SGNP {
+        "SGNP".into()
+    } else {
+        m.column_name()
+    }
+}
+
+/// `each of GNP-RL 2sub, GNP-RL 3sub, ...`: the lower group of a claim over each configuration.
+pub(super) fn each_label(configurations: &[Subnodes]) -> String {
+    let names: Vec<String> = configurations.iter().map(|&m| config_name(m)).collect();
+    format!("each of {}", names.join(", "))
 }
 
 /// Every claim of the report: the paper's claims in each reported fault order, the unseen-arena
@@ -344,16 +369,16 @@ fn claim_seed(family: &str, id: &str, stream: u64) -> u64 {
 fn decide(summary: &ExperimentSummary, family: &str, drafts: Vec<Draft>) -> Vec<Claim> {
     let runs = summary.runs as usize;
     let tested_claims = drafts.iter().filter(|d| d.groups.is_some()).count();
-    let power_level = ALPHA / tested_claims.max(1) as f64;
+    // Holm's first step over both directions of every claim: the level the power aims at.
+    let power_level = ALPHA / (2 * tested_claims.max(1)) as f64;
     // Claim by claim in parallel (each draws from its own seed, so the order of work does not
     // matter): the power estimates are most of the report's arithmetic.
     let mut claims: Vec<Claim> = drafts
         .par_iter()
         .map(|d| {
-            let test = d
-                .groups
-                .as_ref()
-                .map(|(h, l)| test_claim(h, l, runs, power_level, family, &d.id));
+            let test = d.groups.as_ref().and_then(|(h, l)| {
+                test_claim(h, l, d.each_lower, runs, power_level, family, &d.id)
+            });
             Claim {
                 id: d.id.clone(),
                 family: family.to_string(),
@@ -363,12 +388,11 @@ fn decide(summary: &ExperimentSummary, family: &str, drafts: Vec<Draft>) -> Vec<
                 lower: d.labels.1.clone(),
                 paper: d.paper.clone(),
                 verdict: Verdict::NotTested,
+                by_configuration: match (&test, &d.groups) {
+                    (Some(_), Some((h, l))) => by_configuration(h, l, family, &d.id),
+                    _ => Vec::new(),
+                },
                 test,
-                by_configuration: d
-                    .groups
-                    .as_ref()
-                    .map(|(h, l)| by_configuration(h, l, family, &d.id))
-                    .unwrap_or_default(),
                 cells: d
                     .cells
                     .as_deref()
@@ -380,22 +404,27 @@ fn decide(summary: &ExperimentSummary, family: &str, drafts: Vec<Draft>) -> Vec<
             }
         })
         .collect();
-    // Holm over the claims, each direction on its own.
+    // Holm over both directions of every tested claim at once, so that the chance of any wrong
+    // "supported" or "contradicted" in the family is at most ALPHA.
     let tests: Vec<&ClaimTest> = claims.iter().filter_map(|c| c.test.as_ref()).collect();
-    let p: Vec<f64> = tests.iter().map(|t| t.p).collect();
-    let p_against: Vec<f64> = tests.iter().map(|t| t.p_against).collect();
-    let adjusted = holm(&p).unwrap_or_else(|_| vec![1.0; p.len()]);
-    let adjusted_against = holm(&p_against).unwrap_or_else(|_| vec![1.0; p.len()]);
+    let both: Vec<f64> = tests
+        .iter()
+        .map(|t| t.p)
+        .chain(tests.iter().map(|t| t.p_against))
+        .collect();
+    let adjusted = holm(&both).unwrap_or_else(|_| vec![1.0; both.len()]);
+    let m = tests.len();
     let mut k = 0;
     for claim in &mut claims {
         if let Some(t) = claim.test.as_mut() {
             t.p_adjusted = adjusted[k];
-            t.p_against_adjusted = adjusted_against[k];
+            t.p_against_adjusted = adjusted[m + k];
             k += 1;
             claim.verdict = verdict(t);
         }
     }
-    // Holm over the exploratory cells of the family.
+    // Holm over the exploratory cells of the family, each direction on its own (they decide
+    // nothing).
     let cp: Vec<f64> = claims.iter().flat_map(|c| &c.cells).map(|c| c.p).collect();
     let cp_against: Vec<f64> = claims
         .iter()
@@ -407,9 +436,9 @@ fn decide(summary: &ExperimentSummary, family: &str, drafts: Vec<Draft>) -> Vec<
     for (k, c) in claims.iter_mut().flat_map(|c| &mut c.cells).enumerate() {
         c.p_adjusted = cadjusted[k];
         c.p_against_adjusted = cadjusted_against[k];
-        c.verdict = if c.p_adjusted < ALPHA {
+        c.verdict = if c.p_adjusted <= ALPHA {
             CellVerdict::Supported
-        } else if c.p_against_adjusted < ALPHA {
+        } else if c.p_against_adjusted <= ALPHA {
             CellVerdict::Contradicted
         } else {
             CellVerdict::NotSignificant
@@ -418,13 +447,15 @@ fn decide(summary: &ExperimentSummary, family: &str, drafts: Vec<Draft>) -> Vec<
     claims
 }
 
-/// The four verdicts, in their order of precedence (module documentation).
+/// The four verdicts, in their order of precedence (module documentation). Significant means
+/// an adjusted p-value of at most ALPHA ([`gnprl_stats::holm_significant`]'s rule); the band is
+/// open, since its ends are the smallest medium effects.
 fn verdict(t: &ClaimTest) -> Verdict {
-    if t.p_adjusted < ALPHA {
+    if t.p_adjusted <= ALPHA {
         Verdict::Supported
-    } else if t.p_against_adjusted < ALPHA {
+    } else if t.p_against_adjusted <= ALPHA {
         Verdict::Contradicted
-    } else if NO_EFFECT_BAND.0 <= t.a12_ci.0 && t.a12_ci.1 <= NO_EFFECT_BAND.1 {
+    } else if NO_EFFECT_BAND.0 < t.a12_ci.0 && t.a12_ci.1 < NO_EFFECT_BAND.1 {
         Verdict::NoMeaningfulEffect
     } else {
         Verdict::Inconclusive
@@ -435,29 +466,62 @@ fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len().max(1) as f64
 }
 
-/// One-sided p-values of `h` over `l` and the other way (degenerate samples give p = 1).
-fn p_both(h: &[f64], l: &[f64]) -> (f64, f64) {
-    let p_of = |alternative| mann_whitney(h, l, alternative).map_or(1.0, |t| t.p);
-    (p_of(Alternative::Greater), p_of(Alternative::Less))
+/// One-sided p-values of `h` over `l` and the other way.
+fn p_both(h: &[f64], l: &[f64]) -> Option<(f64, f64)> {
+    let p_of = |alternative| mann_whitney(h, l, alternative).ok().map(|t| t.p);
+    Some((p_of(Alternative::Greater)?, p_of(Alternative::Less)?))
 }
 
-fn a12_interval(h: &[&[f64]], l: &[&[f64]], seed: u64) -> (f64, f64) {
-    bootstrap_a12_ci(h, l, A12_RESAMPLES, A12_CONFIDENCE, seed).unwrap_or((0.0, 1.0))
+fn a12_interval(h: &[&[f64]], l: &[&[f64]], seed: u64) -> Option<(f64, f64)> {
+    bootstrap_a12_ci(h, l, A12_RESAMPLES, A12_CONFIDENCE, seed).ok()
 }
 
-/// The claim's test (its Holm-adjusted p-values are filled in by [`decide`]).
+/// The claim's test (its Holm-adjusted p-values are filled in by [`decide`]); `None` when a
+/// value is not a finite number (nothing can be decided from it: the claim is not tested).
 fn test_claim(
     higher: &Group,
     lower: &Group,
+    each_lower: bool,
     runs: usize,
     power_level: f64,
     family: &str,
     id: &str,
-) -> ClaimTest {
-    let (h, l) = (higher.pooled(), lower.pooled());
-    let (hs, ls) = (higher.strata(), lower.strata());
-    let (p, p_against) = p_both(&h, &l);
-    let a12 = a12(&h, &l).unwrap_or(0.5);
+) -> Option<ClaimTest> {
+    let finite = |g: &Group| {
+        g.members
+            .iter()
+            .all(|(_, v)| v.iter().all(|x| x.is_finite()))
+    };
+    if !finite(higher) || !finite(lower) {
+        return None;
+    }
+    let hs = higher.strata();
+    let h = higher.pooled();
+    // The comparisons: the pooled lower group, or each of its configurations.
+    let rivals: Vec<Vec<&[f64]>> = if each_lower {
+        lower
+            .members
+            .iter()
+            .map(|(_, v)| vec![v.as_slice()])
+            .collect()
+    } else {
+        vec![lower.strata()]
+    };
+    let mut tested = Vec::new();
+    for (k, rival) in rivals.iter().enumerate() {
+        let l: Vec<f64> = rival.concat();
+        let (p, p_against) = p_both(&h, &l)?;
+        let a12 = a12(&h, &l).ok()?;
+        tested.push((k, l, p, p_against, a12));
+    }
+    let count = tested.len() as f64;
+    let p = tested.iter().map(|t| t.2).fold(0.0, f64::max);
+    let p_against = (tested.iter().map(|t| t.3).fold(1.0, f64::min) * count).min(1.0);
+    let (k, l, _, _, a12) = tested
+        .iter()
+        .min_by(|a, b| a.4.total_cmp(&b.4))
+        .cloned()
+        .expect("a group has a configuration");
     let along = a12 >= 0.5;
     let power_test = PowerTest {
         alternative: if along {
@@ -469,18 +533,38 @@ fn test_claim(
         simulations: POWER_SIMULATIONS,
         seed: claim_seed(family, id, 2),
     };
-    let power = resampled_power(&hs, &ls, runs.max(1), &power_test).unwrap_or(0.0);
-    let runs_for_power = runs_for_power(&hs, &ls, &POWER_GRID, POWER_TARGET, &power_test)
-        .ok()
-        .flatten()
-        .map(|(n, _)| n as u32);
-    ClaimTest {
+    // Along the paper every comparison must hold; against it, one is enough.
+    let combine = if along {
+        Combine::Every
+    } else {
+        Combine::AnyBonferroni
+    };
+    let rival_strata: Vec<&[&[f64]]> = rivals.iter().map(Vec::as_slice).collect();
+    let power = resampled_power_each(&hs, &rival_strata, runs.max(1), &power_test, combine).ok()?;
+    let runs_for_power = runs_for_power(
+        &hs,
+        &rival_strata,
+        &POWER_GRID,
+        POWER_TARGET,
+        &power_test,
+        combine,
+    )
+    .ok()?
+    .map(|(n, _)| n as u32);
+    Some(ClaimTest {
+        closest: each_lower.then(|| config_name(lower.members[k].0)),
         runs_higher: h.len(),
         runs_lower: l.len(),
         mean_higher: mean(&h),
         mean_lower: mean(&l),
         a12,
-        a12_ci: a12_interval(&hs, &ls, claim_seed(family, id, 1)),
+        // A claim over each configuration shares its closest comparison's interval with the
+        // exploratory row of that configuration (the same seed).
+        a12_ci: a12_interval(
+            &hs,
+            &rivals[k],
+            claim_seed(family, id, if each_lower { 150 + k as u64 } else { 1 }),
+        )?,
         p,
         p_against,
         p_adjusted: 1.0,
@@ -489,7 +573,7 @@ fn test_claim(
         power_along_paper: along,
         power,
         runs_for_power,
-    }
+    })
 }
 
 /// Each configuration of a pooled group against the other group (nothing when neither group is
@@ -503,14 +587,14 @@ fn by_configuration(higher: &Group, lower: &Group, family: &str, id: &str) -> Ve
             mean_higher: mean(&hp),
             mean_lower: mean(&lp),
             a12: a12(&hp, &lp).unwrap_or(0.5),
-            a12_ci: a12_interval(h, l, claim_seed(family, id, 100 + k)),
-            p: p_both(&hp, &lp).0,
+            a12_ci: a12_interval(h, l, claim_seed(family, id, 100 + k)).unwrap_or((0.0, 1.0)),
+            p: p_both(&hp, &lp).map_or(1.0, |p| p.0),
         });
     };
     if higher.members.len() > 1 {
         for (k, (m, v)) in higher.members.iter().enumerate() {
             push(
-                format!("{} > {}", m.column_name(), lower.label),
+                format!("{} > {}", config_name(*m), lower.label),
                 &[v.as_slice()],
                 &lower.strata(),
                 k as u64,
@@ -520,7 +604,7 @@ fn by_configuration(higher: &Group, lower: &Group, family: &str, id: &str) -> Ve
     if lower.members.len() > 1 {
         for (k, (m, v)) in lower.members.iter().enumerate() {
             push(
-                format!("{} > {}", higher.label, m.column_name()),
+                format!("{} > {}", higher.label, config_name(*m)),
                 &higher.strata(),
                 &[v.as_slice()],
                 50 + k as u64,
@@ -532,7 +616,7 @@ fn by_configuration(higher: &Group, lower: &Group, family: &str, id: &str) -> Ve
 
 /// A cell's one-sided tests, both directions.
 fn test_cell(label: &str, higher: Subnodes, lower: Subnodes, h: &[f64], l: &[f64]) -> CellTest {
-    let (p, p_against) = p_both(h, l);
+    let (p, p_against) = p_both(h, l).unwrap_or((1.0, 1.0));
     CellTest {
         label: label.to_string(),
         higher,

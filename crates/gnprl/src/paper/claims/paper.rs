@@ -4,7 +4,7 @@
 //! The four claims on fault-free rows and on training read the same runs in every order; they
 //! are claims of the paper order only (a claim shared by the orders is decided once).
 
-use super::{CellValues, Draft, Group, SGNP, group_label};
+use super::{CellValues, Draft, Group, SGNP, each_label, group_label};
 use crate::config::Subnodes;
 use crate::faults::FaultOrder;
 use crate::paper::published::{self, PAPER_TABLE3};
@@ -112,10 +112,19 @@ pub(super) struct Spec<'a> {
     pub(super) lower: &'a [Subnodes],
     pub(super) values: &'a dyn Fn(Subnodes) -> Vec<f64>,
     pub(super) cells: Option<Vec<CellValues>>,
+    /// The higher group must beat each configuration of the lower one (see [`Draft`]).
+    pub(super) each_lower: bool,
 }
 
 pub(super) fn draft(s: &ExperimentSummary, spec: Spec) -> Draft {
-    let labels = (group_label(spec.higher), group_label(spec.lower));
+    let labels = (
+        group_label(spec.higher),
+        if spec.each_lower {
+            each_label(spec.lower)
+        } else {
+            group_label(spec.lower)
+        },
+    );
     let groups = Group::of(s, labels.0.clone(), spec.higher, spec.values).zip(Group::of(
         s,
         labels.1.clone(),
@@ -130,6 +139,7 @@ pub(super) fn draft(s: &ExperimentSummary, spec: Spec) -> Draft {
         groups,
         labels,
         cells: spec.cells,
+        each_lower: spec.each_lower,
         beyond_paper: false,
     }
 }
@@ -165,7 +175,10 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
                 s,
                 Spec {
                     id: format!("sgnp-best-no-fault-{test}"),
-                    statement: format!("SGNP is best with no faulty sensor ({})", sim.title()),
+                    statement: format!(
+                        "SGNP is best with no faulty sensor: it beats each GNP-RL ({})",
+                        sim.title()
+                    ),
                     statistic: if test == "sim1" {
                         "reward with no faulty sensor (row 0)".into()
                     } else {
@@ -176,6 +189,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
                     lower: gnprl,
                     values: &|m| row_values(s, m, test, o, 0),
                     cells,
+                    each_lower: true,
                 },
             ));
         }
@@ -199,7 +213,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
         Spec {
             id: "sgnp-falls-steeply".into(),
             statement: format!(
-                "SGNP falls steeply after the first fault: its relative drop from 0 to 1 faulty sensor is the largest (Simulation I{suffix})"
+                "SGNP falls steeply after the first fault: its relative drop from 0 to 1 faulty sensor is larger than each GNP-RL's (Simulation I{suffix})"
             ),
             statistic: "relative drop from 0 to 1 faulty sensor, (row 0 − row 1) / row 0".into(),
             paper: format!("drop {}", pct(&PAPER_TABLE3, 1, drop_share)),
@@ -214,6 +228,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
                     .collect::<Vec<_>>(),
                 &|m| derived(s, m, o, 1, drop_share),
             ),
+            each_lower: true,
         },
     ));
     for (test, sim, with) in [
@@ -246,11 +261,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
                 ))
             })
             .collect();
-        let names = with
-            .iter()
-            .map(|m| m.column_name())
-            .collect::<Vec<_>>()
-            .join(", ");
+        let names = format!("{}-{}", with[0], with[with.len() - 1]);
         let paper_wins = list
             .iter()
             .filter(|&&(h, l, row)| {
@@ -262,7 +273,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
             Spec {
                 id: format!("gnprl-beats-sgnp-{test}"),
                 statement: format!(
-                    "{names} beat SGNP once sensors fail, 1 to 5 faulty sensors ({}{suffix})",
+                    "GNP-RL ({names} subnodes, pooled) beats SGNP once sensors fail, 1 to 5 faulty sensors ({}{suffix})",
                     sim.title()
                 ),
                 statistic: "mean reward over the rows of 1 to 5 faulty sensors".into(),
@@ -271,6 +282,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
                 lower: sgnp,
                 values: &|m| rows_mean(s, m, test, o, 1..=5),
                 cells,
+                each_lower: false,
             },
         ));
     }
@@ -279,7 +291,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
         Spec {
             id: "gnprl-degrades-gracefully".into(),
             statement: format!(
-                "Every GNP-RL degrades more gracefully than SGNP: it keeps a larger share of its no-fault reward with 5 faulty sensors (Simulation I{suffix})"
+                "GNP-RL (2-5 subnodes, pooled) degrades more gracefully than SGNP: it keeps a larger share of its no-fault reward with 5 faulty sensors (Simulation I{suffix})"
             ),
             statistic: "share kept at 5 faulty sensors, row 5 / row 0".into(),
             paper: format!("kept {}", pct(&PAPER_TABLE3, 5, kept_share)),
@@ -294,6 +306,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
                     .collect::<Vec<_>>(),
                 &|m| derived(s, m, o, 5, kept_share),
             ),
+            each_lower: false,
         },
     ));
     if o.is_paper() {
@@ -303,7 +316,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
             s,
             Spec {
                 id: "training-2-3-beat-sgnp".into(),
-                statement: "In training, GNP-RL 2sub and GNP-RL 3sub reach a higher final fitness than SGNP (Fig. 8)".into(),
+                statement: "In training, GNP-RL with 2 and 3 subnodes (pooled) reaches a higher final fitness than SGNP (Fig. 8)".into(),
                 statistic: "best fitness of the last generation".into(),
                 paper: "stated in §3.4; Fig. 8's values are not in the available text".into(),
                 higher: &two_three,
@@ -314,6 +327,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
                     &[(fixed(2), SGNP, ", final fitness".into()), (fixed(3), SGNP, ", final fitness".into())],
                     &|m| final_best(s, m),
                 ),
+                each_lower: false,
             },
         ));
         drafts.push(draft(
@@ -321,7 +335,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
             Spec {
                 id: "training-4-5-below-sgnp".into(),
                 statement:
-                    "In training, GNP-RL 4sub and GNP-RL 5sub learn more slowly and end below SGNP (Fig. 8)"
+                    "In training, GNP-RL with 4 and 5 subnodes (pooled) learns more slowly and ends below SGNP (Fig. 8)"
                         .into(),
                 statistic: "best fitness of the last generation".into(),
                 paper: "stated in §3.4; Fig. 8's values are not in the available text".into(),
@@ -336,6 +350,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
                     ],
                     &|m| final_best(s, m),
                 ),
+                each_lower: false,
             },
         ));
     }
@@ -347,7 +362,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
             Spec {
                 id: format!("four-subnodes-best-5-faults-{test}"),
                 statement: format!(
-                    "GNP-RL with 4 subnodes holds up best with 5 faulty sensors ({}{suffix})",
+                    "GNP-RL with 4 subnodes holds up best with 5 faulty sensors: it beats each other configuration ({}{suffix})",
                     sim.title()
                 ),
                 statistic: "reward with 5 faulty sensors (row 5)".into(),
@@ -363,6 +378,7 @@ pub(super) fn claims(s: &ExperimentSummary, order: FaultOrder) -> Vec<Draft> {
                         .collect::<Vec<_>>(),
                     &|m| row_values(s, m, test, o, 5),
                 ),
+                each_lower: true,
             },
         ));
     }

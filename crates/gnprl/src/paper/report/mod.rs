@@ -199,9 +199,18 @@ pub(super) fn claims_table(s: &mut String, claims: &[&Claim], runs: u32) {
         };
         match &c.test {
             Some(t) => {
+                let against = if t.power_along_paper {
+                    ""
+                } else {
+                    " (against)"
+                };
+                let closest = t
+                    .closest
+                    .as_ref()
+                    .map_or(String::new(), |name| format!(" (closest: {name})"));
                 let _ = writeln!(
                     s,
-                    "| {} | {} | {} > {} | {:.3} vs {:.3} | {} | {} / {} | **{}** | {:.0} %{} | {} | {cells} | {} |",
+                    "| {} | {} | {} > {} | {:.3} vs {:.3}{closest} | {} | {} / {} | **{}** | {:.0} %{against} | {}{against} | {cells} | {} |",
                     c.statement,
                     c.statistic,
                     c.higher,
@@ -213,11 +222,6 @@ pub(super) fn claims_table(s: &mut String, claims: &[&Claim], runs: u32) {
                     p_text(t.p_against_adjusted),
                     c.verdict.word(),
                     t.power * 100.0,
-                    if t.power_along_paper {
-                        ""
-                    } else {
-                        " (against)"
-                    },
                     runs_needed_text(t.runs_for_power),
                     c.paper
                 );
@@ -300,7 +304,7 @@ pub(super) fn report_markdown(
     }
     let _ = writeln!(
         s,
-        "\nEach claim is decided by one test declared before the runs (docs/MODEL.md, \"The claims\"): a per-run statistic, two groups of configurations (a pooled group resampled configuration by configuration), and a one-sided Mann-Whitney U test of the groups' runs, in the paper's direction and against it, with Holm-Bonferroni over the distinct claims of a family (the paper order's ten, the six that depend on the order in any other order: the four on fault-free rows and training are the same runs in every order and are decided once, in the paper order's family). Verdicts, in this order: **supported** = the paper's direction significant at {ALPHA} after correction; **contradicted** = the other direction is; **no meaningful effect** = neither, and the 95 % bootstrap interval of A12 ({A12_RESAMPLES} stratified resamples) lies inside [{:.2}, {:.2}], the effects Vargha & Delaney (2000) call negligible or small; **inconclusive** = neither, and the interval reaches beyond that band. Power is the share of {POWER_SIMULATIONS} resampled experiments (the observed runs standing for their populations) whose test is significant at {ALPHA}/m for a family of m claims, in the direction the runs point (\"against\" when that is against the paper); \"runs for {:.0} %\" is the fewest runs per configuration of {} that reach it. The cell-by-cell tests are exploratory and decide nothing. Every claim's numbers are in `claims.csv` (and each configuration of a pooled group on its own), the cells' in `claim_cells.csv`, every measure per run with the 95 % bootstrap interval of its mean in `cells.csv`; `claims.png` draws every claim's A12 and interval. With {} runs per configuration the smallest one-sided p-value two single configurations can reach is {:.1e}.\n\n![Every claim's A12](claims.png)\n",
+        "\nEach claim is decided by one test declared before the runs (docs/MODEL.md, \"The claims\"): a per-run statistic, two groups of configurations and the one-sided Mann-Whitney U test of their runs, in the paper's direction and against it. A pooled group's runs are tested together (and resampled configuration by configuration); a claim that one configuration is best, or that SGNP's drop is larger than each GNP-RL's, must hold against each configuration of the other group (an intersection-union test: its p is the largest of the comparisons', its p against the smallest times their number; its A12 and means are those of the closest comparison). Holm-Bonferroni runs over both directions of the distinct claims of a family (the paper order's ten; the six that depend on the order in any other order: the four on fault-free rows and training are the same runs in every order and are decided once, in the paper order's family). Verdicts, in this order: **supported** = the paper's direction significant at {ALPHA} after correction; **contradicted** = the other direction is; **no meaningful effect** = neither, and the 95 % bootstrap interval of A12 ({A12_RESAMPLES} stratified resamples) lies strictly inside ({:.2}, {:.2}), the effects Vargha & Delaney (2000) call negligible or small; **inconclusive** = neither, and the interval reaches beyond that band. Power is the share of {POWER_SIMULATIONS} resampled experiments (the observed runs standing for their populations, so it assumes the effect is the one observed and is as uncertain as the A12 interval) whose decision is significant at {ALPHA}/2m for a family of m claims, in the direction the runs point (\"against\" when that is against the paper: then power and runs are those to contradict it); \"runs for {:.0} %\" is the fewest runs per configuration of {} that reach it. The cell-by-cell tests are exploratory and decide nothing. Every claim's numbers are in `claims.csv` (and each configuration of a pooled or each-of group on its own), the cells' in `claim_cells.csv`, every measure per run with the 95 % bootstrap interval of its mean in `cells.csv`; `claims.png` draws every claim's A12 and interval. With {} runs per configuration the smallest one-sided p-value two single configurations can reach is {:.1e}.\n\n![Every claim's A12](claims.png)\n",
         NO_EFFECT_BAND.0,
         NO_EFFECT_BAND.1,
         POWER_TARGET * 100.0,
