@@ -153,6 +153,8 @@ fn the_crate_graph_has_no_arrow_back_up() {
     let allowed: &[(&str, &[&str])] = &[
         ("crates/io", &[]),
         ("crates/stats", &[]),
+        // Gymnasium's environments stand alone: no workspace crate.
+        ("crates/envs", &[]),
         ("crates/gnp", &[]),
         ("crates/khepera", &[]),
         ("crates/plot", &["khepera", "gnprl-io"]),
@@ -190,6 +192,7 @@ fn the_crate_graph_has_no_arrow_back_up() {
     let workspace = [
         "gnprl-io",
         "gnprl-stats",
+        "gnprl-envs",
         "gnp",
         "khepera",
         "gnprl-plot",
