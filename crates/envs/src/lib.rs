@@ -65,7 +65,7 @@
 //! reimplemented in [`SeedSequence`], [`Pcg64`] and [`NpRandom`].
 //!
 //! # Invariants that hold throughout
-//! - Bit-for-bit equality with Gymnasium 1.4.0 and numpy 2.4 (tests/gymnasium.rs replays the
+//! - Bit-for-bit equality with Gymnasium 1.4.0 and numpy 2.4 (tests/envs/gymnasium.rs replays the
 //!   recorded trajectories of `tools/reference.py` and compares every observation, state,
 //!   reward and flag by bits; the measured difference is zero). Conditions: the same C library
 //!   as the Python compared with (libms differ in the last bit: glibc's `pow`, for one, is not

@@ -14,7 +14,7 @@
 //! Invariants: every function here is a pure function of its arguments and the generator's
 //! state; all arithmetic is wrapping integer arithmetic except the two floating-point
 //! operations of `uniform`, which are IEEE-exact, so the outputs are the same on every platform
-//! and equal numpy's bit for bit (tests/seeding.rs checks them against numpy's own outputs).
+//! and equal numpy's bit for bit (tests/envs/seeding.rs checks them against numpy's own outputs).
 
 /// The size of numpy's entropy pool, in 32-bit words (`DEFAULT_POOL_SIZE`).
 const POOL_SIZE: usize = 4;

@@ -5,9 +5,7 @@
 //! make (`uniform(-0.05, 0.05, size=(4,))`, a scalar `uniform(-0.6, -0.4)`, and Pendulum's
 //! array bounds); then a seed wider than 64 bits and an entropy list longer than the pool.
 
-mod common;
-
-use common::{f64s, fixture, text};
+use super::common::{f64s, fixture, text};
 use gnprl_envs::{NpRandom, Pcg64, SeedSequence, seed_words};
 use serde_json::Value;
 

@@ -4,9 +4,7 @@
 //! comparison is of bit patterns (float32 observations, float64 states, float64 rewards) and
 //! flags; the first mismatch fails with its id, episode, seed and step.
 
-mod common;
-
-use common::{f32s, f64s, fixture, text, versions};
+use super::common::{f32s, f64s, fixture, text, versions};
 use gnprl_envs::{Action, CartPole, Env, IDS, Integrator, make};
 use serde_json::Value;
 
