@@ -12,10 +12,10 @@ use std::time::Instant;
 
 #[derive(Args)]
 pub struct ReproduceArgs {
-    /// Size: quick (N = 200, 150 generations, 5 runs: minutes; the default), paper (N = 600, 500 generations, 10 runs), tiny (seconds)
+    /// Size: quick (N = 200, 150 generations, 5 runs: minutes; the default), paper (N = 600, 500 generations, 30 runs), tiny (seconds)
     #[arg(long, default_value = "quick", value_parser = ["tiny", "quick", "paper"])]
     preset: String,
-    /// Runs per configuration [quick: 5, tiny: 2, paper: 10]
+    /// Runs per configuration [quick: 5, tiny: 2, paper: 30]
     #[arg(long, value_name = "R")]
     runs: Option<u32>,
     /// Configurations to run: subnode counts and/or "adaptive", e.g. 1,2,4 [default: 1,2,3,4,5,adaptive]

@@ -13,7 +13,7 @@ pub enum Preset {
     Tiny,
     /// The README's main command: the shape of the results in minutes.
     Quick,
-    /// The paper's scale: N = 600, 500 generations, 10 runs, T = 1000.
+    /// The paper's scale: N = 600, 500 generations, 30 runs, T = 1000.
     Paper,
 }
 
@@ -37,7 +37,7 @@ impl Preset {
         match self {
             Preset::Tiny => 2,
             Preset::Quick => 5,
-            Preset::Paper => 10,
+            Preset::Paper => 30,
         }
     }
 

@@ -112,9 +112,9 @@ fn the_shipped_paper_sweep_is_the_reproduction() {
         .sweep;
     assert_eq!(shipped.points, built.points);
     assert_eq!(shipped.tests, built.tests);
-    assert_eq!(shipped.total_runs(), 60);
+    assert_eq!(shipped.total_runs(), 180);
     let d = Path::new("d");
-    for i in [0, 17, 59] {
+    for i in [0, 17, 59, 179] {
         assert_eq!(
             shipped.job(&t, d, i).unwrap().config,
             built.job(&t, d, i).unwrap().config
