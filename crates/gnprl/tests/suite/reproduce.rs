@@ -544,7 +544,7 @@ fn moving_average_is_trailing() {
 fn the_reports_command_line_names_what_differs_from_the_preset() {
     use gnprl::command_line;
     let paper = Reproduction::new(Preset::Paper);
-    let plain = "gnprl reproduce --preset paper --runs 10 --population 600 --generations 500";
+    let plain = "gnprl reproduce --preset paper --runs 30 --population 600 --generations 500";
     assert_eq!(command_line(&paper), plain);
     // The merged report's plan carries one configuration's subnodes: still no --config.
     let mut merged = paper.clone();
