@@ -5,29 +5,33 @@
 //! A claim declares, before any run is looked at, a **per-run statistic** (e.g. a run's mean
 //! reward over the 1–5 fault rows of Simulation I) and two **groups** of configurations (e.g.
 //! GNP-RL 2–5sub pooled, and SGNP): the paper says the first group's runs score higher. The
-//! claim's test is the one-sided Mann-Whitney U test of the pooled runs of the two groups, in the
-//! paper's direction and against it, with the p-values of a **family** corrected by
-//! Holm-Bonferroni, each direction on its own. The families: the paper's ten claims in the
-//! paper's fault order; the claims that depend on the order (six) in each further order (the
-//! four on fault-free rows and training are the same runs in every order: decided once, in the
-//! paper order's family); the unseen-arena claim; the adaptive goals.
+//! claim's test is the one-sided Mann-Whitney U test of the two groups' runs, in the paper's
+//! direction and against it. A claim that one configuration is *best* (`Draft::each_lower`) must
+//! hold against each configuration of the other group: an intersection-union test, its p the
+//! largest of the comparisons', its p against the smallest times their number, its A12 that of
+//! the closest comparison. The p-values of a **family** are corrected by Holm-Bonferroni over
+//! both directions of its claims at once. The families: the paper's ten claims in the paper's
+//! fault order; the claims that depend on the order (six) in each further order (the four on
+//! fault-free rows and training are the same runs in every order: decided once, in the paper
+//! order's family); the unseen-arena claim; the adaptive goals.
 //!
 //! Each claim gets the Vargha-Delaney A12 of its groups with a 95 % stratified bootstrap
 //! interval ([`A12_RESAMPLES`] resamples, each configuration resampled within itself) and one of
 //! four verdicts, decided in this order:
-//! * **supported**: the paper's direction is significant at [`ALPHA`] after correction;
+//! * **supported**: the paper's direction is significant (adjusted p ≤ [`ALPHA`]);
 //! * **contradicted**: the other direction is;
-//! * **no meaningful effect**: neither, and the whole A12 interval lies inside
-//!   [`NO_EFFECT_BAND`] = [0.36, 0.64], the band of effects Vargha & Delaney (2000) call
+//! * **no meaningful effect**: neither, and the whole A12 interval lies strictly inside
+//!   [`NO_EFFECT_BAND`] = (0.36, 0.64), the band of effects Vargha & Delaney (2000) call
 //!   negligible or small (0.64 is their threshold of a medium effect, Cohen's d = 0.5);
 //! * **inconclusive**: otherwise — the runs can neither decide the claim nor rule out a
 //!   medium effect.
 //!
-//! It also gets the power its test has at the experiment's runs per configuration, and the runs
-//! per configuration that 80 % power would need ([`POWER_GRID`]), estimated by resampling the
-//! observed runs ([`gnprl_stats::resampled_power`]) in the direction the runs point, at level
-//! `ALPHA / m` for a family of `m` claims (the level of Holm's first step, so the estimate is
-//! conservative for the others).
+//! A statistic that is not a finite number leaves its claim not tested. A claim also gets the
+//! power its test has at the experiment's runs per configuration, and the runs per
+//! configuration that 80 % power would need ([`POWER_GRID`]), estimated by resampling the
+//! observed runs ([`gnprl_stats::resampled_power_each`]) in the direction the runs point, at
+//! level `ALPHA / 2m` for a family of `m` claims (the level of Holm's first step, so the estimate
+//! is conservative for the others).
 //!
 //! Beside the claim's test, two exploratory views that decide nothing: the same statistic for
 //! each configuration of a pooled group against the other group (A12 with its interval, p
