@@ -68,6 +68,15 @@ pub trait Env: Send {
     fn set_state(&mut self, state: &[f64]) -> Result<(), EnvError>;
     /// The steps since the last reset (`TimeLimit`'s `_elapsed_steps`).
     fn elapsed_steps(&self) -> u32;
+    /// A copy of this environment, state and generator included, behind a new box (what
+    /// `Clone` would give, for a `Box<dyn Env>`).
+    fn clone_box(&self) -> Box<dyn Env>;
+}
+
+impl Clone for Box<dyn Env> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
 }
 
 /// The bookkeeping of `OrderEnforcing` and `TimeLimit`: whether a reset has happened, and the
@@ -217,6 +226,9 @@ macro_rules! impl_env {
             }
             fn elapsed_steps(&self) -> u32 {
                 $env::elapsed_steps(self)
+            }
+            fn clone_box(&self) -> Box<dyn $crate::env::Env> {
+                Box::new(self.clone())
             }
         }
     };

@@ -166,6 +166,13 @@ pub struct EpisodeConfig {
     /// Episodes per evaluation; the fitness is their mean and Q values carry over from one to the
     /// next. Paper: 1. (Tasks with several training worlds use one episode per world.)
     pub episodes: u32,
+    /// Whether every individual of a generation meets the same episodes: the same task seeds,
+    /// those of individual 0 ([`crate::evolution::task_seed`]), so that fitness compares
+    /// programs, not luck of the draw. Default false: each individual's own seeds, as the
+    /// paper's tasks have always had them (written only when true, so that configurations saved
+    /// before the key existed are unchanged).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub shared_seeds: bool,
 }
 
 impl Default for EpisodeConfig {
@@ -173,6 +180,7 @@ impl Default for EpisodeConfig {
         EpisodeConfig {
             steps: 1000,
             episodes: 1,
+            shared_seeds: false,
         }
     }
 }

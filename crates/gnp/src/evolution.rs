@@ -87,7 +87,8 @@ pub fn evaluate<T: Task + Clone>(
 }
 
 /// Evaluates the whole population in parallel (rayon); `outcomes[i]` belongs to `population[i]`.
-/// Bit-identical for any number of threads.
+/// Bit-identical for any number of threads. Individual `i` meets the task seeds of index `i`, or
+/// all of them those of index 0 with `episode.shared_seeds`; its ε-greedy stream is its own.
 pub fn evaluate_population<T: Task + Clone + Send + Sync>(
     population: &mut [Program],
     template: &T,
@@ -99,11 +100,12 @@ pub fn evaluate_population<T: Task + Clone + Send + Sync>(
         .par_iter_mut()
         .enumerate()
         .map(|(i, program)| {
+            let seeds_of = if config.episode.shared_seeds { 0 } else { i };
             evaluate(
                 program,
                 template,
                 config,
-                task_seed(run_seed, generation, i),
+                task_seed(run_seed, generation, seeds_of),
                 evaluation_seed(run_seed, generation, i),
             )
         })

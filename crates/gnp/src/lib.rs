@@ -60,4 +60,4 @@ pub use program::{NodeId, NodeKind, Program, ProgramError};
 pub use seed::GnpRng;
 pub use serial::{FORMAT_VERSION, LoadError, ProgramDocument};
 pub use subnodes::{Subnodes, SubnodesError};
-pub use task::{Library, LibraryError, ParamRange, Task};
+pub use task::{EpisodeEnd, Library, LibraryError, ParamRange, Task};

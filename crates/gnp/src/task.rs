@@ -113,6 +113,17 @@ impl Library {
     }
 }
 
+/// Why an episode ended before its configured number of steps ([`Task::episode_over`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum EpisodeEnd {
+    /// The task reached a terminal state (a pole fell, a goal was reached): nothing follows, so
+    /// Sarsa's last update has no successor, `Q += α (r − Q)`.
+    Terminated,
+    /// The task was cut off (a time limit) in a state that has a future: the last update
+    /// bootstraps from the next subnode's Q as every other update does.
+    Truncated,
+}
+
 /// A task a GNP program controls.
 ///
 /// The executor calls, for each step and each agent in order: any number of [`judge`](Task::judge)
@@ -150,6 +161,16 @@ pub trait Task {
     /// Ends `agent`'s current step (e.g. moves the robot for one control period) and returns the
     /// step's reward.
     fn end_step(&mut self, agent: usize) -> f64;
+
+    /// Whether the episode is over after the step that [`end_step`](Task::end_step) just ended:
+    /// `None` goes on. The executor asks after every ended step and stops the episode at the end
+    /// of a step in which the answer was `Some`, reporting the steps it ran. The default, `None`
+    /// always, is the paper's fixed-length episode (the wall task, Tileworld); with it the step
+    /// loop is the same code as without the question.
+    #[inline]
+    fn episode_over(&self) -> Option<EpisodeEnd> {
+        None
+    }
 
     /// The episode's fitness from its summed rewards over `steps` steps. The paper's Eq. 2 (the
     /// default): the mean reward per step.

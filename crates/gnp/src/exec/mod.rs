@@ -11,7 +11,10 @@
 //!   uniformly at random) and that choice is the one executed there (on-policy).
 //! * After each transition `i --(p1)--> j` with `p2` chosen at `j`:
 //!   `Q[i][p1] += α (r + γ Q[j][p2] − Q[i][p1])`, where `r` is the step's reward when executing `i`
-//!   ended the step and 0 otherwise.
+//!   ended the step and 0 otherwise. When the task says the episode terminated after that step
+//!   ([`Task::episode_over`], [`EpisodeEnd::Terminated`]) the update has no successor:
+//!   `Q[i][p1] += α (r − Q[i][p1])`; the episode then stops at the end of the step, as it does
+//!   when the task says it was truncated (whose update bootstraps as usual).
 //!
 //! Invariants: the hot loop allocates nothing (one small `Vec` of agent pointers per episode), but
 //! for the adaptive mode's rare recoveries, which reorder every node's subnodes. An observer sees
@@ -25,7 +28,7 @@ use crate::adaptive::{AdaptiveConfig, Signal, TroubleDetector};
 use crate::config::{GnpConfig, LearningConfig, TimingConfig};
 use crate::program::{NodeId, Program};
 use crate::seed::GnpRng;
-use crate::task::Task;
+use crate::task::{EpisodeEnd, Task};
 use choice::{Exploration, choose};
 
 /// What one episode needs from the configuration.
@@ -33,7 +36,7 @@ use choice::{Exploration, choose};
 pub struct ExecParams {
     pub timing: TimingConfig,
     pub learning: LearningConfig,
-    /// Steps in the episode.
+    /// Steps in the episode (fewer if the task ends it: [`Task::episode_over`]).
     pub steps: u32,
     /// The automatic choice of the number of subnodes (`None`: the paper's fixed number).
     pub adaptive: Option<AdaptiveConfig>,
@@ -120,6 +123,7 @@ pub struct EpisodeOutcome {
     /// The task's fitness of the episode (Eq. 2 by default: mean reward).
     pub fitness: f64,
     pub total_reward: f64,
+    /// Steps run: [`ExecParams::steps`], or fewer if the task ended the episode.
     pub steps: u32,
     /// Node transitions executed, all agents together.
     pub transitions: u64,
@@ -227,6 +231,12 @@ fn one_step<T: Task + ?Sized, O: EpisodeObserver + ?Sized, const M: usize>(
             } else {
                 let reward = task.end_step(agent);
                 if learning {
+                    // A terminal state has no successor: `gamma · Q[next]` drops out. For a task
+                    // whose episodes never end (`episode_over` is `None`) this folds to `gamma`.
+                    let gamma = match task.episode_over() {
+                        Some(EpisodeEnd::Terminated) => 0.0,
+                        _ => gamma,
+                    };
                     sarsa(program, sub, next_sub, reward, alpha, gamma);
                 }
                 *total_reward += reward;
@@ -288,6 +298,7 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
 
     // (total reward, transitions)
     let mut totals = (0.0, 0u64);
+    let mut steps_run = params.steps;
     // One copy of the step per paper size of `m`, so that the choice among the Q values is
     // unrolled and needs no dispatch on every transition.
     macro_rules! step_for {
@@ -312,6 +323,10 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
             ($m:literal) => {
                 for step in 0..params.steps {
                     step_for!($m, step);
+                    if task.episode_over().is_some() {
+                        steps_run = step + 1;
+                        break;
+                    }
                 }
             };
         }
@@ -323,7 +338,7 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
             5 => steps_for!(5),
             _ => steps_for!(0),
         }
-        return outcome(task, params, totals);
+        return outcome(task, steps_run, totals);
     };
     for step in 0..params.steps {
         let step_reward = match active {
@@ -360,17 +375,21 @@ pub fn run_episode<T: Task + ?Sized, O: EpisodeObserver + ?Sized>(
                 rules.exploration = base_exploration;
             }
         }
+        if task.episode_over().is_some() {
+            steps_run = step + 1;
+            break;
+        }
     }
-    outcome(task, params, totals)
+    outcome(task, steps_run, totals)
 }
 
-/// The episode's outcome from its (total reward, transitions).
-fn outcome<T: Task + ?Sized>(task: &T, params: &ExecParams, totals: (f64, u64)) -> EpisodeOutcome {
+/// The episode's outcome from its steps run and (total reward, transitions).
+fn outcome<T: Task + ?Sized>(task: &T, steps: u32, totals: (f64, u64)) -> EpisodeOutcome {
     let (total_reward, transitions) = totals;
     EpisodeOutcome {
-        fitness: task.fitness(total_reward, params.steps),
+        fitness: task.fitness(total_reward, steps),
         total_reward,
-        steps: params.steps,
+        steps,
         transitions,
     }
 }

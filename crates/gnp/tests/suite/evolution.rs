@@ -274,3 +274,63 @@ fn evolution_improves_on_the_ring() {
         last.mean
     );
 }
+
+/// A task whose every step pays the episode's seed modulo 1000, whatever the program does.
+#[derive(Clone)]
+struct PaysItsSeed {
+    library: Library,
+    seed: u64,
+}
+
+impl gnp::Task for PaysItsSeed {
+    fn library(&self) -> &Library {
+        &self.library
+    }
+    fn reset(&mut self, seed: u64) {
+        self.seed = seed;
+    }
+    fn judge(&mut self, _: usize, _: usize, _: i32) -> usize {
+        0
+    }
+    fn process(&mut self, _: usize, _: usize, _: i32) {}
+    fn end_step(&mut self, _: usize) -> f64 {
+        (self.seed % 1000) as f64
+    }
+}
+
+#[test]
+fn with_shared_seeds_every_individual_of_a_generation_meets_the_same_episodes() {
+    let task = PaysItsSeed {
+        library: Library::new(vec![ParamRange::new(0, 1)], vec![ParamRange::new(0, 1)], 2).unwrap(),
+        seed: 0,
+    };
+    let mut config = small_config(2, 30);
+    config.episode.steps = 3;
+    config.episode.episodes = 2;
+    let fitness = |config: &GnpConfig, generation| -> Vec<f64> {
+        let mut population = evolution::initial_population(config, &task.library, 9);
+        evolution::evaluate_population(&mut population, &task, config, 9, generation)
+            .iter()
+            .map(|o| o.fitness)
+            .collect()
+    };
+    let own = fitness(&config, 0);
+    assert!(own.iter().any(|&f| f != own[0]), "{own:?}");
+    config.episode.shared_seeds = true;
+    let shared = fitness(&config, 0);
+    assert!(shared.iter().all(|&f| f == shared[0]), "{shared:?}");
+    // Individual 0's episodes, and a new draw in the next generation.
+    assert_eq!(shared[0], own[0]);
+    assert_ne!(fitness(&config, 1)[0], shared[0]);
+}
+
+#[test]
+fn shared_seeds_are_saved_only_when_on() {
+    let mut config = GnpConfig::default();
+    let text = toml::to_string(&config).unwrap();
+    assert!(!text.contains("shared_seeds"), "{text}");
+    config.episode.shared_seeds = true;
+    let text = toml::to_string(&config).unwrap();
+    assert!(text.contains("shared_seeds = true"), "{text}");
+    assert_eq!(toml::from_str::<GnpConfig>(&text).unwrap(), config);
+}

@@ -476,3 +476,50 @@ fn node_records_chain_and_add_up_to_the_transitions() {
         }
     }
 }
+
+/// P1 → P2 → P1 …, one subnode each: every step is P1 (5 units) then P2 (5), and P2's transition
+/// ends it. Step rewards 1, 2, 3, …; the task ends the episode after 2 steps as `end` says.
+fn ended_after_two_steps(end: gnp::EpisodeEnd) -> (Program, Script, gnp::EpisodeOutcome) {
+    let mut task = Script::new(1, 1, 2);
+    task.rewards = vec![1.0, 2.0, 3.0, 4.0, 5.0];
+    task.end = Some((2, end));
+    let mut p = Program::blank(&shape(0, 2, 1), &task.library);
+    p.set_subnode(NodeId(1), 0, 0, 1, &[NodeId(2)]);
+    p.set_subnode(NodeId(2), 0, 0, 2, &[NodeId(1)]);
+    p.set_start_next(NodeId(1));
+    p.validate(&task.library).unwrap();
+    let mut rng = seed::rng(1);
+    let outcome = run_episode(
+        &mut p,
+        &mut task,
+        &params(5, 0.5, 0.5, 0.0, true),
+        &mut rng,
+        &mut (),
+    );
+    (p, task, outcome)
+}
+
+#[test]
+fn a_task_that_ends_its_episode_stops_it_after_that_step() {
+    for end in [gnp::EpisodeEnd::Terminated, gnp::EpisodeEnd::Truncated] {
+        let (_, task, outcome) = ended_after_two_steps(end);
+        assert_eq!(task.steps_log().len(), 2, "{end:?}");
+        assert_eq!(outcome.steps, 2, "{end:?}");
+        assert_eq!(outcome.total_reward, 3.0, "{end:?}");
+        assert_eq!(outcome.transitions, 4, "{end:?}");
+        // Eq. 2 over the steps run, not the steps configured.
+        assert_eq!(outcome.fitness, 1.5, "{end:?}");
+    }
+}
+
+#[test]
+fn a_terminated_episode_s_last_update_has_no_successor_and_a_truncated_one_bootstraps() {
+    // α = γ = 0.5. Step 0: Q1 = 0 + 0.5 (0 + 0.5·0 − 0) = 0; Q2 = 0.5 (1 + 0.5·0 − 0) = 0.5.
+    // Step 1: Q1 = 0.5 (0 + 0.5·0.5) = 0.125; then P2's update with reward 2:
+    //   terminated: Q2 = 0.5 + 0.5 (2 − 0.5) = 1.25;
+    //   truncated:  Q2 = 0.5 + 0.5 (2 + 0.5·0.125 − 0.5) = 1.28125.
+    let (p, _, _) = ended_after_two_steps(gnp::EpisodeEnd::Terminated);
+    assert_eq!((p.q(NodeId(1), 0), p.q(NodeId(2), 0)), (0.125, 1.25));
+    let (p, _, _) = ended_after_two_steps(gnp::EpisodeEnd::Truncated);
+    assert_eq!((p.q(NodeId(1), 0), p.q(NodeId(2), 0)), (0.125, 1.28125));
+}

@@ -6,7 +6,7 @@ mod evolution;
 mod exec;
 mod serial;
 
-use gnp::{Library, ParamRange, Task};
+use gnp::{EpisodeEnd, Library, ParamRange, Task};
 
 /// What the scripted task saw, in order.
 #[derive(Clone, Debug, PartialEq)]
@@ -17,7 +17,8 @@ pub enum Event {
 }
 
 /// A task for hand-built programs: judgment function `f` returns branch `param` (so the program
-/// scripts its own path); processing sets `speed = param`; step `k` pays `rewards[k]` (0 after).
+/// scripts its own path); processing sets `speed = param`; step `k` pays `rewards[k]` (0 after);
+/// with `end = Some((k, how))` the episode is over once `k` steps have ended.
 #[derive(Clone, Debug)]
 pub struct Script {
     pub library: Library,
@@ -25,6 +26,7 @@ pub struct Script {
     pub rewards: Vec<f64>,
     pub steps: usize,
     pub speed: i32,
+    pub end: Option<(usize, EpisodeEnd)>,
 }
 
 impl Script {
@@ -40,6 +42,7 @@ impl Script {
             rewards: Vec::new(),
             steps: 0,
             speed: 0,
+            end: None,
         }
     }
 
@@ -79,6 +82,10 @@ impl Task for Script {
         let r = self.rewards.get(self.steps).copied().unwrap_or(0.0);
         self.steps += 1;
         r
+    }
+    fn episode_over(&self) -> Option<EpisodeEnd> {
+        self.end
+            .and_then(|(after, how)| (self.steps >= after).then_some(how))
     }
 }
 
