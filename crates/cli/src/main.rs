@@ -6,6 +6,7 @@
 
 mod arena;
 mod args;
+mod gym;
 mod progress;
 mod replay;
 mod reproduce;
@@ -61,6 +62,9 @@ enum Command {
     /// Parameter studies: plan a grid of configuration keys × runs, run it here or as a Slurm array / Kubernetes Indexed Job, merge, status
     #[command(subcommand)]
     Sweep(sweep::SweepCommand),
+    /// Gymnasium's environments (CartPole-v1, MountainCar-v0, Acrobot-v1, Pendulum-v1, MountainCarContinuous-v0, native): list them, train GNP-RL programs, test them with faults
+    #[command(subcommand)]
+    Gym(gym::GymCommand),
     /// The second task: Tileworld, SGNP vs GNP-RL (2 subnodes), trained on fixed layouts, tested on unseen random ones
     Tileworld(TileworldArgs),
 }
@@ -97,7 +101,10 @@ fn main() -> ExitCode {
     // others the default action of SIGINT (quit at once) is the truthful one.
     let saves_on_interrupt = matches!(
         cli.command,
-        Command::Train(_) | Command::Reproduce(_) | Command::Sweep(sweep::SweepCommand::Run(_))
+        Command::Train(_)
+            | Command::Reproduce(_)
+            | Command::Sweep(sweep::SweepCommand::Run(_))
+            | Command::Gym(gym::GymCommand::Train(_))
     );
     let _ = saves_on_interrupt.then(|| ctrlc::set_handler(|| {
         if STOP.swap(true, Ordering::SeqCst) {
@@ -111,10 +118,14 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            let kind = e
-                .chain()
-                .find_map(|c| c.downcast_ref::<Error>())
-                .map(|g| (g.is_bad_input(), matches!(g, Error::Interrupted)));
+            let kind = e.chain().find_map(|c| {
+                c.downcast_ref::<Error>()
+                    .map(|g| (g.is_bad_input(), matches!(g, Error::Interrupted)))
+                    .or_else(|| {
+                        c.downcast_ref::<gnprl_gym::Error>()
+                            .map(|g| (g.is_bad_input(), matches!(g, gnprl_gym::Error::Interrupted)))
+                    })
+            });
             match kind {
                 Some((_, true)) => ExitCode::from(130),
                 Some((true, _)) => {
@@ -136,7 +147,9 @@ fn one_line(e: &anyhow::Error) -> String {
     let mut parts = Vec::new();
     for cause in e.chain() {
         parts.push(cause.to_string());
-        if cause.downcast_ref::<Error>().is_some() {
+        if cause.downcast_ref::<Error>().is_some()
+            || cause.downcast_ref::<gnprl_gym::Error>().is_some()
+        {
             break;
         }
     }
@@ -154,6 +167,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Reproduce(args) => reproduce::command(args),
         Command::Arena(cmd) => arena::arena_command(cmd),
         Command::Sweep(cmd) => sweep::command(cmd),
+        Command::Gym(cmd) => gym::command(cmd),
         Command::Sense(args) => arena::sense_command(args),
         Command::Tileworld(args) => {
             let size = args.size;

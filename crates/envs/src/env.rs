@@ -31,7 +31,7 @@ pub struct Step {
 ///
 /// The environments' own types ([`CartPole`](crate::CartPole), ...) have the same methods with
 /// typed arguments and fixed-size arrays, for static dispatch in hot loops.
-pub trait Env: Send {
+pub trait Env: Send + Sync {
     /// The Gymnasium id, e.g. `"CartPole-v1"`.
     fn id(&self) -> &'static str;
     /// The observation space (Gymnasium's `observation_space`).

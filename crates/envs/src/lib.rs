@@ -78,7 +78,7 @@
 //!   continuous action is refused, where Gymnasium would carry the NaN on (the one place this
 //!   crate is stricter). An erroneous call leaves the environment as it was.
 //! - A step allocates nothing and has no global state; an environment is a plain value
-//!   (`Clone`, `Send`), and its results depend only on its state, its seed and the actions.
+//!   (`Clone`, `Send`, `Sync`), and its results depend only on its state, its seed and the actions.
 //! - Stepping after `terminated` or `truncated` goes on as Gymnasium's does (see [`Env`]).
 //! - A continuous action is rounded to float32 first, the dtype of Gymnasium's action spaces
 //!   (see [`Action`]).

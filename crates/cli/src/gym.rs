@@ -1,0 +1,429 @@
+//! `gnprl gym list|train|test`: GNP-RL on Gymnasium's environments (the `gnprl-gym` crate).
+//! Flags become a [`GymConfig`] or test options; the library trains and plays.
+
+use crate::STOP;
+use crate::progress::progress_bar;
+use anyhow::Context;
+use clap::{Args, Subcommand};
+use gnprl_gym::{
+    Error, FaultMode, FeatureOrder, FeatureSchedule, GymConfig, PlayOptions, Protocol,
+    TrainOptions, mean_sd,
+};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Subcommand)]
+pub enum GymCommand {
+    /// The environments: their features (with the ranges judgments use), actions, time limit and solved threshold
+    List,
+    /// Evolve GNP-RL programs for an environment (one run) into an output directory
+    Train(TrainArgs),
+    /// Play a trained program on unseen seeds, with or without faults; prints mean and sd of the return
+    Test(TestArgs),
+}
+
+#[derive(Args)]
+pub struct TrainArgs {
+    /// Environment id (`gnprl gym list`); not needed with --config or --resume
+    #[arg(long, value_name = "ID")]
+    env: Option<String>,
+    /// Subnodes per node: 1 is standard GNP (SGNP), or "adaptive" [default: 2]
+    #[arg(long, short = 'm', value_name = "M|adaptive", value_parser = |s: &str| s.parse::<gnp::Subnodes>())]
+    subnodes: Option<gnp::Subnodes>,
+    /// Individuals per generation [default: 600, the paper's]; elite 1, crossover and mutation shares as the paper's 240/359
+    #[arg(long, value_name = "N")]
+    population: Option<u32>,
+    /// Generations [default: 100]
+    #[arg(long, value_name = "G")]
+    generations: Option<u32>,
+    /// Episodes per evaluation (fitness = mean return; the generation shares their seeds) [default: 1]
+    #[arg(long, value_name = "E")]
+    episodes: Option<u32>,
+    /// The run's seed [default: 1]
+    #[arg(long, value_name = "S")]
+    seed: Option<u64>,
+    /// Stop once a generation's best program averages at least this return over 100 validation episodes (e.g. 475 for CartPole-v1)
+    #[arg(long, value_name = "RETURN", allow_negative_numbers = true)]
+    stop_at: Option<f64>,
+    /// A configuration file (TOML, as the run's config.toml); flags override it
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// Write a checkpoint every K generations [default: 10]
+    #[arg(long, value_name = "K")]
+    checkpoint_every: Option<u32>,
+    /// Output directory
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Continue the run in DIR from its checkpoint, with DIR/config.toml as the configuration
+    #[arg(long)]
+    resume: bool,
+}
+
+#[derive(Args)]
+pub struct TestArgs {
+    /// The program (a run's best.json); the run's config.toml beside it gives the environment and the task's options
+    #[arg(long, value_name = "FILE")]
+    individual: PathBuf,
+    /// Environment id; must be the run's if its config.toml is there [default: the run's]
+    #[arg(long, value_name = "ID")]
+    env: Option<String>,
+    /// Test episodes, on seeds 1000000, 1000001, ... (no training uses them)
+    #[arg(long, value_name = "N", default_value_t = 100)]
+    episodes: u32,
+    /// Faults: STEP:FEATURE[+FEATURE...],... e.g. "100:2,200:0+3" (from step 100 feature 2 fails, from step 200 features 0 and 3 too)
+    #[arg(long, value_name = "SCHEDULE", conflicts_with = "protocol")]
+    faults: Option<String>,
+    /// The paper's protocols: sim1 (one more feature fails every segment), sim2 (k features fail half way, k = 0..n)
+    #[arg(long, value_parser = ["sim1", "sim2"])]
+    protocol: Option<String>,
+    /// The features the protocol fails, in order: usage (most read first, in 10 fault-free episodes), index, or a list "2,0,3"
+    #[arg(long, value_name = "ORDER", default_value = "usage")]
+    order: String,
+    /// What a failed feature reads: zero, freeze (its last value) or noise (uniform over its range)
+    #[arg(long, value_name = "MODE", default_value = "zero", value_parser = |s: &str| s.parse::<FaultMode>())]
+    mode: FaultMode,
+    /// Freeze the Q values (no Sarsa while testing)
+    #[arg(long)]
+    frozen: bool,
+}
+
+pub fn command(cmd: GymCommand) -> anyhow::Result<()> {
+    match cmd {
+        GymCommand::List => list(),
+        GymCommand::Train(args) => train(args),
+        GymCommand::Test(args) => test(args),
+    }
+}
+
+fn list() -> anyhow::Result<()> {
+    for (id, solved) in gnprl_gym::environments() {
+        let config = GymConfig::new(id, gnp::Subnodes::Fixed(2))?;
+        let task = gnprl_gym::task_of(&config)?;
+        let layout = task.layout();
+        let env = task.env();
+        println!(
+            "{id}: {} steps at most{}",
+            env.max_episode_steps(),
+            solved.map_or(String::new(), |s| format!(
+                ", solved at a mean return of {s}"
+            ))
+        );
+        for (k, f) in layout.features.iter().enumerate() {
+            println!(
+                "  feature {k}: {:<28} [{}, {}] ({})",
+                f.name,
+                gnprl_gym::short(f.low),
+                gnprl_gym::short(f.high),
+                match f.source {
+                    gnprl_gym::RangeSource::Space => "the space's bounds",
+                    gnprl_gym::RangeSource::Rollouts => "unbounded: seen in 100 random episodes",
+                    gnprl_gym::RangeSource::Discrete => "discrete",
+                }
+            );
+        }
+        match &layout.actions {
+            gnprl_gym::Actions::Discrete { names, .. } => {
+                println!("  actions: {}", names.join(", "))
+            }
+            gnprl_gym::Actions::Grid { grid, names } => {
+                for (name, values) in names.iter().zip(grid) {
+                    println!(
+                        "  action {name}: {} values from {} to {}",
+                        values.len(),
+                        gnprl_gym::short(values[0]),
+                        gnprl_gym::short(values[values.len() - 1])
+                    );
+                }
+            }
+            gnprl_gym::Actions::MultiDiscrete { nvec } => println!("  actions: {nvec:?}"),
+        }
+    }
+    Ok(())
+}
+
+/// The paper's shares of a population (Table 2's 1 : 240 : 359 of 600) for any size.
+fn set_population(config: &mut GymConfig, population: u32) {
+    let e = &mut config.gnp.evolution;
+    e.population = population;
+    e.elite = 1.min(population);
+    e.crossover = ((u64::from(population) * 240) / 600) as u32;
+    e.mutation = population.saturating_sub(e.elite + e.crossover);
+    e.tournament = e.tournament.min(population.max(1));
+}
+
+fn train(args: TrainArgs) -> anyhow::Result<()> {
+    let own = args.out.join("config.toml");
+    let file = args
+        .config
+        .clone()
+        .or_else(|| (args.resume && own.is_file()).then_some(own));
+    let mut config = match &file {
+        Some(path) => {
+            let text = gnprl_io::read_text(path)?;
+            GymConfig::from_toml(&text, &path.display().to_string())?
+        }
+        None => {
+            let env = args.env.clone().ok_or_else(|| Error::Option {
+                key: "--env",
+                value: "(none)".into(),
+                expected: "an environment id (gnprl gym list), or --config FILE",
+            })?;
+            GymConfig::new(&env, gnp::Subnodes::Fixed(2))?
+        }
+    };
+    if let Some(env) = &args.env
+        && *env != config.env
+    {
+        let subnodes = config.gnp.program.subnodes;
+        let fresh = GymConfig::new(env, subnodes)?;
+        config.env = fresh.env;
+        config.gnp.episode.steps = fresh.gnp.episode.steps;
+    }
+    if let Some(m) = args.subnodes {
+        config.gnp.program.subnodes = m;
+    }
+    if let Some(n) = args.population {
+        set_population(&mut config, n);
+    }
+    if let Some(g) = args.generations {
+        config.gnp.evolution.generations = g;
+    }
+    if let Some(e) = args.episodes {
+        config.gnp.episode.episodes = e;
+    }
+    if let Some(s) = args.seed {
+        config.seed = s;
+    }
+    if let Some(r) = args.stop_at {
+        config.run.stop_at = Some(r);
+    }
+    if let Some(k) = args.checkpoint_every {
+        config.run.checkpoint_every = k;
+    }
+    config.validate()?;
+    let generations = config.gnp.evolution.generations;
+    let bar = progress_bar(
+        u64::from(generations),
+        "generation {pos}/{len} {msg} [{elapsed_precise}, ETA {eta}]",
+    );
+    let progress = |p: &gnprl_gym::Progress| {
+        let validation = p
+            .validation
+            .map_or(String::new(), |v| format!(" validation {v:.2}"));
+        match &bar {
+            Some(bar) => {
+                bar.set_position(u64::from(p.generation + 1));
+                bar.set_message(format!("best {:.2} mean {:.2}{validation}", p.best, p.mean));
+            }
+            None => eprintln!(
+                "generation {}/{} best {:.2} mean {:.2}{validation}",
+                p.generation + 1,
+                p.generations,
+                p.best,
+                p.mean
+            ),
+        }
+    };
+    let started = Instant::now();
+    let result = gnprl_gym::train(
+        &config,
+        &args.out,
+        &TrainOptions {
+            resume: args.resume,
+            progress: &progress,
+            stop: Some(&STOP),
+        },
+    );
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let trained = match result {
+        Err(Error::Interrupted) => {
+            eprintln!(
+                "stopped: checkpoint saved in {}. Resume with: gnprl gym train --out {} --resume",
+                args.out.display(),
+                args.out.display()
+            );
+            return Err(Error::Interrupted.into());
+        }
+        other => other?,
+    };
+    let s = &trained.summary;
+    println!(
+        "{}: trained {} generations ({} episodes, {} steps) in {:.1} s: final best {:.2}, mean {:.2}{}; best program in {}",
+        s.env,
+        s.generations,
+        s.episodes,
+        s.steps,
+        started.elapsed().as_secs_f64(),
+        s.final_best,
+        s.final_mean,
+        match (s.solved_generation, config.run.stop_at) {
+            (Some(g), Some(target)) => format!(
+                "; validation {:.2} ≥ {target} at generation {}",
+                s.final_validation.unwrap_or(f64::NAN),
+                g + 1
+            ),
+            (None, Some(target)) => format!(
+                "; validation {:.2} did not reach {target}",
+                s.final_validation.unwrap_or(f64::NAN)
+            ),
+            _ => String::new(),
+        },
+        args.out.join("best.json").display()
+    );
+    Ok(())
+}
+
+/// The run's configuration beside `individual`, or the defaults of `env`.
+fn test_config(individual: &Path, env: Option<&str>) -> anyhow::Result<GymConfig> {
+    let beside = individual
+        .parent()
+        .map(|d| d.join("config.toml"))
+        .filter(|p| p.is_file());
+    match (beside, env) {
+        (Some(path), env) => {
+            let text = gnprl_io::read_text(&path)?;
+            let config = GymConfig::from_toml(&text, &path.display().to_string())?;
+            if let Some(env) = env
+                && env != config.env
+            {
+                return Err(Error::Parse {
+                    origin: "--env".into(),
+                    message: format!(
+                        "{env:?}, but the program was trained on {} ({})",
+                        config.env,
+                        path.display()
+                    ),
+                }
+                .into());
+            }
+            Ok(config)
+        }
+        (None, Some(env)) => Ok(GymConfig::new(env, gnp::Subnodes::Fixed(2))?),
+        (None, None) => Err(Error::Option {
+            key: "--env",
+            value: "(none)".into(),
+            expected: "an environment id: there is no config.toml beside the program",
+        }
+        .into()),
+    }
+}
+
+fn test(args: TestArgs) -> anyhow::Result<()> {
+    let config = test_config(&args.individual, args.env.as_deref())?;
+    let task = gnprl_gym::task_of(&config)?;
+    let program = gnprl_gym::load_program(&args.individual, task.layout())?;
+    let features = task.layout().features.len();
+    let seeds = gnprl_gym::test_seeds(args.episodes.max(1));
+    let learning = !args.frozen;
+    let sarsa = if learning { "on" } else { "off" };
+    let name = args.individual.display();
+    if let Some(protocol) = &args.protocol {
+        let order = match FeatureOrder::parse(&args.order, features)? {
+            FeatureOrder::Usage => gnprl_gym::usage_order(
+                &program,
+                &task,
+                &config.gnp,
+                &gnprl_gym::validation_seeds(10),
+            )?,
+            FeatureOrder::Index => (0..features).collect(),
+            FeatureOrder::Given(order) => order,
+        };
+        let names: Vec<&str> = order
+            .iter()
+            .map(|&k| task.layout().features[k].name.as_str())
+            .collect();
+        println!(
+            "{name} on {}: {}, features failing in the order {} ({}), mode {}, Sarsa {sarsa}, {} episodes",
+            config.env,
+            if protocol == "sim1" {
+                "Simulation I"
+            } else {
+                "Simulation II"
+            },
+            order
+                .iter()
+                .map(|k| k.to_string())
+                .collect::<Vec<_>>()
+                .join(","),
+            names.join(", "),
+            args.mode.name(),
+            seeds.len()
+        );
+        if protocol == "sim1" {
+            let steps = config.gnp.episode.steps;
+            let segment = Protocol::segment(steps, order.len());
+            let means = gnprl_gym::simulation_one(
+                &program,
+                &task,
+                &config.gnp,
+                &seeds,
+                &order,
+                args.mode,
+                learning,
+            )?;
+            println!("failed  steps          mean return  share of segment 0");
+            for (k, m) in means.iter().enumerate() {
+                let end = if k == order.len() {
+                    steps
+                } else {
+                    (k as u32 + 1) * segment
+                };
+                println!(
+                    "{k:>6}  {:>5}..{:<5}  {m:>12.2}  {:>8.3}",
+                    k as u32 * segment,
+                    end,
+                    m / means[0]
+                );
+            }
+        } else {
+            let returns = gnprl_gym::simulation_two(
+                &program,
+                &task,
+                &config.gnp,
+                &seeds,
+                &order,
+                args.mode,
+                learning,
+            )?;
+            println!("k  mean return  sd       share of k = 0");
+            let base = mean_sd(&returns[0]).0;
+            for (k, r) in returns.iter().enumerate() {
+                let (mean, sd) = mean_sd(r);
+                println!("{k}  {mean:>11.2}  {sd:>7.2}  {:>8.3}", mean / base);
+            }
+        }
+        return Ok(());
+    }
+    let schedule = match &args.faults {
+        Some(text) => FeatureSchedule::parse(text, features)?,
+        None => FeatureSchedule::none(),
+    };
+    let played = gnprl_gym::play(
+        &program,
+        &task,
+        &config.gnp,
+        &seeds,
+        &PlayOptions {
+            learning,
+            schedule: schedule.clone(),
+            mode: args.mode,
+            segment: 0,
+        },
+    )
+    .with_context(|| format!("testing {name}"))?;
+    let returns: Vec<f64> = played.iter().map(|e| e.total).collect();
+    let (mean, sd) = mean_sd(&returns);
+    let min = returns.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = returns.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    println!(
+        "{name} on {}: {} episodes (seeds {}..{}), faults {schedule} ({}), Sarsa {sarsa}: mean return {mean:.2}, sd {sd:.2}, min {min:.2}, max {max:.2}",
+        config.env,
+        seeds.len(),
+        seeds[0],
+        seeds[seeds.len() - 1],
+        args.mode.name()
+    );
+    Ok(())
+}

@@ -1,0 +1,181 @@
+//! [`GymConfig`]: one training run on a Gymnasium environment, as `config.toml` holds it: the
+//! environment, the run's seed, how the task maps the spaces ([`TaskOptions`]), how the run
+//! stops and saves ([`RunOptions`]) and the algorithm's own configuration under `[gnp.*]`.
+//!
+//! Invariants: unknown keys are refused (`deny_unknown_fields`); [`GymConfig::validate`] names the
+//! key and the value of the first problem; `to_toml` followed by `from_toml` gives the same
+//! configuration back.
+
+use crate::error::Error;
+use crate::space::LayoutOptions;
+use gnp::{GnpConfig, Subnodes};
+use serde::{Deserialize, Serialize};
+
+/// How the task maps an environment's spaces (docs/MODEL.md, "Gymnasium environments").
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TaskOptions {
+    /// Thresholds per bounded observation feature: judgment parameters `0..thresholds`. 1024,
+    /// as the Khepera's sensors.
+    pub thresholds: u32,
+    /// Values per dimension of a `Box` action, evenly from its low to its high bound. 21, as
+    /// the wheels' −10..10.
+    pub action_grid: u32,
+    /// Random-action episodes that measure the range of a feature the space leaves unbounded.
+    pub range_rollouts: u32,
+    /// Sarsa learns from the environment's reward times this (the fitness is the plain return).
+    pub reward_scale: f64,
+}
+
+impl Default for TaskOptions {
+    fn default() -> Self {
+        let layout = LayoutOptions::default();
+        TaskOptions {
+            thresholds: layout.thresholds,
+            action_grid: layout.action_grid,
+            range_rollouts: layout.range_rollouts,
+            reward_scale: 1.0,
+        }
+    }
+}
+
+impl TaskOptions {
+    pub fn layout(&self) -> LayoutOptions {
+        LayoutOptions {
+            thresholds: self.thresholds,
+            action_grid: self.action_grid,
+            range_rollouts: self.range_rollouts,
+        }
+    }
+}
+
+/// How a run stops and saves.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunOptions {
+    /// Write `checkpoint.json` every this many generations (and after the last).
+    pub checkpoint_every: u32,
+    /// Stop as soon as a generation's best program averages at least this return over the
+    /// validation episodes (`None`: train every generation).
+    pub stop_at: Option<f64>,
+    /// Episodes of the validation (seeds [`crate::VALIDATION_SEEDS`]), when `stop_at` is set.
+    pub validation_episodes: u32,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            checkpoint_every: 10,
+            stop_at: None,
+            validation_episodes: 100,
+        }
+    }
+}
+
+/// One training run on a Gymnasium environment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GymConfig {
+    /// A native environment's id (`gnprl gym list`).
+    pub env: String,
+    /// The run's seed (quoted above `i64::MAX`, where TOML's integers stop).
+    #[serde(with = "gnprl_sweep::seed_toml")]
+    pub seed: u64,
+    #[serde(default)]
+    pub task: TaskOptions,
+    #[serde(default)]
+    pub run: RunOptions,
+    #[serde(default)]
+    pub gnp: GnpConfig,
+}
+
+impl GymConfig {
+    /// The defaults for `env`: the paper's algorithm (Table 2) with `subnodes` subnodes, one
+    /// episode per evaluation whose seeds the generation shares, episodes as long as the
+    /// environment's time limit, 100 generations.
+    pub fn new(env: &str, subnodes: Subnodes) -> Result<GymConfig, Error> {
+        let max_steps = gnprl_envs::make(env)
+            .map_err(Error::from)?
+            .max_episode_steps();
+        let mut gnp = GnpConfig::default();
+        gnp.program.subnodes = subnodes;
+        gnp.episode.steps = max_steps;
+        gnp.episode.episodes = 1;
+        gnp.episode.shared_seeds = true;
+        gnp.evolution.generations = 100;
+        Ok(GymConfig {
+            env: env.to_string(),
+            seed: 1,
+            task: TaskOptions::default(),
+            run: RunOptions::default(),
+            gnp,
+        })
+    }
+
+    /// Checks every value; the first problem names its key and value.
+    pub fn validate(&self) -> Result<(), Error> {
+        gnprl_envs::make(&self.env).map_err(Error::from)?;
+        self.gnp.validate().map_err(Error::Config)?;
+        let t = &self.task;
+        let option = |key: &'static str, value: String, expected: &'static str| Error::Option {
+            key,
+            value,
+            expected,
+        };
+        if t.thresholds < 2 || t.thresholds > 1 << 20 {
+            return Err(option(
+                "task.thresholds",
+                t.thresholds.to_string(),
+                "2..=1048576",
+            ));
+        }
+        if t.action_grid < 2 || t.action_grid > 1 << 20 {
+            return Err(option(
+                "task.action_grid",
+                t.action_grid.to_string(),
+                "2..=1048576",
+            ));
+        }
+        if t.range_rollouts == 0 {
+            return Err(option("task.range_rollouts", "0".into(), "at least 1"));
+        }
+        if !(t.reward_scale.is_finite() && t.reward_scale > 0.0) {
+            return Err(option(
+                "task.reward_scale",
+                t.reward_scale.to_string(),
+                "a finite number > 0",
+            ));
+        }
+        let r = &self.run;
+        if r.checkpoint_every == 0 {
+            return Err(option("run.checkpoint_every", "0".into(), "at least 1"));
+        }
+        if let Some(target) = r.stop_at
+            && !target.is_finite()
+        {
+            return Err(option("run.stop_at", target.to_string(), "a finite return"));
+        }
+        if r.stop_at.is_some() && r.validation_episodes == 0 {
+            return Err(option(
+                "run.validation_episodes",
+                "0".into(),
+                "at least 1 when run.stop_at is set",
+            ));
+        }
+        Ok(())
+    }
+
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a gym configuration serialises")
+    }
+
+    /// Reads and validates a configuration; `origin` names the text in errors.
+    pub fn from_toml(text: &str, origin: &str) -> Result<GymConfig, Error> {
+        let config: GymConfig = toml::from_str(text).map_err(|e| Error::Parse {
+            origin: origin.to_string(),
+            message: e.message().to_string(),
+        })?;
+        config.validate()?;
+        Ok(config)
+    }
+}

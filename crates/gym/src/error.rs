@@ -1,0 +1,87 @@
+//! [`Error`]: everything that can go wrong in this crate, each message naming the field, the
+//! value, the file or the environment and step at fault. [`Error::is_bad_input`] tells the
+//! caller's input (exit code 2 in the CLI) from a failure while running.
+
+use std::path::PathBuf;
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum Error {
+    /// An unknown id, or an action the environment refuses.
+    #[error("{0}")]
+    EnvSetup(#[from] gnprl_envs::EnvError),
+    /// The environment failed while a program ran it.
+    #[error("{env}: {source}")]
+    Env {
+        env: String,
+        source: gnprl_envs::EnvError,
+    },
+    /// An episode ended on an error of the environment (a refused action, a NaN or infinite
+    /// observation): the message names the environment and the step.
+    #[error("episode with seed {seed}: {message}")]
+    Episode { seed: u64, message: String },
+    #[error("{0}")]
+    Config(gnp::ConfigError),
+    #[error("{key} = {value}: expected {expected}")]
+    Option {
+        key: &'static str,
+        value: String,
+        expected: &'static str,
+    },
+    #[error("{origin}: {message}")]
+    Parse { origin: String, message: String },
+    #[error("fault schedule {schedule:?}, entry {entry:?}: expected {expected}")]
+    Schedule {
+        schedule: String,
+        entry: String,
+        expected: String,
+    },
+    #[error("feature order {order:?}: expected {expected}")]
+    Order { order: String, expected: String },
+    #[error(
+        "{env}: action dimension {dimension} is unbounded, so no grid of values can be laid over it"
+    )]
+    UnboundedAction { env: String, dimension: usize },
+    #[error("a layout made for {layout} cannot drive {env}")]
+    LayoutMismatch { env: String, layout: String },
+    #[error("{path}: {source}")]
+    Program {
+        path: String,
+        source: gnp::LoadError,
+    },
+    #[error("{path}: {message}")]
+    Checkpoint { path: PathBuf, message: String },
+    #[error(
+        "{dir} holds a run with another configuration (its config.toml differs); use another --out, or --resume without changing the configuration"
+    )]
+    OtherRun { dir: PathBuf },
+    #[error(
+        "{dir} already holds a run (config.toml); pass --resume to continue it, or choose another --out"
+    )]
+    Exists { dir: PathBuf },
+    #[error(transparent)]
+    Io(#[from] gnprl_io::IoError),
+    #[error("interrupted")]
+    Interrupted,
+}
+
+impl Error {
+    /// Whether the error is the caller's input (a bad id, key, value, schedule or file) rather
+    /// than a failure while running.
+    pub fn is_bad_input(&self) -> bool {
+        matches!(
+            self,
+            Error::EnvSetup(_)
+                | Error::Config(_)
+                | Error::Option { .. }
+                | Error::Parse { .. }
+                | Error::Schedule { .. }
+                | Error::Order { .. }
+                | Error::UnboundedAction { .. }
+                | Error::LayoutMismatch { .. }
+                | Error::Program { .. }
+                | Error::OtherRun { .. }
+                | Error::Exists { .. }
+        )
+    }
+}

@@ -1,0 +1,90 @@
+//! # gnprl-gym — GNP-RL on Gymnasium's environments
+//!
+//! A task for the `gnp` crate over an environment's observation and action spaces, so that a
+//! GNP-RL program can be evolved for CartPole-v1, MountainCar-v0, Acrobot-v1, Pendulum-v1 or
+//! MountainCarContinuous-v0 (the native copies of `gnprl-envs`), with faults for any observation
+//! feature and the paper's two test protocols on any environment.
+//!
+//! ## Where to start
+//! * [`GymConfig::new`] — the defaults for an environment id; [`train()`] — one run into a
+//!   directory (checkpoints, resume, progress, stop), returning its best program.
+//! * [`play()`] — a program on given seeds ([`test_seeds`]: the seeds no training uses), with a
+//!   [`FeatureSchedule`] of faults and a [`FaultMode`]; [`simulation_one`] and
+//!   [`simulation_two`] — the paper's protocols over a feature order ([`usage_order`]: most read
+//!   first).
+//! * [`Layout::of`] — what the functions mean for an environment (the features' ranges, the
+//!   action grid), and [`GymTask::new`] — the task itself, for [`gnp::run_episode`] and
+//!   [`gnp::evolution::Run`].
+//!
+//! ## Brief overview
+//! * `space`: [`Layout`], [`Feature`], [`Actions`] — judgment `k` is "observation[k] ≥ a" with
+//!   `a` one of `thresholds` values over the feature's range (a bounded space's bounds, else the
+//!   range seen in random rollouts); processing `d` sets action dimension `d` (a discrete
+//!   action's value, or one of `action_grid` values over a `Box` dimension).
+//! * `task`: [`GymTask`] — the paper's time units (judgment 1, processing 5, a step ends at 10
+//!   or more), the action held from step to step, Sarsa on the environment's reward (optionally
+//!   scaled), episodes ended by `terminated` and `truncated`, failed features.
+//! * `faults`: [`FeatureSchedule`] (`100:2,200:0+3`), [`FaultMode`] (zero, freeze, noise),
+//!   [`Protocol`] (Simulation I and II), [`FeatureOrder`].
+//! * `config`: [`GymConfig`] (`config.toml`).
+//! * `train`: [`train()`] and its files.
+//! * `play`: testing a trained program.
+//! * `bench`: [`bench_generation`], one generation's seconds.
+//!
+//! ## Invariants
+//! * The algorithm is `gnp`'s, untouched: the crate implements [`gnp::Task`] and calls
+//!   `gnp::evolution::Run` and `gnp::run_episode`, the code path of the wall task.
+//! * A run is a pure function of its configuration, and gives the same bytes on 1 or 2 threads:
+//!   every random stream derives from the run's seed or an episode's seed.
+//! * Every file is written atomically.
+
+mod bench;
+mod config;
+mod error;
+mod faults;
+mod play;
+mod space;
+mod task;
+mod train;
+
+pub use bench::{GenerationBench, bench_generation};
+pub use config::{GymConfig, RunOptions, TaskOptions};
+pub use error::Error;
+pub use faults::{FaultMode, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, Protocol};
+pub use play::{
+    EpisodeResult, PlayOptions, TEST_SEEDS, VALIDATION_SEEDS, mean_sd, play, simulation_one,
+    simulation_two, test_seeds, usage_order, validation_seeds,
+};
+pub use space::{Actions, Feature, Layout, LayoutOptions, RangeSource, measure_ranges, short};
+pub use task::GymTask;
+pub use train::{
+    GenerationRow, GymSummary, Progress, TrainOptions, Trained, load_program, task_of, train,
+};
+
+/// The environments a run can name, with the return Gymnasium's documentation counts as
+/// solved where it gives one.
+pub fn environments() -> Vec<(&'static str, Option<f64>)> {
+    gnprl_envs::IDS
+        .iter()
+        .map(|&id| {
+            let solved = match id {
+                "CartPole-v1" => Some(475.0),
+                "MountainCar-v0" => Some(-110.0),
+                "Acrobot-v1" => Some(-100.0),
+                "MountainCarContinuous-v0" => Some(90.0),
+                _ => None,
+            };
+            (id, solved)
+        })
+        .collect()
+}
+
+/// The purposes of this crate's random streams, beside `gnp::seed::purpose`.
+pub mod purpose {
+    /// The random actions that measure an unbounded feature's range.
+    pub const RANGE_ROLLOUTS: u64 = 0x6a11;
+    /// A `noise` fault's values, per episode.
+    pub const NOISE: u64 = 0x0153;
+    /// The executor's choices in a test episode, per episode seed.
+    pub const TEST_CHOICES: u64 = 0x7e5c;
+}

@@ -1,0 +1,48 @@
+//! gnprl-gym's tests in one binary: the layout of an environment's spaces, the task against the
+//! environment stepped by hand, faults, training (determinism, resume, stopping at a target) and
+//! the test protocols.
+
+mod faults;
+mod layout;
+mod task;
+mod training;
+
+use gnp::{NodeId, Program, ProgramConfig, Subnodes};
+use gnprl_gym::{GymConfig, GymTask, Layout, LayoutOptions};
+
+/// The task of `id` with the default layout.
+pub fn task(id: &str) -> GymTask {
+    let env = gnprl_envs::make(id).unwrap();
+    let layout = Layout::of(env.as_ref(), &LayoutOptions::default()).unwrap();
+    GymTask::new(env, layout).unwrap()
+}
+
+/// A program of two processing nodes that set the action to `param` and hand on to each other:
+/// every step runs both (5 + 5 time units) and keeps the action `param`.
+pub fn constant_program(task: &GymTask, param: i32) -> Program {
+    let library = task.layout().library();
+    let shape = ProgramConfig {
+        judgment_nodes: 0,
+        processing_nodes: 2,
+        subnodes: Subnodes::Fixed(1),
+    };
+    let mut p = Program::blank(&shape, &library);
+    p.set_subnode(NodeId(1), 0, 0, param, &[NodeId(2)]);
+    p.set_subnode(NodeId(2), 0, 0, param, &[NodeId(1)]);
+    p.set_start_next(NodeId(1));
+    p.validate(&library).unwrap();
+    p
+}
+
+/// A small, quick configuration for `id`.
+pub fn small_config(id: &str, population: u32, generations: u32) -> GymConfig {
+    let mut config = GymConfig::new(id, Subnodes::Fixed(2)).unwrap();
+    let e = &mut config.gnp.evolution;
+    e.population = population;
+    e.elite = 1;
+    e.crossover = population * 2 / 5;
+    e.mutation = population - 1 - e.crossover;
+    e.generations = generations;
+    config.validate().unwrap();
+    config
+}

@@ -1,0 +1,180 @@
+//! Training: the same bytes on 1 and 2 threads, an interrupted run resumed to the same bytes,
+//! stopping at a validation target, the usage order, bad configurations.
+
+use super::small_config;
+use gnprl_gym::{Error, GymConfig, PlayOptions, TrainOptions, play, test_seeds, train};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+const FILES: [&str; 6] = [
+    "config.toml",
+    "layout.json",
+    "generations.csv",
+    "checkpoint.json",
+    "best.json",
+    "summary.json",
+];
+
+fn files(dir: &Path) -> Vec<String> {
+    FILES
+        .iter()
+        .map(|f| std::fs::read_to_string(dir.join(f)).unwrap())
+        .collect()
+}
+
+fn quiet(resume: bool) -> TrainOptions<'static> {
+    TrainOptions {
+        resume,
+        progress: &|_| {},
+        stop: None,
+    }
+}
+
+fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+#[test]
+fn a_run_gives_the_same_bytes_on_one_and_two_threads() {
+    let config = small_config("CartPole-v1", 40, 6);
+    let dirs = [tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap()];
+    for (threads, dir) in [1, 2].into_iter().zip(&dirs) {
+        on_threads(threads, || {
+            train(&config, dir.path(), &quiet(false)).unwrap()
+        });
+    }
+    assert_eq!(files(dirs[0].path()), files(dirs[1].path()));
+}
+
+#[test]
+fn an_interrupted_run_resumes_to_the_bytes_of_one_never_stopped() {
+    let mut config = small_config("Acrobot-v1", 20, 5);
+    config.run.checkpoint_every = 2;
+    let straight = tempfile::tempdir().unwrap();
+    train(&config, straight.path(), &quiet(false)).unwrap();
+
+    let stopped = tempfile::tempdir().unwrap();
+    let stop = AtomicBool::new(false);
+    let seen = std::sync::atomic::AtomicU32::new(0);
+    let progress = |_: &gnprl_gym::Progress| {
+        if seen.fetch_add(1, Ordering::SeqCst) == 2 {
+            stop.store(true, Ordering::SeqCst);
+        }
+    };
+    let interrupted = train(
+        &config,
+        stopped.path(),
+        &TrainOptions {
+            resume: false,
+            progress: &progress,
+            stop: Some(&stop),
+        },
+    );
+    assert!(matches!(interrupted, Err(Error::Interrupted)));
+    assert!(!stopped.path().join("summary.json").exists());
+    // Without --resume the directory is refused, not overwritten.
+    let refused = train(&config, stopped.path(), &quiet(false)).unwrap_err();
+    assert!(refused.to_string().contains("--resume"), "{refused}");
+    train(&config, stopped.path(), &quiet(true)).unwrap();
+    assert_eq!(files(straight.path()), files(stopped.path()));
+
+    // Another configuration in the same directory is refused.
+    let mut other = config.clone();
+    other.seed += 1;
+    let message = train(&other, stopped.path(), &quiet(true))
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("another configuration"), "{message}");
+}
+
+#[test]
+fn a_run_stops_at_the_generation_whose_best_reaches_the_validation_target() {
+    // A target every program reaches: Pendulum's returns are negative.
+    let mut config = small_config("Pendulum-v1", 20, 10);
+    config.run.stop_at = Some(-1e9);
+    config.run.validation_episodes = 3;
+    let dir = tempfile::tempdir().unwrap();
+    let trained = train(&config, dir.path(), &quiet(false)).unwrap();
+    assert_eq!(trained.summary.generations, 1);
+    assert_eq!(trained.summary.solved_generation, Some(0));
+    assert_eq!(trained.summary.episodes, 20);
+    assert_eq!(trained.summary.validation_episodes, 3);
+    assert_eq!(trained.summary.steps, 20 * 200);
+    // The validation is the best program's mean return on the validation seeds.
+    let validation = play(
+        &trained.best,
+        &gnprl_gym::task_of(&config).unwrap(),
+        &config.gnp,
+        &gnprl_gym::validation_seeds(3),
+        &PlayOptions::default(),
+    )
+    .unwrap();
+    let mean = validation.iter().map(|e| e.total).sum::<f64>() / 3.0;
+    assert_eq!(trained.history[0].validation, Some(mean));
+}
+
+#[test]
+fn training_solves_cartpole_and_the_champion_holds_up_on_unseen_seeds() {
+    // 300 individuals × 3 episodes, to a validation mean of 475 (Gymnasium's "solved"): this
+    // seed gets there at generation 118 (a run is a pure function of its configuration).
+    let mut config = small_config("CartPole-v1", 300, 150);
+    config.seed = 5;
+    config.gnp.episode.episodes = 3;
+    config.run.stop_at = Some(475.0);
+    let dir = tempfile::tempdir().unwrap();
+    let trained = train(&config, dir.path(), &quiet(false)).unwrap();
+    let first = trained.history[0];
+    let last = trained.history.last().unwrap();
+    assert!(last.mean > 5.0 * first.mean, "{first:?} → {last:?}");
+    let solved = trained.summary.solved_generation.expect("solved");
+    assert_eq!(solved + 1, trained.summary.generations);
+    assert!(last.validation.unwrap() >= 475.0);
+    let task = gnprl_gym::task_of(&config).unwrap();
+    let tested = play(
+        &trained.best,
+        &task,
+        &config.gnp,
+        &test_seeds(100),
+        &PlayOptions::default(),
+    )
+    .unwrap();
+    let mean = tested.iter().map(|e| e.total).sum::<f64>() / 100.0;
+    // A random policy averages about 22 and a constant push about 9.
+    assert!(mean > 400.0, "{mean}");
+    let order = gnprl_gym::usage_order(&trained.best, &task, &config.gnp, &test_seeds(3)).unwrap();
+    let mut sorted = order.clone();
+    sorted.sort();
+    assert_eq!(sorted, vec![0, 1, 2, 3]);
+}
+
+#[test]
+fn a_bad_configuration_is_an_error_naming_the_key_and_value() {
+    let message = GymConfig::new("CartPole-v9", gnp::Subnodes::Fixed(2))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.contains("CartPole-v9") && message.contains("CartPole-v1"),
+        "{message}"
+    );
+    let mut config = small_config("CartPole-v1", 10, 1);
+    config.task.reward_scale = f64::NAN;
+    let message = config.validate().unwrap_err().to_string();
+    assert!(message.contains("task.reward_scale = NaN"), "{message}");
+    let text = small_config("CartPole-v1", 10, 1).to_toml();
+    let bad = text.replace("[task]", "[task]\ntresholds = 3");
+    let message = GymConfig::from_toml(&bad, "run.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.contains("run.toml") && message.contains("tresholds"),
+        "{message}"
+    );
+    assert_eq!(
+        GymConfig::from_toml(&text, "run.toml").unwrap(),
+        small_config("CartPole-v1", 10, 1)
+    );
+}
