@@ -30,21 +30,21 @@ pub struct TrainArgs {
     /// Subnodes per node: 1 is standard GNP (SGNP), or "adaptive" [default: 2]
     #[arg(long, short = 'm', value_name = "M|adaptive", value_parser = |s: &str| s.parse::<gnp::Subnodes>())]
     subnodes: Option<gnp::Subnodes>,
-    /// Individuals per generation [default: 600, the paper's]; elite 1, crossover and mutation shares as the paper's 240/359
+    /// Individuals per generation, in the paper's shares (1 elite, 40 % crossover, the rest mutation) [default: 300]
     #[arg(long, value_name = "N")]
     population: Option<u32>,
-    /// Generations [default: 100]
+    /// Generations at most [default: 1000]
     #[arg(long, value_name = "G")]
     generations: Option<u32>,
-    /// Episodes per evaluation (fitness = mean return; the generation shares their seeds) [default: 1]
+    /// Episodes per evaluation (fitness = mean return; the generation shares their seeds) [default: 3]
     #[arg(long, value_name = "E")]
     episodes: Option<u32>,
     /// The run's seed [default: 1]
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
-    /// Stop once a generation's best program averages at least this return over 100 validation episodes (e.g. 475 for CartPole-v1)
-    #[arg(long, value_name = "RETURN", allow_negative_numbers = true)]
-    stop_at: Option<f64>,
+    /// Stop once a generation's best program averages at least this return over 100 validation episodes (seeds 2000000, ...), or "none" to train every generation [default: the environment's solved return (gnprl gym list), none for Pendulum-v1]
+    #[arg(long, value_name = "RETURN|none", allow_negative_numbers = true, value_parser = parse_stop_at)]
+    stop_at: Option<StopAt>,
     /// A configuration file (TOML, as the run's config.toml); flags override it
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
@@ -85,6 +85,21 @@ pub struct TestArgs {
     /// Freeze the Q values (no Sarsa while testing)
     #[arg(long)]
     frozen: bool,
+}
+
+/// `--stop-at`: a return, or none.
+#[derive(Clone, Copy, Debug)]
+struct StopAt(Option<f64>);
+
+fn parse_stop_at(text: &str) -> Result<StopAt, String> {
+    if text == "none" {
+        return Ok(StopAt(None));
+    }
+    text.parse::<f64>()
+        .ok()
+        .filter(|r| r.is_finite())
+        .map(|r| StopAt(Some(r)))
+        .ok_or_else(|| format!("{text:?}: expected a return (a number) or none"))
 }
 
 pub fn command(cmd: GymCommand) -> anyhow::Result<()> {
@@ -141,16 +156,6 @@ fn list() -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The paper's shares of a population (Table 2's 1 : 240 : 359 of 600) for any size.
-fn set_population(config: &mut GymConfig, population: u32) {
-    let e = &mut config.gnp.evolution;
-    e.population = population;
-    e.elite = 1.min(population);
-    e.crossover = ((u64::from(population) * 240) / 600) as u32;
-    e.mutation = population.saturating_sub(e.elite + e.crossover);
-    e.tournament = e.tournament.min(population.max(1));
-}
-
 fn train(args: TrainArgs) -> anyhow::Result<()> {
     let own = args.out.join("config.toml");
     let file = args
@@ -174,16 +179,13 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     if let Some(env) = &args.env
         && *env != config.env
     {
-        let subnodes = config.gnp.program.subnodes;
-        let fresh = GymConfig::new(env, subnodes)?;
-        config.env = fresh.env;
-        config.gnp.episode.steps = fresh.gnp.episode.steps;
+        config.set_env(env)?;
     }
     if let Some(m) = args.subnodes {
         config.gnp.program.subnodes = m;
     }
     if let Some(n) = args.population {
-        set_population(&mut config, n);
+        config.set_population(n);
     }
     if let Some(g) = args.generations {
         config.gnp.evolution.generations = g;
@@ -194,8 +196,8 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     if let Some(s) = args.seed {
         config.seed = s;
     }
-    if let Some(r) = args.stop_at {
-        config.run.stop_at = Some(r);
+    if let Some(StopAt(r)) = args.stop_at {
+        config.run.stop_at = r;
     }
     if let Some(k) = args.checkpoint_every {
         config.run.checkpoint_every = k;

@@ -57,7 +57,7 @@ enum Command {
     Arena(arena::ArenaCommand),
     /// Print the eight IR readings of a robot at a pose, as one line of integers
     Sense(arena::SenseArgs),
-    /// Measure speed: simulator and episode steps/s on one core, seconds per generation, scaling
+    /// Measure speed: simulator and episode steps/s on one core, seconds per generation, scaling, and a generation on CartPole-v1
     Bench(BenchArgs),
     /// Parameter studies: plan a grid of configuration keys × runs, run it here or as a Slurm array / Kubernetes Indexed Job, merge, status
     #[command(subcommand)]
@@ -118,14 +118,7 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            let kind = e.chain().find_map(|c| {
-                c.downcast_ref::<Error>()
-                    .map(|g| (g.is_bad_input(), matches!(g, Error::Interrupted)))
-                    .or_else(|| {
-                        c.downcast_ref::<gnprl_gym::Error>()
-                            .map(|g| (g.is_bad_input(), matches!(g, gnprl_gym::Error::Interrupted)))
-                    })
-            });
+            let kind = e.chain().find_map(classify);
             match kind {
                 Some((_, true)) => ExitCode::from(130),
                 Some((true, _)) => {
@@ -141,15 +134,37 @@ fn main() -> ExitCode {
     }
 }
 
+/// Whether an error of one of the libraries is bad input, and whether it is an interruption;
+/// `None` for an error of none of them.
+fn classify(e: &(dyn std::error::Error + 'static)) -> Option<(bool, bool)> {
+    if let Some(g) = e.downcast_ref::<Error>() {
+        return Some((g.is_bad_input(), matches!(g, Error::Interrupted)));
+    }
+    if let Some(g) = e.downcast_ref::<gnprl_gym::Error>() {
+        return Some((g.is_bad_input(), matches!(g, gnprl_gym::Error::Interrupted)));
+    }
+    if let Some(g) = e.downcast_ref::<gnprl_gym::GymSweepError>() {
+        let interrupted = matches!(
+            g,
+            gnprl_gym::GymSweepError::Gym(gnprl_gym::Error::Interrupted)
+        );
+        return Some((g.is_bad_input(), interrupted));
+    }
+    None
+}
+
+/// Whether the error is an interruption (Ctrl-C, SIGTERM), of any task.
+fn is_interrupted(e: &anyhow::Error) -> bool {
+    e.chain().find_map(classify).is_some_and(|(_, i)| i)
+}
+
 /// The error's contexts and message. The library's errors already say their causes, so the chain
 /// stops there (printing it whole would repeat them).
 fn one_line(e: &anyhow::Error) -> String {
     let mut parts = Vec::new();
     for cause in e.chain() {
         parts.push(cause.to_string());
-        if cause.downcast_ref::<Error>().is_some()
-            || cause.downcast_ref::<gnprl_gym::Error>().is_some()
-        {
+        if classify(cause).is_some() {
             break;
         }
     }
@@ -183,6 +198,17 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bench(args) => {
             let arena = load_arena(&args.arena)?;
             gnprl::bench_all(&arena, args.quick, &mut |f| println!("{f}"));
+            // A Gymnasium task's generation: its episodes end early and its environment is
+            // cheaper than the simulator, so its cost is the program's (docs/PERFORMANCE.md).
+            let (warmup, repetitions) = if args.quick { (100, 3) } else { (200, 11) };
+            let g = gnprl_gym::bench_generation("CartPole-v1", 2, 600, warmup, repetitions)?;
+            println!(
+                "(6) GNP-RL generation, CartPole-v1, 600 × 1 episode, m = 2, {} threads   {:.4} s ({} steps, {:.2} Msteps/s; median of {repetitions} generations after {warmup} of training)",
+                g.threads,
+                g.seconds,
+                g.steps,
+                g.steps as f64 / g.seconds / 1e6
+            );
             Ok(())
         }
     }

@@ -55,3 +55,21 @@ pub fn finished<T>(
         other => Ok(other?),
     }
 }
+
+/// [`finished`] for a result of any task: an interruption is the wall's or a gym run's.
+pub fn finished_any<T>(
+    bar: Option<ProgressBar>,
+    result: anyhow::Result<T>,
+    how_to_resume: impl FnOnce() -> String,
+) -> anyhow::Result<T> {
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    match result {
+        Err(e) if crate::is_interrupted(&e) => {
+            eprintln!("{}", how_to_resume());
+            Err(e)
+        }
+        other => other,
+    }
+}

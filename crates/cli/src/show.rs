@@ -19,6 +19,20 @@ pub struct ShowArgs {
 pub fn command(args: ShowArgs) -> anyhow::Result<()> {
     gnprl::check_graph_path(&args.out)?;
     let name = args.episode.individual.display().to_string();
+    if let Some(config) = gnprl_gym::config_beside(&args.episode.individual)? {
+        if args.episode.names_a_scenario() {
+            anyhow::bail!(gnprl_gym::Error::Parse {
+                origin: name,
+                message: "a gym program is drawn bare: the wall task's --scenario and --faults do not apply (gnprl gym test runs its faults)".into(),
+            });
+        }
+        let task = gnprl_gym::task_of(&config)?;
+        let program = gnprl_gym::load_program(&args.episode.individual, task.layout())?;
+        let title = format!("{name} ({}): {}", config.env, shape(&program, None));
+        gnprl_gym::write_graph(&args.out, &program, task.layout(), &title)?;
+        println!("wrote {} (the program, no counts)", args.out.display());
+        return Ok(());
+    }
     if !args.episode.names_a_scenario() {
         let program = gnprl::load_individual(&args.episode.individual)?;
         let title = format!("{name}: {}", shape(&program, None));

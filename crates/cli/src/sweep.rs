@@ -1,15 +1,19 @@
-//! `gnprl sweep plan|run|merge|status|upgrade`: the command line of the wall task's sweeps
-//! ([`gnprl::WallSweep`], on the machinery of the `gnprl-sweep` crate). The same `run`
-//! command line works as a Slurm array task, a Kubernetes Indexed Job pod or a GNU parallel job:
-//! the selection comes from a flag, else from the scheduler's environment, else it is every run.
-//! `merge` also writes the paper's report for a spec that asks for it ([`gnprl::merge_paper`]).
+//! `gnprl sweep plan|run|merge|status|upgrade`: the command line of sweeps, on the machinery of
+//! the `gnprl-sweep` crate, for the wall task ([`gnprl::WallSweep`]) and Gymnasium runs
+//! ([`gnprl_gym::GymSweep`]): a spec's `task` says which (none: the wall), and every later
+//! command reads it from the directory's `plan.json`. The same `run` command line works as a
+//! Slurm array task, a Kubernetes Indexed Job pod or a GNU parallel job: the selection comes
+//! from a flag, else from the scheduler's environment, else it is every run. `merge` also
+//! writes the paper's report for a wall spec that asks for it ([`gnprl::merge_paper`]).
 
 use crate::STOP;
-use crate::progress::{experiment_reporter, finished, progress_bar};
+use crate::progress::{experiment_reporter, finished_any, progress_bar};
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use gnprl::{Error, RunOptions, RunState, Selection, SweepSpec};
-use std::path::PathBuf;
+use gnprl_gym::GymSweep;
+use gnprl_sweep::{SweepPlan, Task};
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 #[derive(Subcommand)]
@@ -113,16 +117,55 @@ fn upgrade(dir: PathBuf) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The task of the sweep in `dir`, as its `plan.json` names it (none: the wall's).
+fn task_of_dir(dir: &Path) -> anyhow::Result<Option<String>> {
+    let path = dir.join(gnprl_sweep::PLAN_FILE);
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        // The task's own loading says what is missing.
+        return Ok(None);
+    };
+    #[derive(serde::Deserialize)]
+    struct Head {
+        task: Option<String>,
+    }
+    Ok(serde_json::from_str::<Head>(&text)
+        .map(|h| h.task)
+        .unwrap_or(None))
+}
+
+fn is_gym(task: Option<&str>) -> bool {
+    task == Some(GymSweep::NAME)
+}
+
 fn plan(spec_path: PathBuf, out: PathBuf) -> anyhow::Result<()> {
     let text = gnprl_io::read_text(&spec_path)?;
     let shown = spec_path.display().to_string();
     let spec = SweepSpec::from_toml_str(&text, &shown)?;
     let spec_dir = spec_path.parent().unwrap_or(std::path::Path::new("."));
+    if is_gym(spec.task.as_deref()) {
+        let task = GymSweep;
+        let base = task.base_config(spec.preset.as_deref(), spec.base_path(spec_dir).as_deref())?;
+        let plan = spec
+            .plan(&task, &base, spec_dir)
+            .map_err(gnprl_gym::GymSweepError::from)
+            .with_context(|| shown.clone())?;
+        return write_plan(&task, &plan, &text, &out);
+    }
     let task = gnprl::sweep_task();
     let plan = task
         .plan_spec(&spec, spec_dir)
         .map_err(|e| e.in_file(&shown))?;
-    let kept = plan.write(&task, &out, Some(&text), false)?;
+    write_plan(&task, &plan, &text, &out)
+}
+
+/// Writes a plan into `out` and says how to run it.
+fn write_plan<T: Task>(
+    task: &T,
+    plan: &SweepPlan<T>,
+    spec_text: &str,
+    out: &Path,
+) -> anyhow::Result<()> {
+    let kept = plan.write(task, out, Some(spec_text), false)?;
     let total = plan.total_runs();
     println!(
         "planned {total} runs ({} grid points × {} runs) in {}",
@@ -155,15 +198,41 @@ fn plan(spec_path: PathBuf, out: PathBuf) -> anyhow::Result<()> {
 }
 
 fn run(args: RunArgs) -> anyhow::Result<()> {
-    let selection = match (args.index, args.shard) {
+    if is_gym(task_of_dir(&args.dir)?.as_deref()) {
+        let task = GymSweep;
+        let plan = SweepPlan::load(&task, &args.dir)?;
+        return run_with(&task, &plan, &args, |options| {
+            gnprl_sweep::run_plan(&task, &plan, &args.dir, selection_of(&args)?, options)
+                .map_err(anyhow::Error::from)
+        });
+    }
+    let task = gnprl::sweep_task();
+    let plan = task.load_plan(&args.dir)?;
+    run_with(&task, &plan, &args, |options| {
+        task.run(&args.dir, selection_of(&args)?, options)
+            .map_err(anyhow::Error::from)
+    })
+}
+
+/// The runs `args` select: a flag, else the scheduler's environment, else all.
+fn selection_of(args: &RunArgs) -> anyhow::Result<Selection> {
+    Ok(match (args.index, args.shard) {
         (Some(i), _) => Selection::Index(i),
         (None, Some(shard)) => shard,
         (None, None) => Selection::from_env(|name| std::env::var(name).ok())
             .map_err(Error::from)?
             .unwrap_or(Selection::ALL),
-    };
-    let task = gnprl::sweep_task();
-    let plan = task.load_plan(&args.dir)?;
+    })
+}
+
+/// Runs the selected runs of `plan` with `execute`, with progress, and reports.
+fn run_with<T: Task>(
+    task: &T,
+    plan: &SweepPlan<T>,
+    args: &RunArgs,
+    execute: impl FnOnce(&RunOptions) -> anyhow::Result<gnprl::RunReport>,
+) -> anyhow::Result<()> {
+    let selection = selection_of(args)?;
     let indices = selection.indices(plan.total_runs()).map_err(Error::from)?;
     eprintln!(
         "sweep {}: {selection}, {} of {} runs, {} threads",
@@ -175,10 +244,10 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     let generations: u64 = indices
         .iter()
         .map(|&i| {
-            plan.job(&task, &args.dir, i)
-                .map(|j| u64::from(j.config.evolution.generations))
+            plan.job(task, &args.dir, i)
+                .map(|j| task.generations(&j.config))
         })
-        .sum::<Result<u64, Error>>()?;
+        .sum::<Result<u64, T::Error>>()?;
     let bar = progress_bar(
         generations,
         "{bar:30} {percent}% {msg} [{elapsed_precise}, ETA {eta}]",
@@ -188,17 +257,13 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         Some(bar) => bar.println(line),
         None => eprintln!("{line}"),
     };
-    let result = task.run(
-        &args.dir,
-        selection,
-        &RunOptions {
-            progress: &progress,
-            stop: Some(&STOP),
-            log: &log,
-            lease: args.lease.duration(),
-        },
-    );
-    let report = finished(bar, result, || {
+    let result = execute(&RunOptions {
+        progress: &progress,
+        stop: Some(&STOP),
+        log: &log,
+        lease: args.lease.duration(),
+    });
+    let report = finished_any(bar, result, || {
         format!(
             "stopped: finished runs and checkpoints are saved in {}. Run the same command again to continue.",
             args.dir.display()
@@ -224,14 +289,29 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
 }
 
 fn merge(dir: PathBuf, allow_missing: bool) -> anyhow::Result<()> {
+    if is_gym(task_of_dir(&dir)?.as_deref()) {
+        let merged = gnprl_sweep::merge(&GymSweep, &dir)
+            .with_context(|| format!("merging {}", dir.display()))?;
+        return report_merge(&merged, false, &dir, allow_missing);
+    }
     let (merged, paper) =
         gnprl::merge_paper(&dir).with_context(|| format!("merging {}", dir.display()))?;
+    report_merge(&merged, paper.is_some(), &dir, allow_missing)
+}
+
+/// Says what a merge wrote and which runs are missing (an error unless `allow_missing`).
+fn report_merge<T: Task>(
+    merged: &gnprl_sweep::Merged<T>,
+    paper: bool,
+    dir: &Path,
+    allow_missing: bool,
+) -> anyhow::Result<()> {
     println!(
         "merged {} of {} runs into {} (runs.csv, summary.csv, summary.md, plots/{})",
         merged.results.len(),
         merged.plan.total_runs(),
         dir.display(),
-        if paper.is_some() {
+        if paper {
             ", and the paper's report.md"
         } else {
             ""
@@ -259,8 +339,23 @@ fn merge(dir: PathBuf, allow_missing: bool) -> anyhow::Result<()> {
 }
 
 fn status(dir: PathBuf, lease: Duration) -> anyhow::Result<()> {
+    if is_gym(task_of_dir(&dir)?.as_deref()) {
+        let task = GymSweep;
+        let (plan, states) = gnprl_sweep::status(&task, &dir, lease)?;
+        return report_status(&task, &plan, &states, &dir);
+    }
     let task = gnprl::sweep_task();
     let (plan, states) = task.status(&dir, lease)?;
+    report_status(&task, &plan, &states, &dir)
+}
+
+/// Prints every run's state and how to finish the sweep.
+fn report_status<T: Task>(
+    task: &T,
+    plan: &SweepPlan<T>,
+    states: &[RunState],
+    dir: &Path,
+) -> anyhow::Result<()> {
     let pick = |f: &dyn Fn(&RunState) -> bool| -> Vec<usize> {
         states
             .iter()
@@ -289,7 +384,7 @@ fn status(dir: PathBuf, lease: Duration) -> anyhow::Result<()> {
         missing.len()
     );
     for (i, state) in states.iter().enumerate() {
-        let job = plan.job(&task, &dir, i)?;
+        let job = plan.job(task, dir, i)?;
         let what = match state {
             RunState::Done => continue,
             RunState::Running(claim) => format!("running: claimed by {}", claim.describe()),

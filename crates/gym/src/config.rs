@@ -90,9 +90,12 @@ pub struct GymConfig {
 }
 
 impl GymConfig {
-    /// The defaults for `env`: the paper's algorithm (Table 2) with `subnodes` subnodes, one
-    /// episode per evaluation whose seeds the generation shares, episodes as long as the
-    /// environment's time limit, 100 generations.
+    /// The defaults for `env`: the paper's algorithm (Table 2) with `subnodes` subnodes, but
+    /// 300 individuals (the paper's shares: 1 elite, 120 crossover, 179 mutation offspring) and
+    /// 3 episodes per evaluation whose seeds the generation shares, episodes as long as the
+    /// environment's time limit, at most 1000 generations, stopping once a generation's best
+    /// program reaches the environment's solved return over 100 validation episodes (where it
+    /// has one). docs/MODEL.md ("Gymnasium environments") says why.
     pub fn new(env: &str, subnodes: Subnodes) -> Result<GymConfig, Error> {
         let max_steps = gnprl_envs::make(env)
             .map_err(Error::from)?
@@ -100,16 +103,21 @@ impl GymConfig {
         let mut gnp = GnpConfig::default();
         gnp.program.subnodes = subnodes;
         gnp.episode.steps = max_steps;
-        gnp.episode.episodes = 1;
+        gnp.episode.episodes = 3;
         gnp.episode.shared_seeds = true;
-        gnp.evolution.generations = 100;
-        Ok(GymConfig {
+        gnp.evolution.generations = 1000;
+        let mut config = GymConfig {
             env: env.to_string(),
             seed: 1,
             task: TaskOptions::default(),
-            run: RunOptions::default(),
+            run: RunOptions {
+                stop_at: crate::solved_return(env),
+                ..RunOptions::default()
+            },
             gnp,
-        })
+        };
+        config.set_population(300);
+        Ok(config)
     }
 
     /// Checks every value; the first problem names its key and value.
@@ -163,6 +171,34 @@ impl GymConfig {
             ));
         }
         Ok(())
+    }
+
+    /// Runs on `env` instead: the episode length and the validation target follow the new
+    /// environment where they were the old one's defaults (its time limit, its solved return).
+    pub fn set_env(&mut self, env: &str) -> Result<(), Error> {
+        let new = gnprl_envs::make(env)?;
+        let old_steps = gnprl_envs::make(&self.env)
+            .ok()
+            .map(|e| e.max_episode_steps());
+        if old_steps.is_none_or(|steps| steps == self.gnp.episode.steps) {
+            self.gnp.episode.steps = new.max_episode_steps();
+        }
+        if self.run.stop_at == crate::solved_return(&self.env) {
+            self.run.stop_at = crate::solved_return(env);
+        }
+        self.env = env.to_string();
+        Ok(())
+    }
+
+    /// `population` individuals in the paper's shares (Table 2's 1 elite, 240 crossover and 359
+    /// mutation offspring of 600), the tournament no larger than the population.
+    pub fn set_population(&mut self, population: u32) {
+        let e = &mut self.gnp.evolution;
+        e.population = population;
+        e.elite = 1.min(population);
+        e.crossover = ((u64::from(population) * 240) / 600) as u32;
+        e.mutation = population.saturating_sub(e.elite + e.crossover);
+        e.tournament = e.tournament.min(population.max(1));
     }
 
     pub fn to_toml(&self) -> String {

@@ -61,6 +61,8 @@ pub enum Error {
     Exists { dir: PathBuf },
     #[error(transparent)]
     Io(#[from] gnprl_io::IoError),
+    #[error(transparent)]
+    Graph(#[from] gnp_graph::GraphError),
     #[error("interrupted")]
     Interrupted,
 }

@@ -29,6 +29,7 @@
 //! * `config`: [`GymConfig`] (`config.toml`).
 //! * `train`: [`train()`] and its files.
 //! * `play`: testing a trained program.
+//! * `sweep`: [`GymSweep`] — gym runs as a task of `gnprl-sweep` (`task = "gym"` in a spec).
 //! * `bench`: [`bench_generation`], one generation's seconds.
 //!
 //! ## Invariants
@@ -44,6 +45,7 @@ mod error;
 mod faults;
 mod play;
 mod space;
+mod sweep;
 mod task;
 mod train;
 
@@ -56,27 +58,32 @@ pub use play::{
     simulation_two, test_seeds, usage_order, validation_seeds,
 };
 pub use space::{Actions, Feature, Layout, LayoutOptions, RangeSource, measure_ranges, short};
+pub use sweep::{GymRow, GymSweep, GymSweepError, GymTest, GymTestKind, GymTrained};
 pub use task::GymTask;
 pub use train::{
-    GenerationRow, GymSummary, Progress, TrainOptions, Trained, load_program, task_of, train,
+    GenerationRow, GymSummary, Progress, TrainOptions, Trained, config_beside, load_program,
+    task_of, train, write_graph,
 };
 
-/// The environments a run can name, with the return Gymnasium's documentation counts as
-/// solved where it gives one.
+/// The environments a run can name, with the return at which Gymnasium counts each solved
+/// ([`solved_return`]).
 pub fn environments() -> Vec<(&'static str, Option<f64>)> {
     gnprl_envs::IDS
         .iter()
-        .map(|&id| {
-            let solved = match id {
-                "CartPole-v1" => Some(475.0),
-                "MountainCar-v0" => Some(-110.0),
-                "Acrobot-v1" => Some(-100.0),
-                "MountainCarContinuous-v0" => Some(90.0),
-                _ => None,
-            };
-            (id, solved)
-        })
+        .map(|&id| (id, solved_return(id)))
         .collect()
+}
+
+/// The mean return at which Gymnasium's registry counts an environment solved
+/// (`gymnasium.spec(id).reward_threshold`); Pendulum-v1 has none.
+pub fn solved_return(id: &str) -> Option<f64> {
+    match id {
+        "CartPole-v1" => Some(475.0),
+        "MountainCar-v0" => Some(-110.0),
+        "Acrobot-v1" => Some(-100.0),
+        "MountainCarContinuous-v0" => Some(90.0),
+        _ => None,
+    }
 }
 
 /// The purposes of this crate's random streams, beside `gnp::seed::purpose`.

@@ -326,3 +326,47 @@ pub fn load_program(path: &Path, layout: &Layout) -> Result<Program, Error> {
         source,
     })
 }
+
+/// The gym run's configuration beside a program file (`DIR/config.toml` for `DIR/best.json`),
+/// if there is one and it is a gym run's (it names an `env`); `None` for another task's run.
+pub fn config_beside(program: &Path) -> Result<Option<GymConfig>, Error> {
+    let Some(path) = program
+        .parent()
+        .map(|d| d.join("config.toml"))
+        .filter(|p| p.is_file())
+    else {
+        return Ok(None);
+    };
+    let text = gnprl_io::read_text(&path)?;
+    let is_gym = text
+        .parse::<toml::Table>()
+        .is_ok_and(|t| t.get("env").is_some_and(toml::Value::is_str));
+    if !is_gym {
+        return Ok(None);
+    }
+    GymConfig::from_toml(&text, &path.display().to_string()).map(Some)
+}
+
+/// Draws `program` as its graph into `path` (.dot, .svg or .png), its nodes named by the
+/// layout's features and actions ("pole angle ≥ 0.031", "push left").
+pub fn write_graph(
+    path: &Path,
+    program: &Program,
+    layout: &Layout,
+    title: &str,
+) -> Result<(), Error> {
+    let view = gnp_graph::View::new(program, layout).with_title(title);
+    Ok(gnp_graph::write(path, &view)?)
+}
+
+/// The generation a stopped run in `dir` resumes from, if it left a checkpoint.
+pub fn checkpoint_generation(dir: &Path) -> Option<u32> {
+    #[derive(Deserialize)]
+    struct Head {
+        generation: u32,
+    }
+    let text = std::fs::read_to_string(dir.join("checkpoint.json")).ok()?;
+    serde_json::from_str::<Head>(&text)
+        .ok()
+        .map(|h| h.generation)
+}

@@ -2,6 +2,7 @@
 
 mod claims;
 mod cli;
+mod gym;
 mod interrupt;
 mod replay;
 mod show;

@@ -173,6 +173,17 @@ fn the_crate_graph_has_no_arrow_back_up() {
                 "gnprl-sweep",
             ],
         ),
+        // The third task joins the environments to the algorithm; no robot.
+        (
+            "crates/gym",
+            &[
+                "gnp",
+                "gnp-graph",
+                "gnprl-envs",
+                "gnprl-io",
+                "gnprl-sweep",
+            ],
+        ),
         (
             "crates/gnprl",
             &[
@@ -199,6 +210,7 @@ fn the_crate_graph_has_no_arrow_back_up() {
         "gnp-graph",
         "gnprl-sweep",
         "tileworld",
+        "gnprl-gym",
         "gnprl",
         "gnprl-cli",
         "gnprl-python",

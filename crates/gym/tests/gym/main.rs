@@ -34,9 +34,11 @@ pub fn constant_program(task: &GymTask, param: i32) -> Program {
     p
 }
 
-/// A small, quick configuration for `id`.
+/// A small, quick configuration for `id`: one episode per evaluation, no validation target.
 pub fn small_config(id: &str, population: u32, generations: u32) -> GymConfig {
     let mut config = GymConfig::new(id, Subnodes::Fixed(2)).unwrap();
+    config.gnp.episode.episodes = 1;
+    config.run.stop_at = None;
     let e = &mut config.gnp.evolution;
     e.population = population;
     e.elite = 1;

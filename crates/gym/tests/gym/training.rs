@@ -178,3 +178,28 @@ fn a_bad_configuration_is_an_error_naming_the_key_and_value() {
         small_config("CartPole-v1", 10, 1)
     );
 }
+
+#[test]
+fn another_environment_brings_its_time_limit_and_solved_return_unless_they_were_changed() {
+    let mut config = GymConfig::new("CartPole-v1", gnp::Subnodes::Fixed(2)).unwrap();
+    assert_eq!(
+        (config.gnp.episode.steps, config.run.stop_at),
+        (500, Some(475.0))
+    );
+    config.set_env("MountainCar-v0").unwrap();
+    assert_eq!(
+        (config.gnp.episode.steps, config.run.stop_at),
+        (200, Some(-110.0))
+    );
+    config.gnp.episode.steps = 150;
+    config.run.stop_at = Some(-150.0);
+    config.set_env("Acrobot-v1").unwrap();
+    assert_eq!(
+        (config.gnp.episode.steps, config.run.stop_at),
+        (150, Some(-150.0))
+    );
+    let mut pendulum = GymConfig::new("Pendulum-v1", gnp::Subnodes::Fixed(1)).unwrap();
+    assert_eq!(pendulum.run.stop_at, None);
+    assert!(pendulum.set_env("Pendulum-v9").is_err());
+    assert_eq!(pendulum.env, "Pendulum-v1");
+}
