@@ -13,7 +13,8 @@
 //!   [`Run::advance`](evolution::Run::advance) once per generation until
 //!   [`Run::is_finished`](evolution::Run::is_finished); each returns the generation's best program.
 //! * [`run_episode`] — one episode of one program, e.g. a trained one on a test task, with
-//!   [`ExecParams::from_config`] and a stream from [`seed::rng`].
+//!   [`ExecParams::from_config`] and a stream from [`seed::rng`]; [`Stepper`] — the same episode
+//!   one step at a time, when the caller makes the steps (an environment in Python).
 //! * [`Program::to_json_string`] and [`Program::from_json_str`] — saving and loading a program.
 //!
 //! ## Brief overview
@@ -55,7 +56,9 @@ pub use config::{
     ConfigError, EpisodeConfig, EvolutionConfig, GnpConfig, LearningConfig, ProgramConfig,
     TimingConfig,
 };
-pub use exec::{EpisodeObserver, EpisodeOutcome, ExecParams, NodeRecord, StepRecord, run_episode};
+pub use exec::{
+    EpisodeObserver, EpisodeOutcome, ExecParams, NodeRecord, StepRecord, Stepper, run_episode,
+};
 pub use program::{NodeId, NodeKind, Program, ProgramError};
 pub use seed::GnpRng;
 pub use serial::{FORMAT_VERSION, LoadError, ProgramDocument};

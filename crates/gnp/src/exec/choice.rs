@@ -14,7 +14,7 @@ use wide::f64x2;
 
 /// ε as a threshold on a uniform `u64`: `draw < threshold` has probability ε. ε = 0 and ε = 1
 /// draw nothing (`fixed` gives the answer); every other ε draws once per choice.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 pub(super) struct Exploration {
     threshold: u64,
     /// `Some(explore)` when ε decides without a draw: one test on the common path.

@@ -23,6 +23,9 @@
 //! (checked with callgrind on `examples/episodes.rs`).
 
 mod choice;
+mod stepper;
+
+pub use stepper::Stepper;
 
 use crate::adaptive::{AdaptiveConfig, Signal, TroubleDetector};
 use crate::config::{GnpConfig, LearningConfig, TimingConfig};

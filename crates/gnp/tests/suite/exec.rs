@@ -523,3 +523,80 @@ fn a_terminated_episode_s_last_update_has_no_successor_and_a_truncated_one_boots
     let (p, _, _) = ended_after_two_steps(gnp::EpisodeEnd::Truncated);
     assert_eq!((p.q(NodeId(1), 0), p.q(NodeId(2), 0)), (0.125, 1.28125));
 }
+
+/// Runs `program` on `task` with a [`gnp::Stepper`], making each step's end as `run_episode`
+/// would: `end_step`'s reward and `episode_over`'s end. Returns the total reward and steps.
+fn stepped<T: gnp::Task>(
+    program: &mut Program,
+    task: &mut T,
+    params: &ExecParams,
+    rng: &mut GnpRng,
+) -> (f64, u32) {
+    let mut stepper = gnp::Stepper::new(program, params, rng).unwrap();
+    let mut total = 0.0;
+    for _ in 0..params.steps {
+        stepper.act(program, task, rng);
+        let reward = task.end_step(0);
+        let end = task.episode_over();
+        stepper.reward(program, reward, end);
+        total += reward;
+        if end.is_some() {
+            break;
+        }
+    }
+    (total, stepper.step())
+}
+
+#[test]
+fn an_episode_stepped_from_outside_is_the_episode_run_episode_runs() {
+    let ring = super::Ring::new();
+    let mut config = GnpConfig::default();
+    config.program = shape(5, 4, 3);
+    config.episode.steps = 200;
+    let params = ExecParams::from_config(&config);
+    for seed in 0..5 {
+        let mut rng = seed::rng(seed);
+        let program = Program::random(&config.program, &ring.library, &mut rng);
+        let (mut a, mut b) = (program.clone(), program);
+        let (mut task_a, mut task_b) = (ring.clone(), ring.clone());
+        gnp::Task::reset(&mut task_a, seed);
+        gnp::Task::reset(&mut task_b, seed);
+        let (mut rng_a, mut rng_b) = (seed::rng(100 + seed), seed::rng(100 + seed));
+        let outcome = run_episode(&mut a, &mut task_a, &params, &mut rng_a, &mut ());
+        let (total, steps) = stepped(&mut b, &mut task_b, &params, &mut rng_b);
+        assert_eq!((outcome.total_reward, outcome.steps), (total, steps));
+        let bits = |p: &Program| p.q_values().iter().map(|q| q.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&a), bits(&b), "seed {seed}");
+        assert_eq!(task_a.position, task_b.position);
+        assert_eq!(rng_a.next_u64(), rng_b.next_u64());
+    }
+}
+
+#[test]
+fn a_stepped_episode_ends_as_the_task_says() {
+    for end in [gnp::EpisodeEnd::Terminated, gnp::EpisodeEnd::Truncated] {
+        let (expected, _, _) = ended_after_two_steps(end);
+        let mut task = Script::new(1, 1, 2);
+        task.rewards = vec![1.0, 2.0, 3.0, 4.0, 5.0];
+        task.end = Some((2, end));
+        let mut p = Program::blank(&shape(0, 2, 1), &task.library);
+        p.set_subnode(NodeId(1), 0, 0, 1, &[NodeId(2)]);
+        p.set_subnode(NodeId(2), 0, 0, 2, &[NodeId(1)]);
+        p.set_start_next(NodeId(1));
+        let mut rng = seed::rng(1);
+        let (total, steps) = stepped(&mut p, &mut task, &params(5, 0.5, 0.5, 0.0, true), &mut rng);
+        assert_eq!((total, steps), (3.0, 2));
+        assert_eq!(p.q_values(), expected.q_values(), "{end:?}");
+    }
+}
+
+#[test]
+fn a_stepper_refuses_the_adaptive_mode() {
+    let task = Script::new(1, 1, 2);
+    let mut config = GnpConfig::default();
+    config.program.subnodes = gnp::Subnodes::Adaptive;
+    let p = Program::blank(&shape(1, 1, 4), &task.library);
+    let err =
+        gnp::Stepper::new(&p, &ExecParams::from_config(&config), &mut seed::rng(1)).unwrap_err();
+    assert!(err.to_string().contains("adaptive"), "{err}");
+}

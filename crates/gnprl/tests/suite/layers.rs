@@ -176,13 +176,7 @@ fn the_crate_graph_has_no_arrow_back_up() {
         // The third task joins the environments to the algorithm; no robot.
         (
             "crates/gym",
-            &[
-                "gnp",
-                "gnp-graph",
-                "gnprl-envs",
-                "gnprl-io",
-                "gnprl-sweep",
-            ],
+            &["gnp", "gnp-graph", "gnprl-envs", "gnprl-io", "gnprl-sweep"],
         ),
         (
             "crates/gnprl",

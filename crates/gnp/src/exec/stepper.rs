@@ -1,0 +1,139 @@
+//! [`Stepper`]: one agent's episode driven from outside, one step at a time, for a task whose
+//! steps the caller makes (an environment in another language, a policy in someone's loop):
+//! [`Stepper::act`] runs the program's nodes for one step (the task's judgments and processings)
+//! and stops where [`run_episode`](super::run_episode) would call [`Task::end_step`]; the caller
+//! then steps its environment and hands the reward to [`Stepper::reward`], which makes Sarsa's
+//! update of the transition that ended the step.
+//!
+//! Invariant: `act` then `reward` for every step, with the rewards and ends `end_step` and
+//! `episode_over` would give, is the same episode as `run_episode` — the same calls to the task,
+//! the same draws from the stream, the same Q values bit for bit (tests/suite/exec.rs checks it).
+//! Fixed subnodes only: the adaptive mode's recoveries live in `run_episode`.
+
+use super::choice::{Exploration, choose};
+use super::{ExecParams, Pointer, sarsa};
+use crate::config::ConfigError;
+use crate::program::Program;
+use crate::seed::GnpRng;
+use crate::task::{EpisodeEnd, Task};
+
+/// One agent's episode, paused between steps.
+#[derive(Clone, Debug)]
+pub struct Stepper {
+    params: ExecParams,
+    exploration: Exploration,
+    pointer: Pointer,
+    step: u32,
+    /// The transition that ended the last step, waiting for its reward: (subnode, next subnode).
+    pending: Option<(usize, usize)>,
+}
+
+impl Stepper {
+    /// A new episode of `program`: the start node's choice is made now, from `rng`, as
+    /// `run_episode` makes it. Refuses the adaptive mode.
+    pub fn new(
+        program: &Program,
+        params: &ExecParams,
+        rng: &mut GnpRng,
+    ) -> Result<Stepper, ConfigError> {
+        if params.adaptive.is_some() {
+            return Err(ConfigError::new(
+                "program.subnodes",
+                "adaptive",
+                "a program stepped from outside has a fixed number of subnodes",
+            ));
+        }
+        let exploration = Exploration::new(params.learning.epsilon);
+        let start = program.start_next;
+        let m = program.subnodes as usize;
+        let sub = choose(program, start, m, exploration, rng);
+        Ok(Stepper {
+            params: *params,
+            exploration,
+            pointer: Pointer { node: start, sub },
+            step: 0,
+            pending: None,
+        })
+    }
+
+    /// The 0-based step the next [`act`](Stepper::act) runs.
+    pub fn step(&self) -> u32 {
+        self.step
+    }
+
+    /// Whether a step has been acted and waits for its reward.
+    pub fn is_waiting(&self) -> bool {
+        self.pending.is_some()
+    }
+
+    /// Runs the nodes of one step on `task` (agent 0), up to and including the node that brings
+    /// the step's time to the threshold; its transition's update waits for [`reward`]. Returns
+    /// the transitions executed. A pending reward not yet given counts as 0.
+    ///
+    /// [`reward`]: Stepper::reward
+    pub fn act<T: Task + ?Sized>(
+        &mut self,
+        program: &mut Program,
+        task: &mut T,
+        rng: &mut GnpRng,
+    ) -> u32 {
+        if self.pending.is_some() {
+            self.reward(program, 0.0, None);
+        }
+        let timing = self.params.timing;
+        let learning = self.params.learning;
+        let m = program.subnodes as usize;
+        let stride = program.branches as usize;
+        let mut time = if self.step == 0 {
+            timing.start_delay
+        } else {
+            0
+        };
+        let mut transitions = 0;
+        loop {
+            let Pointer { node, sub } = self.pointer;
+            let function = usize::from(program.functions[sub]);
+            let param = program.params[sub];
+            let next = if node <= program.judgment_nodes {
+                time += timing.judgment_delay;
+                let branch = task.judge(0, function, param);
+                program.next[sub * stride + branch]
+            } else {
+                time += timing.processing_delay;
+                task.process(0, function, param);
+                program.next[sub * stride]
+            };
+            let next_sub = choose(program, next, m, self.exploration, rng);
+            self.pointer = Pointer {
+                node: next,
+                sub: next_sub,
+            };
+            transitions += 1;
+            if time < timing.step_threshold {
+                if learning.enabled {
+                    sarsa(program, sub, next_sub, 0.0, learning.alpha, learning.gamma);
+                }
+            } else {
+                self.pending = Some((sub, next_sub));
+                return transitions;
+            }
+        }
+    }
+
+    /// The reward of the step [`act`](Stepper::act) ran, and whether the episode ended with it
+    /// (`Terminated`: the update has no successor). Does nothing if no step waits.
+    pub fn reward(&mut self, program: &mut Program, reward: f64, end: Option<EpisodeEnd>) {
+        let Some((sub, next_sub)) = self.pending.take() else {
+            return;
+        };
+        let learning = self.params.learning;
+        if learning.enabled {
+            let gamma = match end {
+                Some(EpisodeEnd::Terminated) => 0.0,
+                _ => learning.gamma,
+            };
+            sarsa(program, sub, next_sub, reward, learning.alpha, gamma);
+        }
+        self.step += 1;
+    }
+}
