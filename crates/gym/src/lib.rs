@@ -29,6 +29,8 @@
 //! * `config`: [`GymConfig`] (`config.toml`).
 //! * `train`: [`train()`] and its files.
 //! * `play`: testing a trained program.
+//! * `policy`: [`Policy`] — a program as a policy for another's loop (observation in, action
+//!   out, reward back), the Python package's `Program.act`.
 //! * `sweep`: [`GymSweep`] — gym runs as a task of `gnprl-sweep` (`task = "gym"` in a spec).
 //! * `bench`: [`bench_generation`], one generation's seconds.
 //!
@@ -44,6 +46,7 @@ mod config;
 mod error;
 mod faults;
 mod play;
+mod policy;
 mod space;
 mod sweep;
 mod task;
@@ -57,6 +60,7 @@ pub use play::{
     EpisodeResult, PlayOptions, TEST_SEEDS, VALIDATION_SEEDS, mean_sd, play, simulation_one,
     simulation_two, test_seeds, usage_order, validation_seeds,
 };
+pub use policy::{Policy, PolicyAction};
 pub use space::{Actions, Feature, Layout, LayoutOptions, RangeSource, measure_ranges, short};
 pub use sweep::{GymRow, GymSweep, GymSweepError, GymTest, GymTestKind, GymTrained};
 pub use task::GymTask;

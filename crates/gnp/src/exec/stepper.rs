@@ -56,6 +56,23 @@ impl Stepper {
         })
     }
 
+    /// Sarsa on or off from now on (the paper's tests learn; off freezes the Q values).
+    pub fn set_learning(&mut self, enabled: bool) {
+        self.params.learning.enabled = enabled;
+    }
+
+    /// Whether Sarsa updates the Q values.
+    pub fn is_learning(&self) -> bool {
+        self.params.learning.enabled
+    }
+
+    /// Drops the reward a step waits for: that step's last transition is not learned from.
+    pub fn skip_reward(&mut self) {
+        if self.pending.take().is_some() {
+            self.step += 1;
+        }
+    }
+
     /// The 0-based step the next [`act`](Stepper::act) runs.
     pub fn step(&self) -> u32 {
         self.step

@@ -4,6 +4,7 @@
 
 mod faults;
 mod layout;
+mod policy;
 mod task;
 mod training;
 

@@ -1,0 +1,180 @@
+//! [`Policy`]: a trained program as a policy for someone else's loop — observation in, action
+//! out, the reward handed back for Sarsa — over a layout, without an environment of its own
+//! (the Python package's `Program.act`).
+//!
+//! Invariant: driving a policy over an environment with `reset(seed)`, then `act` and
+//! `reward` for every step, is [`crate::play`]'s episode on that seed bit for bit (the same
+//! judgments, choices and Q values; tests/gym/policy.rs checks it), as long as the observations
+//! are the ones the program would see (faults applied outside, e.g. by the Python wrapper).
+
+use crate::error::Error;
+use crate::space::{Actions, Layout};
+use gnp::seed::{GnpRng, derive};
+use gnp::{EpisodeEnd, ExecParams, GnpConfig, Library, Program, Stepper, Task};
+
+/// The observation a program judges and the action its processings set.
+#[derive(Clone, Debug)]
+struct Observed {
+    layout: Layout,
+    library: Library,
+    seen: Vec<f64>,
+    params: Vec<i32>,
+}
+
+impl Task for Observed {
+    fn library(&self) -> &Library {
+        &self.library
+    }
+    fn reset(&mut self, _seed: u64) {
+        self.params = self.layout.actions.initial();
+    }
+    fn judge(&mut self, _agent: usize, function: usize, param: i32) -> usize {
+        let threshold = self.layout.features[function].threshold(param);
+        usize::from(self.seen[function] < threshold)
+    }
+    fn process(&mut self, _agent: usize, function: usize, param: i32) {
+        self.params[function] = param;
+    }
+    fn end_step(&mut self, _agent: usize) -> f64 {
+        0.0
+    }
+}
+
+/// An action as a policy gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PolicyAction {
+    Discrete(u64),
+    /// One value per dimension (a grid's).
+    Continuous(Vec<f64>),
+    /// One value per dimension of a `MultiDiscrete` space.
+    MultiDiscrete(Vec<u64>),
+}
+
+/// A program with its node pointer, stepped by its caller.
+#[derive(Clone, Debug)]
+pub struct Policy {
+    program: Program,
+    observed: Observed,
+    params: ExecParams,
+    stepper: Stepper,
+    rng: GnpRng,
+}
+
+impl Policy {
+    /// `program` for `layout` under `config` (its timing and learning), at the start of an
+    /// episode with seed 0.
+    pub fn new(program: Program, layout: Layout, config: &GnpConfig) -> Result<Policy, Error> {
+        let library = layout.library();
+        program.validate(&library).map_err(|e| Error::Parse {
+            origin: "program".into(),
+            message: e.to_string(),
+        })?;
+        let params = ExecParams::from_config(config);
+        let mut rng = gnp::seed::rng(0);
+        let stepper = Stepper::new(&program, &params, &mut rng).map_err(Error::Config)?;
+        let mut policy = Policy {
+            observed: Observed {
+                params: layout.actions.initial(),
+                seen: vec![0.0; layout.features.len()],
+                library,
+                layout,
+            },
+            program,
+            params,
+            stepper,
+            rng,
+        };
+        policy.reset(0);
+        Ok(policy)
+    }
+
+    /// A new episode: the node pointer back at the start, the action at its initial value, the
+    /// executor's stream that of an episode with `seed` (as [`crate::play`] derives it). The Q
+    /// values keep what was learned.
+    pub fn reset(&mut self, seed: u64) {
+        self.rng = gnp::seed::rng(derive(seed, &[crate::purpose::TEST_CHOICES]));
+        let learning = self.stepper.is_learning();
+        self.stepper = Stepper::new(&self.program, &self.params, &mut self.rng)
+            .expect("the configuration was accepted by Policy::new");
+        self.stepper.set_learning(learning);
+        self.observed.reset(seed);
+    }
+
+    /// The action for `observation` (the features as the program sees them). A step whose
+    /// reward was not given ([`Policy::reward`]) is not learned from.
+    pub fn act(&mut self, observation: &[f64]) -> Result<PolicyAction, Error> {
+        let features = &self.observed.layout.features;
+        if observation.len() != features.len() {
+            return Err(Error::Parse {
+                origin: "observation".into(),
+                message: format!(
+                    "{} values, but {} has {} features",
+                    observation.len(),
+                    self.observed.layout.env,
+                    features.len()
+                ),
+            });
+        }
+        if let Some(k) = observation.iter().position(|x| !x.is_finite()) {
+            return Err(Error::Parse {
+                origin: "observation".into(),
+                message: format!(
+                    "observation[{k}] ({}) is {} at step {}",
+                    features[k].name,
+                    observation[k],
+                    self.stepper.step()
+                ),
+            });
+        }
+        self.stepper.skip_reward();
+        self.observed.seen.copy_from_slice(observation);
+        self.stepper
+            .act(&mut self.program, &mut self.observed, &mut self.rng);
+        let p = &self.observed.params;
+        Ok(match &self.observed.layout.actions {
+            Actions::Discrete { .. } => PolicyAction::Discrete(p[0] as u64),
+            Actions::MultiDiscrete { .. } => {
+                PolicyAction::MultiDiscrete(p.iter().map(|&a| a as u64).collect())
+            }
+            Actions::Grid { grid, .. } => {
+                PolicyAction::Continuous(grid.iter().zip(p).map(|(g, &a)| g[a as usize]).collect())
+            }
+        })
+    }
+
+    /// The reward of the step the last [`act`](Policy::act) chose, and how the episode ended
+    /// (`terminated` wins over `truncated`).
+    pub fn reward(&mut self, reward: f64, terminated: bool, truncated: bool) {
+        let end = if terminated {
+            Some(EpisodeEnd::Terminated)
+        } else if truncated {
+            Some(EpisodeEnd::Truncated)
+        } else {
+            None
+        };
+        self.stepper.reward(&mut self.program, reward, end);
+    }
+
+    pub fn set_learning(&mut self, enabled: bool) {
+        self.stepper.set_learning(enabled);
+        self.params.learning.enabled = enabled;
+    }
+
+    pub fn is_learning(&self) -> bool {
+        self.stepper.is_learning()
+    }
+
+    /// The program, with the Q values learned so far.
+    pub fn program(&self) -> &Program {
+        &self.program
+    }
+
+    pub fn layout(&self) -> &Layout {
+        &self.observed.layout
+    }
+
+    /// The step the next `act` runs.
+    pub fn step(&self) -> u32 {
+        self.stepper.step()
+    }
+}
