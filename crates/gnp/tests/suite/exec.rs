@@ -550,8 +550,10 @@ fn stepped<T: gnp::Task>(
 #[test]
 fn an_episode_stepped_from_outside_is_the_episode_run_episode_runs() {
     let ring = super::Ring::new();
-    let mut config = GnpConfig::default();
-    config.program = shape(5, 4, 3);
+    let mut config = GnpConfig {
+        program: shape(5, 4, 3),
+        ..GnpConfig::default()
+    };
     config.episode.steps = 200;
     let params = ExecParams::from_config(&config);
     for seed in 0..5 {
