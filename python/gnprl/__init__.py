@@ -5,7 +5,13 @@ The Rust workspace's simulator and library behind a Python package:
 * :class:`KheperaWallEnv` — a ``gymnasium.Env``: a simulated Khepera robot following walls,
   with sensor faults as an option; registered as ``gnprl/KheperaWall-v0``.
 * :class:`KheperaWallVectorEnv` — many robots stepped in one call (``gymnasium.vector``).
-* :func:`load` — a trained GNP-RL program's parameters and graph.
+* :func:`load` — a trained GNP-RL program: a wall follower's parameters and graph, or a
+  Gymnasium program (:class:`GymProgram`) ready to act.
+* :func:`evolve` — a GNP-RL program for one of Gymnasium's classic-control environments
+  (``GYM_ENVIRONMENTS``, simulated natively), as a :class:`GymProgram`: ``act(obs)``,
+  ``reward(r, terminated, truncated)``, ``reset(seed)``, ``save(dir)``.
+* :mod:`gnprl.wrappers` — :class:`~gnprl.wrappers.ObservationFaults`, sensor faults for any
+  Gymnasium environment in the command line's schedule syntax.
 * :func:`test` — ``gnprl test``'s rows (Simulation I and II, custom fault schedules).
 * :func:`train` — a training run (the GIL released), returning its summary.
 
@@ -23,12 +29,44 @@ from __future__ import annotations
 
 import gymnasium as _gym
 
-from . import _gnprl
+import os as _os
+
+from . import _gnprl, wrappers
 from ._gnprl import BUILTIN_ARENAS, MIRROR, PAPER_FAULT_ORDER, __version__
 from .env import KheperaWallEnv
+from .gym import GYM_ENVIRONMENTS, GymProgram, evolve
 from .library import test, train
-from .program import Program, load
+from .program import Program
+from .program import load as _load_wall
 from .vector import KheperaWallVectorEnv
+
+
+def _is_gym_run(path: str) -> bool:
+    directory = path if _os.path.isdir(path) else _os.path.dirname(path)
+    config = _os.path.join(directory, "config.toml")
+    if not _os.path.isfile(config):
+        return False
+    with open(config, encoding="utf-8") as f:
+        for line in f:
+            if line.startswith("["):
+                return False
+            if line.split("=")[0].strip() == "env":
+                return True
+    return False
+
+
+def load(path):
+    """A trained program: a Gymnasium run's (its directory, or its ``best.json`` with the
+    run's ``config.toml`` beside it) as a :class:`GymProgram`; a wall follower's ``best.json``
+    as a :class:`Program` (its parameters and graph)."""
+    if not isinstance(path, (str, _os.PathLike)):
+        raise TypeError(f"path: {path!r} is not a path")
+    path = _os.fspath(path)
+    if _is_gym_run(path):
+        from .gym import load as _load_gym
+
+        return _load_gym(path)
+    return _load_wall(path)
 
 #: The id ``gymnasium.make`` knows the environment by (after ``import gnprl``).
 ENV_ID = "gnprl/KheperaWall-v0"
@@ -60,15 +98,19 @@ if ENV_ID not in _gym.registry:
 __all__ = [
     "BUILTIN_ARENAS",
     "ENV_ID",
+    "GYM_ENVIRONMENTS",
+    "GymProgram",
     "KheperaWallEnv",
     "KheperaWallVectorEnv",
     "MIRROR",
     "PAPER_FAULT_ORDER",
     "Program",
     "__version__",
+    "evolve",
     "load",
     "parse_faults",
     "test",
     "train",
     "wall_task_rewards",
+    "wrappers",
 ]

@@ -10,6 +10,9 @@
 //!   the reference the tests compare the environment with (`gnprl::WallTask` driven with
 //!   the same wheel speeds).
 //!
+//! * [`gym`] — Gymnasium's environments: training on a native one (`gnprl_gym::train`, the
+//!   GIL released), a trained program as a policy ([`gym::GymPolicy`]), fault schedules.
+//!
 //! Errors never cross the boundary as panics: bad input is a `ValueError` (or `TypeError`) whose
 //! message starts with the argument's name, failures of the machine are `RuntimeError`/`OSError`,
 //! an interrupted training run is `KeyboardInterrupt`. The functions validate their input before
@@ -19,6 +22,7 @@ use pyo3::prelude::*;
 
 pub mod env;
 pub mod errors;
+pub mod gym;
 pub mod library;
 
 /// The module `gnprl._gnprl`.
@@ -49,5 +53,12 @@ fn _gnprl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(library::train, m)?)?;
     m.add_function(wrap_pyfunction!(library::wall_task_rewards, m)?)?;
     m.add_function(wrap_pyfunction!(library::speed_term, m)?)?;
+    m.add_class::<gym::GymPolicy>()?;
+    m.add_function(wrap_pyfunction!(gym::gym_environments, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::gym_layout, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::gym_schedule, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::gym_train, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::gym_rollout, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::gym_play, m)?)?;
     Ok(())
 }

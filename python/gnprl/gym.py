@@ -1,0 +1,234 @@
+"""GNP-RL on Gymnasium's environments: :func:`evolve` a program, use it as a policy
+(:class:`GymProgram`), :func:`load` it back.
+
+The five classic-control environments (``gnprl.GYM_ENVIRONMENTS``: CartPole-v1, MountainCar-v0,
+Acrobot-v1, Pendulum-v1, MountainCarContinuous-v0) are simulated natively in Rust, equal to
+Gymnasium's own bit for bit, so a whole training run happens in Rust with the GIL released.
+A trained program then plays in a plain Gymnasium loop::
+
+    import gymnasium as gym
+    import gnprl
+
+    program = gnprl.evolve("CartPole-v1", subnodes=2, seed=1)
+    env = gym.make("CartPole-v1")
+    obs, info = env.reset(seed=1_000_000)
+    program.reset(seed=1_000_000)
+    total, done = 0.0, False
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(program.act(obs))
+        program.reward(reward, terminated, truncated)  # Sarsa, as in training
+        total += reward
+        done = terminated or truncated
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from typing import Any, Callable, Optional, Union
+
+import numpy as np
+
+from . import _gnprl
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+#: The natively simulated environments and the mean return Gymnasium counts as solved.
+GYM_ENVIRONMENTS: dict[str, Optional[float]] = dict(_gnprl.gym_environments())
+
+
+class GymProgram:
+    """A trained GNP-RL program for a Gymnasium environment, as a policy with its node pointer.
+
+    ``act(obs)`` runs the program's nodes for one step (judgments read the observation,
+    processings set the action) and returns the action: an ``int`` for a ``Discrete`` action
+    space, a float32 array for a ``Box``. ``reward(r, terminated, truncated)`` hands the step's
+    reward back, and Sarsa updates the Q values as in training (``learning=False`` freezes
+    them; a step whose reward is not given is not learned from). ``reset(seed)`` starts a new
+    episode: the node pointer at the start, the exploration stream of ``seed`` (the one
+    ``gnprl gym test`` uses for an episode of that seed); the Q values keep what was learned.
+    """
+
+    def __init__(self, policy: "_gnprl.GymPolicy") -> None:
+        self._policy = policy
+
+    @property
+    def env(self) -> str:
+        """The environment id the program was trained on."""
+        return self._policy.env
+
+    @property
+    def feature_names(self) -> list[str]:
+        return self._policy.feature_names
+
+    @property
+    def learning(self) -> bool:
+        """Whether Sarsa updates the Q values when rewards are given."""
+        return self._policy.learning
+
+    @learning.setter
+    def learning(self, enabled: bool) -> None:
+        self._policy.learning = bool(enabled)
+
+    @property
+    def step(self) -> int:
+        """The step of the episode the next ``act`` runs."""
+        return self._policy.step
+
+    def reset(self, seed: int = 0) -> None:
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ValueError(f"seed: {seed!r} is not an integer >= 0")
+        self._policy.reset(int(seed))
+
+    def act(self, observation: Any) -> Any:
+        obs = np.asarray(observation, dtype=np.float64).reshape(-1)
+        action = self._policy.act(obs.tolist())
+        if isinstance(action, list):
+            return np.asarray(action, dtype=np.float32)
+        return action
+
+    def reward(self, reward: float, terminated: bool = False, truncated: bool = False) -> None:
+        self._policy.reward(float(reward), bool(terminated), bool(truncated))
+
+    def save(self, dir: PathLike) -> None:
+        """Saves the program (with the Q values learned so far) as a run directory,
+        ``dir/best.json`` and ``dir/config.toml``, which :func:`load` and ``gnprl gym test``
+        read."""
+        self._policy.save(os.fspath(dir))
+
+    def to_json(self) -> str:
+        """The program's JSON document (``best.json``'s form)."""
+        return self._policy.to_json()
+
+    @property
+    def config(self) -> str:
+        """The training run's configuration (``config.toml``'s text)."""
+        return self._policy.config_toml()
+
+    def __repr__(self) -> str:
+        doc = json.loads(self.to_json())
+        return (
+            f"GymProgram(env={self.env!r}, {doc['judgment_nodes']} judgment and "
+            f"{doc['processing_nodes']} processing nodes x {doc['subnodes']} subnodes)"
+        )
+
+
+def load(path: PathLike) -> GymProgram:
+    """The program of a gym run: its directory, or its ``best.json`` (``config.toml`` beside)."""
+    path = os.fspath(path)
+    if os.path.isdir(path):
+        path = os.path.join(path, "best.json")
+    return GymProgram(_gnprl.GymPolicy.load(path))
+
+
+def _count(value: Any, name: str) -> Optional[int]:
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f"{name}: {value!r} is not a whole number >= 1")
+    return int(value)
+
+
+def evolve(
+    env: Union[str, Callable[[], Any]],
+    subnodes: Union[int, str] = 2,
+    *,
+    population: Optional[int] = None,
+    generations: Optional[int] = None,
+    episodes: Optional[int] = None,
+    seed: int = 1,
+    stop_at: Union[str, float, None] = "solved",
+    progress: Optional[Callable[[dict], Any]] = None,
+    checkpoint_dir: Optional[PathLike] = None,
+    resume: bool = False,
+    config: Optional[dict] = None,
+) -> GymProgram:
+    """Evolves a GNP-RL program for ``env`` and returns the last generation's best.
+
+    Args:
+        env: a native environment's id (``GYM_ENVIRONMENTS``): trained in Rust, as
+            ``gnprl gym train --env ID`` (the same files, the same numbers).
+        subnodes: subnodes per node, 1 (standard GNP) to 64, or ``"adaptive"``.
+        population, generations, episodes: individuals per generation (the paper's shares of
+            elite, crossover and mutation offspring), generations at most, episodes per
+            evaluation (the generation shares their seeds); defaults 300, 1000, 3.
+        seed: the run's seed; the same seed gives the same program, bit for bit.
+        stop_at: stop once a generation's best averages this return over 100 validation
+            episodes; ``"solved"`` (the default) is the environment's solved return, ``None``
+            trains every generation.
+        progress: called after every generation with a dict (``generation``, ``generations``,
+            ``best``, ``mean``, ``validation``); an exception in it stops the run.
+        checkpoint_dir: where the run's files go (``config.toml``, ``generations.csv``,
+            ``checkpoint.json``, ``best.json``, ``summary.json``); a temporary directory,
+            removed afterwards, if None. ``resume=True`` continues the run there.
+        config: further configuration keys as nested dicts, e.g.
+            ``{"gnp": {"learning": {"epsilon": 0.05}}, "task": {"action_grid": 11}}``.
+    """
+    if not isinstance(env, str):
+        raise TypeError(
+            f"env: {env!r} is not an environment id; this version evolves for the native "
+            f"environments {sorted(GYM_ENVIRONMENTS)}"
+        )
+    if env not in GYM_ENVIRONMENTS:
+        raise ValueError(
+            f"env: {env!r} is not a native environment; the native ones are {sorted(GYM_ENVIRONMENTS)}"
+        )
+    if isinstance(subnodes, bool) or not isinstance(subnodes, (int, np.integer, str)):
+        raise ValueError(f"subnodes: {subnodes!r} is not a number of subnodes or 'adaptive'")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed: {seed!r} is not an integer >= 0")
+    if stop_at == "solved":
+        target = GYM_ENVIRONMENTS[env]
+    elif stop_at is None:
+        target = None
+    elif isinstance(stop_at, (int, float, np.integer, np.floating)) and not isinstance(stop_at, bool):
+        target = float(stop_at)
+    else:
+        raise ValueError(f"stop_at: {stop_at!r} is not a return, 'solved' or None")
+    if config is not None and not isinstance(config, dict):
+        raise TypeError(f"config: {config!r} is not a dict of configuration sections")
+    keys = None if config is None else _toml(config)
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress: {progress!r} is not callable")
+
+    def train(out: str) -> GymProgram:
+        _gnprl.gym_train(
+            out,
+            env,
+            str(subnodes),
+            _count(population, "population"),
+            _count(generations, "generations"),
+            _count(episodes, "episodes"),
+            int(seed),
+            target,
+            keys,
+            bool(resume),
+            progress,
+        )
+        return load(out)
+
+    if checkpoint_dir is not None:
+        return train(os.fspath(checkpoint_dir))
+    with tempfile.TemporaryDirectory(prefix="gnprl-evolve-") as out:
+        return train(out)
+
+
+def _toml(table: dict, prefix: str = "") -> str:
+    """Nested dicts of numbers, strings and booleans as TOML text."""
+    lines, tables = [], []
+    for key, value in table.items():
+        if not isinstance(key, str):
+            raise ValueError(f"config: key {key!r} is not a string")
+        if isinstance(value, dict):
+            tables.append((key, value))
+        elif isinstance(value, (bool, int, float, str, np.integer, np.floating)):
+            lines.append(f"{key} = {json.dumps(value.item() if hasattr(value, 'item') else value)}")
+        else:
+            raise ValueError(f"config: {prefix}{key} = {value!r} is not a number, string or boolean")
+    out = "\n".join(lines) + "\n"
+    for key, value in tables:
+        name = f"{prefix}{key}"
+        inner = _toml(value, name + ".")
+        out += f"[{name}]\n{inner}"
+    return out

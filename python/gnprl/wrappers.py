@@ -1,0 +1,135 @@
+"""Gymnasium wrappers: :class:`ObservationFaults`, sensor faults for any environment with a
+``Box`` observation, in the command line's schedule syntax.
+
+``ObservationFaults(env, "100:2,200:0+3", mode="zero")``: from step 100 observation feature 2
+fails, from step 200 features 0 and 3 too (failures accumulate until the next reset). A failed
+feature reads 0 (``"zero"``, the paper's broken sensor), the last value it read before failing
+(``"freeze"``, a stuck sensor), or a uniformly random value of its range at every step
+(``"noise"``; the range is the space's bounds, for a native environment the range its judgments
+span, ``gnprl gym list``). Step ``s`` is the observation after ``s`` steps since the reset (the
+reset's own observation is step 0), as in ``gnprl gym test --faults``: with ``"zero"`` and
+``"freeze"`` a native program sees exactly what it sees there.
+
+:func:`simulation_one` and :func:`simulation_two` are the paper's two protocols as schedules
+for any feature order.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Optional, Sequence
+
+import gymnasium as gym
+import numpy as np
+
+from . import _gnprl
+
+MODES = ("zero", "freeze", "noise")
+
+
+def simulation_one(order: Sequence[int], steps: int) -> str:
+    """Simulation I's schedule: the episode in ``len(order) + 1`` segments, feature
+    ``order[i]`` failing at the start of segment ``i + 1``."""
+    segment = max(steps // (len(order) + 1), 1)
+    return ",".join(f"{(i + 1) * segment}:{f}" for i, f in enumerate(order)) or "none"
+
+
+def simulation_two(order: Sequence[int], k: int, steps: int) -> str:
+    """Simulation II's schedule for ``k``: the first ``k`` features of ``order`` fail half way."""
+    failed = list(order)[:k]
+    return f"{steps // 2}:{'+'.join(map(str, failed))}" if failed else "none"
+
+
+class ObservationFaults(gym.ObservationWrapper):
+    """Observation features fail on a schedule (see the module's documentation).
+
+    Args:
+        env: an environment with a one-dimensional ``Box`` observation space.
+        schedule: ``"STEP:FEATURE[+FEATURE...],..."``, or ``"none"``.
+        mode: ``"zero"``, ``"freeze"`` or ``"noise"``.
+        ranges: ``[(low, high), ...]`` per feature for ``"noise"``; default the space's bounds,
+            or a native environment's ranges.
+    """
+
+    def __init__(
+        self,
+        env: gym.Env,
+        schedule: str,
+        mode: str = "zero",
+        ranges: Optional[Sequence[tuple[float, float]]] = None,
+    ) -> None:
+        super().__init__(env)
+        space = env.observation_space
+        if not isinstance(space, gym.spaces.Box) or len(space.shape) != 1:
+            raise ValueError(
+                f"env: observation space {space} is not a one-dimensional Box; "
+                "ObservationFaults fails the features of a flat observation"
+            )
+        if not isinstance(schedule, str):
+            raise TypeError(f"schedule: {schedule!r} is not a schedule string such as '100:2,200:0+3'")
+        if mode not in MODES:
+            raise ValueError(f"mode: {mode!r} is not one of {', '.join(MODES)}")
+        features = space.shape[0]
+        self.schedule = [(step, list(fs)) for step, fs in _gnprl.gym_schedule(schedule, features)]
+        self.mode = mode
+        if ranges is None:
+            ranges = _default_ranges(env, space)
+        ranges = [(float(lo), float(hi)) for lo, hi in ranges]
+        if len(ranges) != features:
+            raise ValueError(f"ranges: {len(ranges)} ranges for {features} features")
+        self.ranges = ranges
+        self._steps = 0
+        self._last: Optional[np.ndarray] = None
+        self._frozen = np.zeros(features, dtype=space.dtype)
+        self._failed: set[int] = set()
+        self._noise = np.random.default_rng(0)
+
+    def failed_at(self, step: int) -> set[int]:
+        """The features failed at step ``step``."""
+        out: set[int] = set()
+        for at, features in self.schedule:
+            if at <= step:
+                out.update(features)
+        return out
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None) -> Any:
+        self._steps = 0
+        self._last = None
+        self._failed = set()
+        if seed is not None:
+            self._noise = np.random.default_rng(seed)
+        return super().reset(seed=seed, options=options)
+
+    def step(self, action: Any) -> Any:
+        self._steps += 1
+        return super().step(action)
+
+    def observation(self, observation: Any) -> Any:
+        raw = np.asarray(observation)
+        seen = raw.copy()
+        now = self.failed_at(self._steps)
+        for k in sorted(now):
+            if k not in self._failed:
+                # Stuck at the last value read before the failure (its first, failing at once).
+                self._frozen[k] = raw[k] if self._last is None else self._last[k]
+            if self.mode == "zero":
+                seen[k] = 0
+            elif self.mode == "freeze":
+                seen[k] = self._frozen[k]
+            else:
+                lo, hi = self.ranges[k]
+                seen[k] = lo + (hi - lo) * self._noise.random()
+        self._failed = now
+        self._last = seen
+        return seen
+
+
+def _default_ranges(env: gym.Env, space: gym.spaces.Box) -> list[tuple[float, float]]:
+    spec = getattr(env, "spec", None)
+    if spec is not None and spec.id in dict(_gnprl.gym_environments()):
+        _, ranges, _ = _gnprl.gym_layout(spec.id)
+        return ranges
+    out = []
+    for lo, hi in zip(space.low.astype(np.float64), space.high.astype(np.float64)):
+        finite = np.isfinite(lo) and np.isfinite(hi) and abs(lo) < 1e30 and abs(hi) < 1e30
+        out.append((float(lo), float(hi)) if finite else (-1.0, 1.0))
+    return out

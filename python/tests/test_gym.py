@@ -1,0 +1,207 @@
+"""GNP-RL on Gymnasium's environments from Python: the native environments against Gymnasium's
+own, gnprl.evolve, a GymProgram in a plain Gymnasium loop (against the native test, faults
+included), the ObservationFaults wrapper, and bad input."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import gnprl
+from gnprl import _gnprl
+from gnprl.wrappers import ObservationFaults, simulation_one, simulation_two
+
+IDS = sorted(gnprl.GYM_ENVIRONMENTS)
+
+
+def random_actions(space: gym.Space, n: int, seed: int) -> list:
+    rng = np.random.default_rng(seed)
+    if isinstance(space, gym.spaces.Discrete):
+        return [int(a) for a in rng.integers(0, space.n, n)]
+    low, high = space.low.astype(np.float64), space.high.astype(np.float64)
+    return [list(low + (high - low) * rng.random(low.shape)) for _ in range(n)]
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_native_environments_equal_gymnasium_s_over_many_seeds_and_random_actions(env_id):
+    env = gym.make(env_id)
+    steps_compared = 0
+    for seed in list(range(40)) + [2**31 - 1, 2**32 + 5, 2**63 + 11]:
+        actions = random_actions(env.action_space, env.spec.max_episode_steps, seed)
+        first, native = _gnprl.gym_rollout(env_id, seed, actions)
+        obs, _ = env.reset(seed=seed)
+        assert np.array_equal(np.asarray(first, dtype=np.float32), obs), (env_id, seed)
+        for t, (n_obs, n_reward, n_term, n_trunc) in enumerate(native):
+            action = actions[t]
+            if not isinstance(env.action_space, gym.spaces.Discrete):
+                action = np.asarray(action, dtype=np.float32)
+            obs, reward, terminated, truncated, _ = env.step(action)
+            assert np.array_equal(np.asarray(n_obs, dtype=np.float32), obs), (env_id, seed, t)
+            assert n_reward == float(reward), (env_id, seed, t)
+            assert (n_term, n_trunc) == (terminated, truncated), (env_id, seed, t)
+            steps_compared += 1
+        assert native[-1][2] or native[-1][3], "the episode ran to its end"
+    assert steps_compared >= 43
+
+
+@pytest.fixture(scope="module")
+def cartpole(tmp_path_factory):
+    """A small CartPole-v1 run: its directory and program."""
+    out = tmp_path_factory.mktemp("cartpole")
+    seen = []
+    program = gnprl.evolve(
+        "CartPole-v1",
+        subnodes=2,
+        population=60,
+        generations=8,
+        episodes=1,
+        seed=3,
+        stop_at=None,
+        progress=seen.append,
+        checkpoint_dir=out,
+    )
+    assert [p["generation"] for p in seen] == list(range(8))
+    assert all(p["validation"] is None for p in seen)
+    return out, program
+
+
+def play_in_gymnasium(run_dir, seed, schedule="none", mode="zero", learning=True):
+    """The run's program in a plain Gymnasium loop over Gymnasium's own environment."""
+    program = gnprl.load(run_dir)
+    program.learning = learning
+    env = gym.make(program.env)
+    if schedule != "none":
+        env = ObservationFaults(env, schedule, mode=mode)
+    obs, _ = env.reset(seed=seed)
+    program.reset(seed=seed)
+    total, done = 0.0, False
+    while not done:
+        obs, reward, terminated, truncated, _ = env.step(program.act(obs))
+        program.reward(reward, terminated, truncated)
+        total += reward
+        done = terminated or truncated
+    return total
+
+
+def test_a_program_in_a_gymnasium_loop_plays_the_native_test_s_episodes(cartpole):
+    out, _ = cartpole
+    seeds = [1_000_000 + i for i in range(8)]
+    for schedule, mode, learning in [
+        ("none", "zero", True),
+        ("none", "zero", False),
+        ("3:2,6:3", "zero", True),
+        ("4:0+2", "freeze", True),
+    ]:
+        native = _gnprl.gym_play(str(out / "best.json"), seeds, schedule, mode, learning)
+        python = [play_in_gymnasium(out, s, schedule, mode, learning) for s in seeds]
+        assert python == native, (schedule, mode, learning)
+
+
+def test_evolve_is_reproducible_and_writes_the_command_line_s_files(cartpole, tmp_path):
+    out, program = cartpole
+    for name in ("config.toml", "generations.csv", "best.json", "summary.json", "checkpoint.json"):
+        assert (out / name).is_file(), name
+    again = gnprl.evolve(
+        "CartPole-v1", 2, population=60, generations=8, episodes=1, seed=3, stop_at=None
+    )
+    assert again.to_json() == program.to_json()
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["env"] == "CartPole-v1" and summary["generations"] == 8
+    assert summary["episodes"] == 480
+    assert repr(program).startswith("GymProgram(env='CartPole-v1', 8 judgment")
+    program.save(tmp_path / "saved")
+    loaded = gnprl.load(tmp_path / "saved" / "best.json")
+    assert isinstance(loaded, gnprl.GymProgram)
+    assert loaded.to_json() == program.to_json()
+    assert loaded.feature_names[2] == "pole angle"
+
+
+def test_a_box_action_is_a_float32_array_of_the_grid_s_values(tmp_path):
+    program = gnprl.evolve(
+        "Pendulum-v1", 1, population=20, generations=2, episodes=1, seed=1, checkpoint_dir=tmp_path
+    )
+    env = gym.make("Pendulum-v1")
+    obs, _ = env.reset(seed=5)
+    program.reset(5)
+    action = program.act(obs)
+    assert isinstance(action, np.ndarray) and action.dtype == np.float32 and action.shape == (1,)
+    grid = np.linspace(-2.0, 2.0, 21)
+    assert np.isclose(grid, float(action[0])).any(), action
+    assert env.action_space.contains(action)
+
+
+def test_the_wrapper_fails_features_as_the_schedule_says():
+    env = ObservationFaults(gym.make("CartPole-v1"), "2:1,4:0+3", mode="zero")
+    obs, _ = env.reset(seed=1)
+    raw = gym.make("CartPole-v1")
+    raw_obs, _ = raw.reset(seed=1)
+    assert np.array_equal(obs, raw_obs)
+    for step in range(1, 7):
+        obs, *_ = env.step(1)
+        raw_obs, *_ = raw.step(1)
+        failed = env.failed_at(step)
+        for k in range(4):
+            assert obs[k] == (0.0 if k in failed else raw_obs[k]), (step, k)
+    assert env.failed_at(6) == {0, 1, 3}
+
+    frozen = ObservationFaults(gym.make("CartPole-v1"), "3:2", mode="freeze")
+    obs, _ = frozen.reset(seed=2)
+    history = [obs]
+    for _ in range(6):
+        obs, *_ = frozen.step(0)
+        history.append(obs)
+    assert all(h[2] == history[2][2] for h in history[3:])
+    assert history[3][0] != history[2][0]
+
+    noisy = ObservationFaults(gym.make("CartPole-v1"), "0:1", mode="noise")
+    lo, hi = noisy.ranges[1]
+    values = []
+    obs, _ = noisy.reset(seed=3)
+    for _ in range(5):
+        values.append(obs[1])
+        obs, *_ = noisy.step(0)
+    assert len(set(values)) == 5 and all(lo <= v <= hi for v in values)
+
+    assert simulation_one([2, 0, 3], 500) == "125:2,250:0,375:3"
+    assert simulation_two([2, 0, 3], 2, 500) == "250:2+0"
+    assert simulation_two([2, 0, 3], 0, 500) == "none"
+
+
+def test_bad_input_is_a_clear_error_naming_it(cartpole):
+    with pytest.raises(ValueError, match="env: 'CartPole-v0' is not a native environment"):
+        gnprl.evolve("CartPole-v0")
+    with pytest.raises(TypeError, match="env: "):
+        gnprl.evolve(lambda: gym.make("CartPole-v1"))
+    with pytest.raises(ValueError, match="subnodes"):
+        gnprl.evolve("CartPole-v1", subnodes="many", generations=1, population=10)
+    with pytest.raises(ValueError, match="population: 0"):
+        gnprl.evolve("CartPole-v1", population=0)
+    with pytest.raises(ValueError, match="stop_at"):
+        gnprl.evolve("CartPole-v1", stop_at="soon")
+    with pytest.raises(ValueError, match=r"config: .*epsilon"):
+        gnprl.evolve("CartPole-v1", population=10, generations=1, config={"gnp": {"learning": {"epsilon": 2.0}}})
+    with pytest.raises(ValueError, match=r"config: .*tresholds"):
+        gnprl.evolve("CartPole-v1", population=10, generations=1, config={"task": {"tresholds": 3}})
+    with pytest.raises(ValueError, match=r'schedule: .*"100:7"'):
+        ObservationFaults(gym.make("CartPole-v1"), "100:7")
+    with pytest.raises(ValueError, match="mode: 'melt'"):
+        ObservationFaults(gym.make("CartPole-v1"), "1:0", mode="melt")
+    with pytest.raises(ValueError, match="not a one-dimensional Box"):
+        ObservationFaults(gym.make("Blackjack-v1"), "1:0")
+    _, program = cartpole
+    with pytest.raises(ValueError, match="observation: 3 values, but CartPole-v1 has 4 features"):
+        program.act([0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match=r"observation\[1\] \(cart velocity\) is NaN"):
+        program.act([0.0, math.nan, 0.0, 0.0])
+    with pytest.raises(ValueError, match="reward"):
+        program.reward(math.inf)
+
+    def stop(p):
+        raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        gnprl.evolve("CartPole-v1", population=10, generations=5, progress=stop)
