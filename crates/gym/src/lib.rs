@@ -31,6 +31,8 @@
 //! * `play`: testing a trained program.
 //! * `policy`: [`Policy`] — a program as a policy for another's loop (observation in, action
 //!   out, reward back), the Python package's `Program.act`.
+//! * `external`: [`Evolution`] — a run whose environments the caller steps (Python's
+//!   `gnprl.evolve` on any Gymnasium environment), and [`Layout::external`].
 //! * `sweep`: [`GymSweep`] — gym runs as a task of `gnprl-sweep` (`task = "gym"` in a spec).
 //! * `bench`: [`bench_generation`], one generation's seconds.
 //!
@@ -44,6 +46,7 @@
 mod bench;
 mod config;
 mod error;
+mod external;
 mod faults;
 mod play;
 mod policy;
@@ -55,6 +58,7 @@ mod train;
 pub use bench::{GenerationBench, bench_generation};
 pub use config::{GymConfig, RunOptions, TaskOptions};
 pub use error::Error;
+pub use external::{ActionSpace, Evolution, ObservationSpace, SlotStatus};
 pub use faults::{FaultMode, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, Protocol};
 pub use play::{
     EpisodeResult, PlayOptions, TEST_SEEDS, VALIDATION_SEEDS, mean_sd, play, simulation_one,

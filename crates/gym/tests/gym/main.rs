@@ -2,6 +2,7 @@
 //! environment stepped by hand, faults, training (determinism, resume, stopping at a target) and
 //! the test protocols.
 
+mod external;
 mod faults;
 mod layout;
 mod policy;

@@ -1,0 +1,538 @@
+//! Evolution for an environment that runs outside this crate (in Python): the caller steps the
+//! environments, [`Evolution`] runs the programs. [`Layout::external`] makes the layout from
+//! the environment's spaces as the caller describes them ([`ObservationSpace`],
+//! [`ActionSpace`]).
+//!
+//! The protocol, one generation: the caller hands each free slot (one per environment copy it
+//! steps) an individual with [`Evolution::start`], resets that slot's environment with the seed
+//! it returns, then for every step asks [`Evolution::act`] for the action and gives
+//! [`Evolution::reward`] the outcome, which says whether the slot goes on, resets its
+//! environment for the individual's next episode (with the seed it gives), or is free again.
+//! Once every individual finished, [`Evolution::advance`] breeds the next generation.
+//!
+//! Invariant: for an environment equal to a native one (the same observations, rewards and
+//! ends for the same seeds and actions) with the native layout, a generation is
+//! [`gnp::evolution::Run::advance`]'s generation bit for bit — the same episode seeds, the same
+//! executor streams, the same Q values, fitness and offspring — whatever the number of slots
+//! and the order in which their steps arrive (each individual's episodes run in order on one
+//! slot; tests/gym/external.rs checks it against the native run).
+
+use crate::error::Error;
+use crate::policy::PolicyAction;
+use crate::space::{Actions, Feature, Layout, RangeSource};
+use crate::train::GenerationRow;
+use gnp::evolution::{
+    FitnessStats, breeding_rng, evaluation_seed, initial_population, next_generation, task_seed,
+};
+use gnp::seed::{GnpRng, derive};
+use gnp::{EpisodeEnd, ExecParams, GnpConfig, Library, Program, Stepper, Task};
+
+/// An observation space as the caller describes it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ObservationSpace {
+    /// A flat `Box`: each feature's name and range (an unbounded one measured by the caller,
+    /// `measured[k]` true).
+    Box {
+        names: Vec<String>,
+        low: Vec<f64>,
+        high: Vec<f64>,
+        measured: Vec<bool>,
+    },
+    /// `Discrete(n)`: one feature, its values `0..n`.
+    Discrete { n: u64 },
+}
+
+/// An action space as the caller describes it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ActionSpace {
+    Discrete { n: u64 },
+    MultiDiscrete { nvec: Vec<u64> },
+    Box { low: Vec<f64>, high: Vec<f64> },
+}
+
+impl Layout {
+    /// The layout of an environment outside this crate, named `env`, with `thresholds` values
+    /// per bounded feature and `action_grid` values per `Box` action dimension.
+    pub fn external(
+        env: &str,
+        observation: ObservationSpace,
+        action: ActionSpace,
+        thresholds: u32,
+        action_grid: u32,
+    ) -> Result<Layout, Error> {
+        let space = |message: String| Error::Parse {
+            origin: format!("env {env}"),
+            message,
+        };
+        if thresholds < 2 {
+            return Err(space(format!(
+                "thresholds = {thresholds}: expected at least 2"
+            )));
+        }
+        if action_grid < 2 {
+            return Err(space(format!(
+                "action_grid = {action_grid}: expected at least 2"
+            )));
+        }
+        let features = match observation {
+            ObservationSpace::Box {
+                names,
+                low,
+                high,
+                measured,
+            } => {
+                if low.is_empty()
+                    || low.len() != high.len()
+                    || low.len() != names.len()
+                    || low.len() != measured.len()
+                {
+                    return Err(space(format!(
+                        "an observation of {} features needs as many names, lows, highs and flags",
+                        low.len()
+                    )));
+                }
+                if low.len() > crate::MAX_FEATURES * 16 {
+                    return Err(space(format!(
+                        "{} observation features: at most {}",
+                        low.len(),
+                        crate::MAX_FEATURES * 16
+                    )));
+                }
+                let mut out = Vec::new();
+                for k in 0..low.len() {
+                    let (lo, hi) = (low[k], high[k]);
+                    if !(lo.is_finite() && hi.is_finite()) {
+                        return Err(space(format!(
+                            "observation feature {k} ({}) has the range [{lo}, {hi}]: measure an unbounded feature's range first",
+                            names[k]
+                        )));
+                    }
+                    out.push(Feature {
+                        name: names[k].clone(),
+                        low: lo,
+                        high: if hi > lo { hi } else { lo + 1.0 },
+                        levels: thresholds,
+                        source: if measured[k] {
+                            RangeSource::Rollouts
+                        } else {
+                            RangeSource::Space
+                        },
+                    });
+                }
+                out
+            }
+            ObservationSpace::Discrete { n } => {
+                if n < 1 {
+                    return Err(space("Discrete(0) observations".into()));
+                }
+                vec![Feature {
+                    name: "observation".into(),
+                    low: 0.0,
+                    high: (n.max(2) - 1) as f64,
+                    levels: u32::try_from(n.max(2)).unwrap_or(u32::MAX),
+                    source: RangeSource::Discrete,
+                }]
+            }
+        };
+        let actions = match action {
+            ActionSpace::Discrete { n } => {
+                if n < 1 || n > i32::MAX as u64 {
+                    return Err(space(format!("Discrete({n}) actions")));
+                }
+                Actions::Discrete {
+                    n,
+                    names: (0..n).map(|a| format!("action = {a}")).collect(),
+                }
+            }
+            ActionSpace::MultiDiscrete { nvec } => {
+                if nvec.is_empty() || nvec.iter().any(|&n| n < 1 || n > i32::MAX as u64) {
+                    return Err(space(format!("MultiDiscrete({nvec:?}) actions")));
+                }
+                Actions::MultiDiscrete { nvec }
+            }
+            ActionSpace::Box { low, high } => {
+                if low.is_empty() || low.len() != high.len() {
+                    return Err(space("a Box action needs as many lows as highs".into()));
+                }
+                let mut grid = Vec::new();
+                for (d, (&lo, &hi)) in low.iter().zip(&high).enumerate() {
+                    if !(lo.is_finite() && hi.is_finite() && lo.abs() < 1e30 && hi.abs() < 1e30) {
+                        return Err(Error::UnboundedAction {
+                            env: env.to_string(),
+                            dimension: d,
+                        });
+                    }
+                    let last = f64::from(action_grid - 1);
+                    grid.push(
+                        (0..action_grid)
+                            .map(|i| lo + (hi - lo) * (f64::from(i) / last))
+                            .collect(),
+                    );
+                }
+                Actions::Grid {
+                    names: (0..low.len()).map(|d| format!("action[{d}]")).collect(),
+                    grid,
+                }
+            }
+        };
+        Ok(Layout {
+            env: env.to_string(),
+            features,
+            actions,
+        })
+    }
+}
+
+/// The observation a program judges and the action its processings set.
+#[derive(Clone, Debug)]
+struct Observed {
+    features: Vec<Feature>,
+    library: Library,
+    seen: Vec<f64>,
+    params: Vec<i32>,
+}
+
+impl Task for Observed {
+    fn library(&self) -> &Library {
+        &self.library
+    }
+    fn reset(&mut self, _seed: u64) {}
+    fn judge(&mut self, _agent: usize, function: usize, param: i32) -> usize {
+        usize::from(self.seen[function] < self.features[function].threshold(param))
+    }
+    fn process(&mut self, _agent: usize, function: usize, param: i32) {
+        self.params[function] = param;
+    }
+    fn end_step(&mut self, _agent: usize) -> f64 {
+        0.0
+    }
+}
+
+/// One individual's evaluation in progress on one slot.
+#[derive(Clone, Debug)]
+struct Slot {
+    individual: usize,
+    episode: u32,
+    program: Program,
+    rng: GnpRng,
+    stepper: Stepper,
+    observed: Observed,
+    episode_return: f64,
+    steps: u32,
+    fitness_sum: f64,
+}
+
+/// What a slot does after a step ([`Evolution::reward`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SlotStatus {
+    /// The episode goes on: ask for the next action.
+    Continue,
+    /// The individual's next episode: reset the slot's environment with this seed.
+    NextEpisode(u64),
+    /// The individual is evaluated; the slot is free.
+    Finished,
+}
+
+/// A training run whose environments the caller steps.
+#[derive(Clone, Debug)]
+pub struct Evolution {
+    gnp: GnpConfig,
+    seed: u64,
+    layout: Layout,
+    library: Library,
+    params: ExecParams,
+    generation: u32,
+    population: Vec<Program>,
+    fitness: Vec<Option<f64>>,
+    next: usize,
+    slots: Vec<Option<Slot>>,
+    history: Vec<GenerationRow>,
+    best: Option<Program>,
+    steps: u64,
+}
+
+impl Evolution {
+    /// A run of `gnp` (validated here; fixed subnodes) from `seed` over `layout`, with `slots`
+    /// environments stepped side by side.
+    pub fn new(
+        gnp: GnpConfig,
+        seed: u64,
+        layout: Layout,
+        slots: usize,
+    ) -> Result<Evolution, Error> {
+        gnp.validate().map_err(Error::Config)?;
+        if gnp.program.subnodes.is_adaptive() {
+            return Err(Error::Option {
+                key: "program.subnodes",
+                value: "adaptive".into(),
+                expected: "a fixed number for an environment stepped from outside",
+            });
+        }
+        if slots == 0 {
+            return Err(Error::Option {
+                key: "slots",
+                value: "0".into(),
+                expected: "at least 1 environment",
+            });
+        }
+        let library = layout.library();
+        let population = initial_population(&gnp, &library, seed);
+        let n = population.len();
+        Ok(Evolution {
+            params: ExecParams::from_config(&gnp),
+            gnp,
+            seed,
+            layout,
+            library,
+            generation: 0,
+            population,
+            fitness: vec![None; n],
+            next: 0,
+            slots: vec![None; slots],
+            history: Vec::new(),
+            best: None,
+            steps: 0,
+        })
+    }
+
+    fn slot(&mut self, slot: usize) -> Result<&mut Slot, Error> {
+        let count = self.slots.len();
+        self.slots
+            .get_mut(slot)
+            .ok_or(Error::Option {
+                key: "slot",
+                value: slot.to_string(),
+                expected: "a slot index below the number of slots",
+            })?
+            .as_mut()
+            .ok_or_else(|| Error::Parse {
+                origin: format!("slot {slot} of {count}"),
+                message: "no individual is being evaluated there (start it first)".into(),
+            })
+    }
+
+    /// The seed of episode `episode` of individual `individual` this generation, as
+    /// [`gnp::evolution::evaluate`] derives it.
+    fn episode_seed(&self, individual: usize, episode: u32) -> u64 {
+        let index = if self.gnp.episode.shared_seeds {
+            0
+        } else {
+            individual
+        };
+        let first = task_seed(self.seed, self.generation, index);
+        if episode == 0 {
+            first
+        } else {
+            derive(first, &[u64::from(episode)])
+        }
+    }
+
+    /// Gives `slot` the next individual of the generation to evaluate and returns the seed to
+    /// reset its environment with; `None` when every individual has been handed out (or the
+    /// slot is busy).
+    pub fn start(&mut self, slot: usize) -> Result<Option<u64>, Error> {
+        if slot >= self.slots.len() {
+            return Err(Error::Option {
+                key: "slot",
+                value: slot.to_string(),
+                expected: "a slot index below the number of slots",
+            });
+        }
+        if self.slots[slot].is_some() || self.next >= self.population.len() {
+            return Ok(None);
+        }
+        let individual = self.next;
+        self.next += 1;
+        let mut program = self.population[individual].clone();
+        if self.gnp.learning.reset_q_before_evaluation {
+            program.reset_q();
+        }
+        let mut rng = gnp::seed::rng(evaluation_seed(self.seed, self.generation, individual));
+        let stepper = Stepper::new(&program, &self.params, &mut rng).map_err(Error::Config)?;
+        let observed = Observed {
+            features: self.layout.features.clone(),
+            library: self.library.clone(),
+            seen: vec![0.0; self.layout.features.len()],
+            params: self.layout.actions.initial(),
+        };
+        self.slots[slot] = Some(Slot {
+            individual,
+            episode: 0,
+            program,
+            rng,
+            stepper,
+            observed,
+            episode_return: 0.0,
+            steps: 0,
+            fitness_sum: 0.0,
+        });
+        Ok(Some(self.episode_seed(individual, 0)))
+    }
+
+    /// The action of `slot`'s program for `observation`.
+    pub fn act(&mut self, slot: usize, observation: &[f64]) -> Result<PolicyAction, Error> {
+        let layout_env = self.layout.env.clone();
+        let actions = self.layout.actions.clone();
+        let s = self.slot(slot)?;
+        if observation.len() != s.observed.seen.len() {
+            return Err(Error::Parse {
+                origin: "observation".into(),
+                message: format!(
+                    "{} values, but {layout_env} has {} features",
+                    observation.len(),
+                    s.observed.seen.len()
+                ),
+            });
+        }
+        if let Some(k) = observation.iter().position(|x| !x.is_finite()) {
+            return Err(Error::Parse {
+                origin: "observation".into(),
+                message: format!(
+                    "{layout_env}: observation[{k}] ({}) is {} at step {} of individual {}",
+                    s.observed.features[k].name, observation[k], s.steps, s.individual
+                ),
+            });
+        }
+        s.observed.seen.copy_from_slice(observation);
+        s.stepper.act(&mut s.program, &mut s.observed, &mut s.rng);
+        let p = &s.observed.params;
+        Ok(match &actions {
+            Actions::Discrete { .. } => PolicyAction::Discrete(p[0] as u64),
+            Actions::MultiDiscrete { .. } => {
+                PolicyAction::MultiDiscrete(p.iter().map(|&a| a as u64).collect())
+            }
+            Actions::Grid { grid, .. } => {
+                PolicyAction::Continuous(grid.iter().zip(p).map(|(g, &a)| g[a as usize]).collect())
+            }
+        })
+    }
+
+    /// The outcome of the step `slot`'s last action took. The episode also ends at the
+    /// configured number of steps (as truncated).
+    pub fn reward(
+        &mut self,
+        slot: usize,
+        reward: f64,
+        terminated: bool,
+        truncated: bool,
+    ) -> Result<SlotStatus, Error> {
+        if !reward.is_finite() {
+            return Err(Error::Parse {
+                origin: "reward".into(),
+                message: format!("{reward} is not a finite number"),
+            });
+        }
+        let max_steps = self.params.steps;
+        let episodes = self.gnp.episode.episodes.max(1);
+        let s = self.slot(slot)?;
+        let end = if terminated {
+            Some(EpisodeEnd::Terminated)
+        } else if truncated {
+            Some(EpisodeEnd::Truncated)
+        } else {
+            None
+        };
+        s.stepper.reward(&mut s.program, reward, end);
+        s.episode_return += reward;
+        s.steps += 1;
+        if end.is_none() && s.steps < max_steps {
+            return Ok(SlotStatus::Continue);
+        }
+        s.fitness_sum += s.episode_return;
+        let steps = s.steps;
+        self.steps += u64::from(steps);
+        let params = self.params;
+        let initial = self.layout.actions.initial();
+        let s = self.slot(slot)?;
+        if s.episode + 1 < episodes {
+            s.episode += 1;
+            s.episode_return = 0.0;
+            s.steps = 0;
+            s.stepper = Stepper::new(&s.program, &params, &mut s.rng).map_err(Error::Config)?;
+            s.observed.params = initial;
+            let (individual, episode) = (s.individual, s.episode);
+            return Ok(SlotStatus::NextEpisode(
+                self.episode_seed(individual, episode),
+            ));
+        }
+        let s = self.slots[slot].take().expect("the slot was checked");
+        self.fitness[s.individual] = Some(s.fitness_sum / f64::from(episodes));
+        self.population[s.individual] = s.program;
+        Ok(SlotStatus::Finished)
+    }
+
+    /// Whether every individual of the generation has been evaluated.
+    pub fn generation_done(&self) -> bool {
+        self.fitness.iter().all(Option::is_some)
+    }
+
+    /// Breeds the next generation from the evaluated one and returns the evaluated one's row.
+    pub fn advance(&mut self) -> Result<GenerationRow, Error> {
+        if !self.generation_done() {
+            let left = self.fitness.iter().filter(|f| f.is_none()).count();
+            return Err(Error::Parse {
+                origin: format!("generation {}", self.generation),
+                message: format!("{left} individuals are not evaluated yet"),
+            });
+        }
+        let fitness: Vec<f64> = self.fitness.iter().map(|f| f.expect("checked")).collect();
+        let stats = FitnessStats::of(&fitness);
+        self.best = Some(self.population[stats.best_index].clone());
+        let mut rng = breeding_rng(self.seed, self.generation);
+        self.population = next_generation(
+            &self.population,
+            &fitness,
+            &self.gnp,
+            &self.library,
+            &mut rng,
+        );
+        let row = GenerationRow {
+            generation: self.generation,
+            best: stats.best,
+            mean: stats.mean,
+            median: stats.median,
+            worst: stats.worst,
+            validation: None,
+        };
+        self.history.push(row);
+        self.generation += 1;
+        self.fitness = vec![None; self.population.len()];
+        self.next = 0;
+        Ok(row)
+    }
+
+    /// The best program of the last evaluated generation, with its Q values.
+    pub fn best(&self) -> Option<&Program> {
+        self.best.as_ref()
+    }
+
+    pub fn generation(&self) -> u32 {
+        self.generation
+    }
+
+    pub fn population(&self) -> &[Program] {
+        &self.population
+    }
+
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// Environment steps played so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Sets the last row's validation (the caller's validation episodes of [`best`]).
+    ///
+    /// [`best`]: Evolution::best
+    pub fn set_validation(&mut self, validation: f64) {
+        if let Some(row) = self.history.last_mut() {
+            row.validation = Some(validation);
+        }
+    }
+
+    pub fn history(&self) -> &[GenerationRow] {
+        &self.history
+    }
+}
