@@ -150,14 +150,8 @@ fn an_external_layout_comes_from_the_spaces_and_bad_spaces_are_refused() {
         Evolution::new(small_config("CartPole-v1", 10, 1).gnp, 1, layout, 2).unwrap();
     let message = evolution.act(1, &[0.0, 0.0]).unwrap_err().to_string();
     assert!(message.contains("start it first"), "{message}");
-    assert_eq!(
-        evolution
-            .start(5)
-            .unwrap_err()
-            .to_string()
-            .contains("slot = 5"),
-        true
-    );
+    let message = evolution.start(5).unwrap_err().to_string();
+    assert!(message.contains("slot = 5"), "{message}");
     evolution.start(0).unwrap().unwrap();
     let message = evolution.act(0, &[0.0]).unwrap_err().to_string();
     assert!(
