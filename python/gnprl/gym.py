@@ -28,6 +28,7 @@ import os
 import tempfile
 from typing import Any, Callable, Optional, Union
 
+import gymnasium as gym
 import numpy as np
 
 from . import _gnprl
@@ -143,12 +144,18 @@ def evolve(
     checkpoint_dir: Optional[PathLike] = None,
     resume: bool = False,
     config: Optional[dict] = None,
+    slots: int = 8,
 ) -> GymProgram:
     """Evolves a GNP-RL program for ``env`` and returns the last generation's best.
 
     Args:
         env: a native environment's id (``GYM_ENVIRONMENTS``): trained in Rust, as
-            ``gnprl gym train --env ID`` (the same files, the same numbers).
+            ``gnprl gym train --env ID`` (the same files, the same numbers). Any other
+            Gymnasium id, or a function returning an environment (a user's own): the programs
+            run in Rust, the environment in Python, ``slots`` copies of it stepped side by
+            side (a flat ``Box`` or ``Discrete`` observation; a ``Discrete``,
+            ``MultiDiscrete`` or ``Box`` action). For an environment whose spaces are a native
+            one's this gives the native run's program bit for bit.
         subnodes: subnodes per node, 1 (standard GNP) to 64, or ``"adaptive"``.
         population, generations, episodes: individuals per generation (the paper's shares of
             elite, crossover and mutation offspring), generations at most, episodes per
@@ -164,22 +171,26 @@ def evolve(
             removed afterwards, if None. ``resume=True`` continues the run there.
         config: further configuration keys as nested dicts, e.g.
             ``{"gnp": {"learning": {"epsilon": 0.05}}, "task": {"action_grid": 11}}``.
+        slots: environment copies stepped side by side for an environment run in Python.
     """
-    if not isinstance(env, str):
+    native = isinstance(env, str) and env in GYM_ENVIRONMENTS
+    if isinstance(env, str):
+        if not native and env not in gym.registry:
+            raise ValueError(
+                f"env: {env!r} is neither a native environment ({', '.join(sorted(GYM_ENVIRONMENTS))}) "
+                "nor a Gymnasium id (gymnasium.registry)"
+            )
+    elif not callable(env):
         raise TypeError(
-            f"env: {env!r} is not an environment id; this version evolves for the native "
-            f"environments {sorted(GYM_ENVIRONMENTS)}"
-        )
-    if env not in GYM_ENVIRONMENTS:
-        raise ValueError(
-            f"env: {env!r} is not a native environment; the native ones are {sorted(GYM_ENVIRONMENTS)}"
+            f"env: {env!r} is not an environment id or a function returning an environment "
+            "(evolve steps several copies of it: pass e.g. lambda: MyEnv())"
         )
     if isinstance(subnodes, bool) or not isinstance(subnodes, (int, np.integer, str)):
         raise ValueError(f"subnodes: {subnodes!r} is not a number of subnodes or 'adaptive'")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed: {seed!r} is not an integer >= 0")
     if stop_at == "solved":
-        target = GYM_ENVIRONMENTS[env]
+        target = GYM_ENVIRONMENTS[env] if native else "solved"
     elif stop_at is None:
         target = None
     elif isinstance(stop_at, (int, float, np.integer, np.floating)) and not isinstance(stop_at, bool):
@@ -191,6 +202,23 @@ def evolve(
     keys = None if config is None else _toml(config)
     if progress is not None and not callable(progress):
         raise TypeError(f"progress: {progress!r} is not callable")
+
+    if not native:
+        factory = (lambda: gym.make(env)) if isinstance(env, str) else env
+        return _evolve_external(
+            factory,
+            subnodes=str(subnodes),
+            population=_count(population, "population"),
+            generations=_count(generations, "generations"),
+            episodes=_count(episodes, "episodes"),
+            seed=int(seed),
+            stop_at=target,
+            progress=progress,
+            checkpoint_dir=None if checkpoint_dir is None else os.fspath(checkpoint_dir),
+            resume=bool(resume),
+            keys=keys,
+            slots=_count(slots, "slots"),
+        )
 
     def train(out: str) -> GymProgram:
         _gnprl.gym_train(
@@ -232,3 +260,231 @@ def _toml(table: dict, prefix: str = "") -> str:
         inner = _toml(value, name + ".")
         out += f"[{name}]\n{inner}"
     return out
+
+
+# ----- environments that run in Python -----
+
+_UNBOUNDED = 1e30
+
+
+def _observation_spec(space: Any, name: str):
+    """The observation as the task judges it: ``("box", names, low, high, measured)`` (the
+    measured flags filled later) or ``("discrete", n)``, and a function flattening an
+    observation into a list of floats."""
+    if isinstance(space, gym.spaces.Box):
+        low = space.low.astype(np.float64).reshape(-1)
+        high = space.high.astype(np.float64).reshape(-1)
+        names = [f"observation[{i}]" for i in range(low.size)]
+        return ["box", names, low, high], lambda obs: np.asarray(obs, dtype=np.float64).reshape(-1).tolist()
+    if isinstance(space, gym.spaces.Discrete):
+        start = int(space.start)
+        return ["discrete", int(space.n)], lambda obs: [float(int(obs) - start)]
+    raise ValueError(
+        f"env: {name}: the observation space {type(space).__name__} ({space}) is not supported; "
+        "gnprl judges a flat Box or a Discrete observation (flatten a Dict or Tuple with "
+        "gymnasium.wrappers.FlattenObservation)"
+    )
+
+
+def _action_spec(space: Any, name: str):
+    """The action as processings set it, and a function from gnprl's action to the space's."""
+    if isinstance(space, gym.spaces.Discrete):
+        start = int(space.start)
+        return ("discrete", int(space.n)), lambda a: int(a) + start
+    if isinstance(space, gym.spaces.MultiDiscrete) and space.nvec.ndim == 1:
+        start = np.asarray(space.start, dtype=np.int64)
+        return ("multi_discrete", [int(n) for n in space.nvec]), lambda a: np.asarray(a, dtype=np.int64) + start
+    if isinstance(space, gym.spaces.Box):
+        shape, dtype = space.shape, space.dtype
+        low = space.low.astype(np.float64).reshape(-1)
+        high = space.high.astype(np.float64).reshape(-1)
+        return ("box", low.tolist(), high.tolist()), lambda a: np.asarray(a, dtype=dtype).reshape(shape)
+    raise ValueError(
+        f"env: {name}: the action space {type(space).__name__} ({space}) is not supported; "
+        "gnprl sets a Discrete, a one-dimensional MultiDiscrete or a Box action"
+    )
+
+
+def _measure(make_env, low, high, rollouts: int, max_steps: int, name: str):
+    """The smallest and largest value random-action episodes (reset seeds 0..rollouts-1) reach
+    in each feature the space leaves unbounded."""
+    unbounded = ~(np.isfinite(low) & np.isfinite(high) & (np.abs(low) < _UNBOUNDED) & (np.abs(high) < _UNBOUNDED))
+    measured = unbounded.copy()
+    if not unbounded.any():
+        return low, high, measured.tolist()
+    env = make_env()
+    env.action_space.seed(0)
+    lo = np.full(low.shape, np.inf)
+    hi = np.full(low.shape, -np.inf)
+
+    def seen(obs):
+        x = np.asarray(obs, dtype=np.float64).reshape(-1)
+        ok = np.isfinite(x)
+        lo[ok] = np.minimum(lo[ok], x[ok])
+        hi[ok] = np.maximum(hi[ok], x[ok])
+
+    for episode in range(rollouts):
+        obs, _ = env.reset(seed=episode)
+        seen(obs)
+        for t in range(max_steps):
+            obs, _, terminated, truncated, _ = _step(env, env.action_space.sample(), name, 0, episode, t)
+            seen(obs)
+            if terminated or truncated:
+                break
+    env.close()
+    low, high = low.copy(), high.copy()
+    for k in np.flatnonzero(unbounded):
+        if lo[k] <= hi[k]:
+            low[k], high[k] = lo[k], hi[k]
+        else:
+            low[k], high[k] = 0.0, 1.0
+    return low, high, measured.tolist()
+
+
+def _step(env, action, name: str, slot: int, seed: int, t: int):
+    try:
+        return env.step(action)
+    except Exception as e:  # the environment's own error, named
+        raise RuntimeError(
+            f"env {name}: step {t} of the episode with seed {seed} (slot {slot}) raised "
+            f"{type(e).__name__}: {e}; the checkpoint is intact"
+        ) from e
+
+
+def _evolve_external(
+    make_env, *, subnodes, population, generations, episodes, seed, stop_at, progress,
+    checkpoint_dir, resume, keys, slots,
+) -> GymProgram:
+    first = make_env()
+    spec = getattr(first, "spec", None)
+    name = spec.id if spec is not None and spec.id else type(first.unwrapped).__name__
+    max_steps = int(spec.max_episode_steps) if spec is not None and spec.max_episode_steps else 1000
+    solved = spec.reward_threshold if spec is not None else None
+    target = solved if stop_at == "solved" else stop_at
+    observation, flatten = _observation_spec(first.observation_space, name)
+    action_spec, unflatten = _action_spec(first.action_space, name)
+    config_toml = _gnprl.gym_external_config(
+        name, subnodes, max_steps, solved, population, generations, episodes, seed, target, keys
+    )
+    thresholds, action_grid, rollouts = _task_options(config_toml)
+    native = name in GYM_ENVIRONMENTS and first.observation_space == gym.make(name).observation_space
+    saved = None if checkpoint_dir is None else os.path.join(checkpoint_dir, "layout.json")
+    if resume and saved is not None and os.path.isfile(saved):
+        # The run's own layout: a resumed run's functions mean what they meant.
+        with open(saved, encoding="utf-8") as f:
+            layout = f.read()
+    elif native:
+        layout = _gnprl.gym_native_layout(name)
+        layout = json.dumps({**json.loads(layout), "env": name})
+    else:
+        if observation[0] == "box":
+            low, high, measured = _measure(make_env, observation[2], observation[3], rollouts, max_steps, name)
+            observation = ("box", observation[1], low.tolist(), high.tolist(), measured)
+        else:
+            observation = tuple(observation)
+        layout = _gnprl.gym_external_layout(name, observation, action_spec, thresholds, action_grid)
+    if checkpoint_dir is not None and not resume and os.path.isfile(os.path.join(checkpoint_dir, "config.toml")):
+        raise ValueError(
+            f"checkpoint_dir: {checkpoint_dir} already holds a run (config.toml); pass resume=True "
+            "to continue it, or choose another directory"
+        )
+    envs = [first] + [make_env() for _ in range(min(slots, _population(config_toml)) - 1)]
+    evolution = _gnprl.GymEvolution(config_toml, layout, len(envs), checkpoint_dir if resume else None)
+    total = _generations(config_toml)
+    validation_seeds = [2_000_000 + i for i in range(_validation_episodes(config_toml))]
+    while evolution.generation < total:
+        _evaluate(evolution, envs, flatten, unflatten, name)
+        row = evolution.advance()
+        validation = None
+        if target is not None:
+            validation = _validate(evolution, envs[0], flatten, unflatten, name, validation_seeds)
+            evolution.set_validation(validation)
+        done = evolution.generation >= total or (validation is not None and validation >= target)
+        if checkpoint_dir is not None:
+            evolution.save(checkpoint_dir, done)
+        if progress is not None:
+            progress({**row, "generations": total, "validation": validation})
+        if done:
+            break
+    for e in envs:
+        e.close()
+    return GymProgram(evolution.best_policy())
+
+
+def _evaluate(evolution, envs, flatten, unflatten, name):
+    """One generation: every individual's episodes over the environment copies."""
+    n = len(envs)
+    busy = [False] * n
+    obs: list = [None] * n
+    seeds = [0] * n
+    steps = [0] * n
+    while True:
+        for s in range(n):
+            if not busy[s]:
+                seed = evolution.start(s)
+                if seed is not None:
+                    obs[s], _ = envs[s].reset(seed=seed)
+                    seeds[s], steps[s], busy[s] = seed, 0, True
+        if not any(busy):
+            return
+        for s in range(n):
+            if not busy[s]:
+                continue
+            action = unflatten(evolution.act(s, flatten(obs[s])))
+            obs[s], reward, terminated, truncated, _ = _step(envs[s], action, name, s, seeds[s], steps[s])
+            steps[s] += 1
+            status, seed = evolution.reward(s, float(reward), bool(terminated), bool(truncated))
+            if status == "next":
+                obs[s], _ = envs[s].reset(seed=seed)
+                seeds[s], steps[s] = seed, 0
+            elif status == "finished":
+                busy[s] = False
+
+
+def _validate(evolution, env, flatten, unflatten, name, seeds) -> float:
+    """The best program's mean return over the validation seeds, each from a fresh copy."""
+    total = 0.0
+    for seed in seeds:
+        policy = evolution.best_policy()
+        policy.reset(seed)
+        obs, _ = env.reset(seed=seed)
+        t, done = 0, False
+        while not done:
+            action = unflatten(policy.act(flatten(obs)))
+            obs, reward, terminated, truncated, _ = _step(env, action, name, 0, seed, t)
+            policy.reward(float(reward), bool(terminated), bool(truncated))
+            total += float(reward)
+            t += 1
+            done = terminated or truncated
+    return total / max(len(seeds), 1)
+
+
+def _toml_value(config_toml: str, section: str, key: str):
+    current = None
+    for line in config_toml.splitlines():
+        line = line.strip()
+        if line.startswith("["):
+            current = line.strip("[]")
+        elif current == section and line.split("=")[0].strip() == key:
+            return json.loads(line.split("=", 1)[1].strip())
+    raise KeyError(f"{section}.{key}")
+
+
+def _task_options(config_toml: str):
+    return (
+        _toml_value(config_toml, "task", "thresholds"),
+        _toml_value(config_toml, "task", "action_grid"),
+        _toml_value(config_toml, "task", "range_rollouts"),
+    )
+
+
+def _population(config_toml: str) -> int:
+    return _toml_value(config_toml, "gnp.evolution", "population")
+
+
+def _generations(config_toml: str) -> int:
+    return _toml_value(config_toml, "gnp.evolution", "generations")
+
+
+def _validation_episodes(config_toml: str) -> int:
+    return _toml_value(config_toml, "run", "validation_episodes")

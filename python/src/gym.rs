@@ -5,7 +5,10 @@
 //! Python side is `gnprl.evolve`, `gnprl.GymProgram` and `gnprl.wrappers`.
 
 use crate::errors::bad;
-use gnprl_gym::{Error, GymConfig, Policy, PolicyAction, TrainOptions};
+use gnprl_gym::{
+    ActionSpace, Error, Evolution, GymConfig, Layout, ObservationSpace, Policy, PolicyAction,
+    SlotStatus, TrainOptions,
+};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -211,11 +214,9 @@ impl GymPolicy {
                     ),
                 )
             })?;
-        let task = gnprl_gym::task_of(&config).map_err(|e| from_gym("path", e))?;
-        let program =
-            gnprl_gym::load_program(&path, task.layout()).map_err(|e| from_gym("path", e))?;
-        let policy = Policy::new(program, task.layout().clone(), &config.gnp)
-            .map_err(|e| from_gym("path", e))?;
+        let layout = gnprl_gym::layout_beside(&path, &config).map_err(|e| from_gym("path", e))?;
+        let program = gnprl_gym::load_program(&path, &layout).map_err(|e| from_gym("path", e))?;
+        let policy = Policy::new(program, layout, &config.gnp).map_err(|e| from_gym("path", e))?;
         Ok(GymPolicy { policy, config })
     }
 
@@ -232,11 +233,7 @@ impl GymPolicy {
             .policy
             .act(&observation)
             .map_err(|e| from_gym("observation", e))?;
-        Ok(match action {
-            PolicyAction::Discrete(a) => a.into_pyobject(py)?.into_any(),
-            PolicyAction::Continuous(v) => v.into_pyobject(py)?.into_any(),
-            PolicyAction::MultiDiscrete(v) => v.into_pyobject(py)?.into_any(),
-        })
+        action_object(py, action)
     }
 
     /// The reward of the step the last `act` chose, and how the episode ended.
@@ -290,7 +287,8 @@ impl GymPolicy {
     }
 
     /// Saves the program as a run directory: `dir/best.json` (with the Q values learned so
-    /// far) and `dir/config.toml`, which `gnprl.load` and `gnprl gym test` read.
+    /// far), `dir/layout.json` and `dir/config.toml`, which `gnprl.load` and (for a native
+    /// environment) `gnprl gym test` read.
     fn save(&self, dir: PathBuf) -> PyResult<()> {
         let write = |path: &Path, text: &str| {
             gnprl_io::write_atomic(path, text.as_bytes())
@@ -312,6 +310,9 @@ impl GymPolicy {
             &dir.join("best.json"),
             &self.policy.program().to_json_string(),
         )?;
+        let layout =
+            serde_json::to_string_pretty(self.policy.layout()).expect("a layout serialises");
+        write(&dir.join("layout.json"), &format!("{layout}\n"))?;
         write(&config, &self.config.to_toml())
     }
 }
@@ -394,4 +395,256 @@ pub fn gym_play(
         .detach(|| gnprl_gym::play(&program, &task, &config.gnp, &seeds, &options))
         .map_err(|e| from_gym("path", e))?;
     Ok(played.iter().map(|e| e.total).collect())
+}
+
+/// An action of a policy as a Python object: an int, or a list of floats or ints.
+fn action_object<'py>(py: Python<'py>, action: PolicyAction) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match action {
+        PolicyAction::Discrete(a) => a.into_pyobject(py)?.into_any(),
+        PolicyAction::Continuous(v) => v.into_pyobject(py)?.into_any(),
+        PolicyAction::MultiDiscrete(v) => v.into_pyobject(py)?.into_any(),
+    })
+}
+
+/// The native layout of `env` as JSON (what a gym run's `layout.json` holds).
+#[pyfunction]
+pub fn gym_native_layout(env: &str) -> PyResult<String> {
+    let config = GymConfig::new(env, gnp::Subnodes::Fixed(2)).map_err(|e| from_gym("env", e))?;
+    let task = gnprl_gym::task_of(&config).map_err(|e| from_gym("env", e))?;
+    Ok(serde_json::to_string(task.layout()).expect("a layout serialises"))
+}
+
+/// The layout of an environment outside gnprl from its spaces, as JSON: the observation is
+/// `("box", names, low, high, measured)` or `("discrete", n)`, the action `("discrete", n)`,
+/// `("multi_discrete", nvec)` or `("box", low, high)`.
+#[pyfunction]
+pub fn gym_external_layout(
+    env: &str,
+    observation: Bound<'_, PyAny>,
+    action: Bound<'_, PyAny>,
+    thresholds: u32,
+    action_grid: u32,
+) -> PyResult<String> {
+    let kind: String = observation.get_item(0)?.extract()?;
+    let observation = match kind.as_str() {
+        "box" => ObservationSpace::Box {
+            names: observation.get_item(1)?.extract()?,
+            low: observation.get_item(2)?.extract()?,
+            high: observation.get_item(3)?.extract()?,
+            measured: observation.get_item(4)?.extract()?,
+        },
+        "discrete" => ObservationSpace::Discrete {
+            n: observation.get_item(1)?.extract()?,
+        },
+        other => return Err(bad("env", format!("observation kind {other:?}"))),
+    };
+    let kind: String = action.get_item(0)?.extract()?;
+    let action = match kind.as_str() {
+        "discrete" => ActionSpace::Discrete {
+            n: action.get_item(1)?.extract()?,
+        },
+        "multi_discrete" => ActionSpace::MultiDiscrete {
+            nvec: action.get_item(1)?.extract()?,
+        },
+        "box" => ActionSpace::Box {
+            low: action.get_item(1)?.extract()?,
+            high: action.get_item(2)?.extract()?,
+        },
+        other => return Err(bad("env", format!("action kind {other:?}"))),
+    };
+    let layout = Layout::external(env, observation, action, thresholds, action_grid)
+        .map_err(|e| from_gym("env", e))?;
+    Ok(serde_json::to_string(&layout).expect("a layout serialises"))
+}
+
+/// The configuration of an external run, as TOML: the defaults for an environment of
+/// `max_steps` steps named `env`, with the arguments given and the keys of `keys_toml`.
+#[pyfunction]
+#[pyo3(signature = (env, subnodes, max_steps, solved, population, generations, episodes, seed, stop_at, keys_toml))]
+#[allow(clippy::too_many_arguments)]
+pub fn gym_external_config(
+    env: &str,
+    subnodes: &str,
+    max_steps: u32,
+    solved: Option<f64>,
+    population: Option<u32>,
+    generations: Option<u32>,
+    episodes: Option<u32>,
+    seed: u64,
+    stop_at: Option<f64>,
+    keys_toml: Option<&str>,
+) -> PyResult<String> {
+    let subnodes: gnp::Subnodes = subnodes.parse().map_err(|e| bad("subnodes", e))?;
+    let mut config = GymConfig::external(env, subnodes, max_steps, solved);
+    if let Some(text) = keys_toml {
+        let mut table = toml::Table::try_from(&config).expect("a gym configuration serialises");
+        let overlay: toml::Table = toml::from_str(text).map_err(|e| bad("config", e))?;
+        merge(&mut table, overlay);
+        config = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| bad("config", e.message()))?;
+    }
+    if let Some(n) = population {
+        config.set_population(n);
+    }
+    if let Some(g) = generations {
+        config.gnp.evolution.generations = g;
+    }
+    if let Some(e) = episodes {
+        config.gnp.episode.episodes = e;
+    }
+    config.seed = seed;
+    config.run.stop_at = stop_at;
+    config.validate().map_err(|e| from_gym("config", e))?;
+    Ok(config.to_toml())
+}
+
+/// A training run whose environments Python steps (`gnprl_gym::Evolution`), with its files.
+#[pyclass(module = "gnprl._gnprl")]
+pub struct GymEvolution {
+    evolution: Evolution,
+    config: GymConfig,
+}
+
+/// A slot's status after a step, for Python: `("continue", None)`, `("next", seed)` or
+/// `("finished", None)`.
+fn status(status: SlotStatus) -> (&'static str, Option<u64>) {
+    match status {
+        SlotStatus::Continue => ("continue", None),
+        SlotStatus::NextEpisode(seed) => ("next", Some(seed)),
+        SlotStatus::Finished => ("finished", None),
+    }
+}
+
+#[pymethods]
+impl GymEvolution {
+    /// A run of `config_toml` (an external run's configuration) over `layout_json` with `slots`
+    /// environments; with `resume_dir`, continued from the checkpoint there if it has one.
+    #[new]
+    #[pyo3(signature = (config_toml, layout_json, slots, resume_dir=None))]
+    fn new(
+        config_toml: &str,
+        layout_json: &str,
+        slots: usize,
+        resume_dir: Option<PathBuf>,
+    ) -> PyResult<GymEvolution> {
+        let config =
+            GymConfig::from_toml(config_toml, "config").map_err(|e| from_gym("config", e))?;
+        let layout: Layout = serde_json::from_str(layout_json).map_err(|e| bad("layout", e))?;
+        if let Some(dir) = resume_dir
+            && let Some(evolution) =
+                gnprl_gym::resume_external(&dir, &config, layout.clone(), slots)
+                    .map_err(|e| from_gym("checkpoint_dir", e))?
+        {
+            return Ok(GymEvolution { evolution, config });
+        }
+        let evolution = Evolution::new(config.gnp.clone(), config.seed, layout, slots)
+            .map_err(|e| from_gym("config", e))?;
+        Ok(GymEvolution { evolution, config })
+    }
+
+    /// Gives `slot` the next individual; the seed to reset its environment with, or None.
+    fn start(&mut self, slot: usize) -> PyResult<Option<u64>> {
+        self.evolution.start(slot).map_err(|e| from_gym("slot", e))
+    }
+
+    fn act<'py>(
+        &mut self,
+        py: Python<'py>,
+        slot: usize,
+        observation: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let action = self
+            .evolution
+            .act(slot, &observation)
+            .map_err(|e| from_gym("observation", e))?;
+        action_object(py, action)
+    }
+
+    fn reward(
+        &mut self,
+        slot: usize,
+        reward: f64,
+        terminated: bool,
+        truncated: bool,
+    ) -> PyResult<(&'static str, Option<u64>)> {
+        self.evolution
+            .reward(slot, reward, terminated, truncated)
+            .map(status)
+            .map_err(|e| from_gym("reward", e))
+    }
+
+    fn generation_done(&self) -> bool {
+        self.evolution.generation_done()
+    }
+
+    /// Breeds the next generation; the evaluated one's numbers as a dict.
+    fn advance<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let row = self
+            .evolution
+            .advance()
+            .map_err(|e| from_gym("generation", e))?;
+        let d = PyDict::new(py);
+        d.set_item("generation", row.generation)?;
+        d.set_item("best", row.best)?;
+        d.set_item("mean", row.mean)?;
+        d.set_item("median", row.median)?;
+        d.set_item("worst", row.worst)?;
+        Ok(d)
+    }
+
+    fn set_validation(&mut self, validation: f64) {
+        self.evolution.set_validation(validation);
+    }
+
+    /// The best program of the last generation as a policy (a fresh copy).
+    fn best_policy(&self) -> PyResult<GymPolicy> {
+        let best = self
+            .evolution
+            .best()
+            .ok_or_else(|| bad("generation", "no generation has been evaluated"))?;
+        let policy = Policy::new(
+            best.clone(),
+            self.evolution.layout().clone(),
+            &self.config.gnp,
+        )
+        .map_err(|e| from_gym("config", e))?;
+        Ok(GymPolicy {
+            policy,
+            config: self.config.clone(),
+        })
+    }
+
+    /// Writes the run's files into `dir` (a checkpoint every `run.checkpoint_every`
+    /// generations; everything, `summary.json` included, when `finished`).
+    fn save(&self, dir: PathBuf, finished: bool) -> PyResult<()> {
+        gnprl_gym::save_external(&dir, &self.config, &self.evolution, finished)
+            .map_err(|e| from_gym("checkpoint_dir", e))
+    }
+
+    #[getter]
+    fn generation(&self) -> u32 {
+        self.evolution.generation()
+    }
+
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.evolution.steps()
+    }
+
+    #[getter]
+    fn history<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.evolution
+            .history()
+            .iter()
+            .map(|row| {
+                let d = PyDict::new(py);
+                d.set_item("generation", row.generation)?;
+                d.set_item("best", row.best)?;
+                d.set_item("mean", row.mean)?;
+                d.set_item("validation", row.validation)?;
+                Ok(d)
+            })
+            .collect()
+    }
 }

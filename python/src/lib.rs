@@ -60,5 +60,9 @@ fn _gnprl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gym::gym_train, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_rollout, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_play, m)?)?;
+    m.add_class::<gym::GymEvolution>()?;
+    m.add_function(wrap_pyfunction!(gym::gym_native_layout, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::gym_external_layout, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::gym_external_config, m)?)?;
     Ok(())
 }

@@ -172,10 +172,8 @@ def test_the_wrapper_fails_features_as_the_schedule_says():
 
 
 def test_bad_input_is_a_clear_error_naming_it(cartpole):
-    with pytest.raises(ValueError, match="env: 'CartPole-v0' is not a native environment"):
-        gnprl.evolve("CartPole-v0")
-    with pytest.raises(TypeError, match="env: "):
-        gnprl.evolve(lambda: gym.make("CartPole-v1"))
+    with pytest.raises(ValueError, match="env: 'NoSuch-v0' is neither a native environment"):
+        gnprl.evolve("NoSuch-v0")
     with pytest.raises(ValueError, match="subnodes"):
         gnprl.evolve("CartPole-v1", subnodes="many", generations=1, population=10)
     with pytest.raises(ValueError, match="population: 0"):
@@ -205,3 +203,111 @@ def test_bad_input_is_a_clear_error_naming_it(cartpole):
 
     with pytest.raises(RuntimeError, match="stop here"):
         gnprl.evolve("CartPole-v1", population=10, generations=5, progress=stop)
+
+
+# ----- environments that run in Python -----
+
+
+class Reach(gym.Env):
+    """A user's own environment: a point on a line pushed by a Box action towards 0; its
+    position is unbounded (the task measures its range), an episode lasts at most 50 steps.
+    ``fail_at``: step() raises at that step; ``nan_at``: the observation is NaN from then."""
+
+    metadata: dict = {}
+
+    def __init__(self, fail_at=None, nan_at=None):
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (2,), np.float64)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+        self.fail_at, self.nan_at = fail_at, nan_at
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.x = float(self.np_random.uniform(-3, 3))
+        self.t = 0
+        return self._obs(), {}
+
+    def _obs(self):
+        value = math.nan if self.nan_at is not None and self.t >= self.nan_at else self.x
+        return np.array([value, 1.0], dtype=np.float64)
+
+    def step(self, action):
+        if self.fail_at is not None and self.t == self.fail_at:
+            raise OSError("the robot's cable came loose")
+        self.x += float(action[0])
+        self.t += 1
+        reward = -abs(self.x)
+        return self._obs(), reward, abs(self.x) < 0.05, self.t >= 50, {}
+
+
+def test_evolve_on_an_environment_in_python_is_the_native_run_for_a_native_environment():
+    kwargs = dict(population=24, generations=3, episodes=2, seed=5, stop_at=None)
+    native = gnprl.evolve("CartPole-v1", 2, **kwargs)
+    python = gnprl.evolve(lambda: gym.make("CartPole-v1"), 2, slots=5, **kwargs)
+    assert python.to_json() == native.to_json()
+    assert "external = true" in python.config
+
+
+def test_evolve_on_a_user_s_own_environment(tmp_path):
+    seen = []
+    program = gnprl.evolve(
+        Reach, 2, population=30, generations=4, episodes=1, seed=2, stop_at=None,
+        progress=seen.append, checkpoint_dir=tmp_path / "run",
+    )
+    assert [p["generation"] for p in seen] == [0, 1, 2, 3]
+    layout = json.loads((tmp_path / "run" / "layout.json").read_text())
+    x = layout["features"][0]
+    assert x["source"] == "rollouts" and x["low"] < -1 and x["high"] > 1, x
+    assert layout["actions"]["grid"]["grid"][0][0] == -1.0
+    trained = program.to_json()
+    env = Reach()
+    obs, _ = env.reset(seed=9)
+    program.reset(9)
+    action = program.act(obs)
+    assert action.shape == (1,) and action.dtype == np.float32 and env.action_space.contains(action)
+    # Acting learns (Sarsa's updates inside a step need no reward): the program moved on.
+    assert program.to_json() != trained
+    again = gnprl.evolve(Reach, 2, population=30, generations=4, episodes=1, seed=2, stop_at=None)
+    assert again.to_json() == trained
+    loaded = gnprl.load(tmp_path / "run")
+    assert loaded.to_json() == trained
+
+    # Stopped after 2 generations and resumed, the run is the one that was never stopped.
+    part = tmp_path / "part"
+    gnprl.evolve(Reach, 2, population=30, generations=2, episodes=1, seed=2, stop_at=None,
+                 checkpoint_dir=part, config={"run": {"checkpoint_every": 1}})
+    config = (part / "config.toml").read_text().replace("generations = 2", "generations = 4")
+    (part / "config.toml").write_text(config)
+    checkpoint = json.loads((part / "checkpoint.json").read_text())
+    checkpoint["config"] = config
+    (part / "checkpoint.json").write_text(json.dumps(checkpoint))
+    resumed = gnprl.evolve(Reach, 2, population=30, generations=4, episodes=1, seed=2, stop_at=None,
+                           checkpoint_dir=part, resume=True, config={"run": {"checkpoint_every": 1}})
+    straight = gnprl.evolve(Reach, 2, population=30, generations=4, episodes=1, seed=2, stop_at=None,
+                            config={"run": {"checkpoint_every": 1}})
+    assert resumed.to_json() == straight.to_json()
+
+
+def test_an_environment_that_fails_is_an_error_naming_it_and_the_checkpoint_stays(tmp_path):
+    run = tmp_path / "run"
+    args = dict(population=10, generations=4, episodes=1, seed=1, stop_at=None, checkpoint_dir=run,
+                config={"run": {"checkpoint_every": 1}})
+
+    def stop_after_two(p):
+        if p["generation"] == 1:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        gnprl.evolve(Reach, 2, progress=stop_after_two, **args)
+    assert json.loads((run / "checkpoint.json").read_text())["generation"] == 2
+    before = {p.name: p.read_bytes() for p in run.iterdir()}
+    with pytest.raises(RuntimeError, match=r"env Reach: step 3 of the episode with seed \d+ .*OSError: the robot's cable came loose"):
+        gnprl.evolve(lambda: Reach(fail_at=3), 2, resume=True, **args)
+    assert {p.name: p.read_bytes() for p in run.iterdir()} == before
+    with pytest.raises(ValueError, match="already holds a run"):
+        gnprl.evolve(Reach, 2, **args)
+    with pytest.raises(ValueError, match=r"observation\[0\] \(observation\[0\]\) is NaN at step 2"):
+        gnprl.evolve(lambda: Reach(nan_at=2), 2, population=10, generations=1, episodes=1, seed=1, stop_at=None)
+    with pytest.raises(ValueError, match=r"env: Blackjack-v1: the observation space Tuple"):
+        gnprl.evolve("Blackjack-v1", population=10, generations=1)
+    with pytest.raises(TypeError, match="function returning an environment"):
+        gnprl.evolve(Reach(), population=10, generations=1)

@@ -26,10 +26,10 @@ pub fn command(args: ShowArgs) -> anyhow::Result<()> {
                 message: "a gym program is drawn bare: the wall task's --scenario and --faults do not apply (gnprl gym test runs its faults)".into(),
             });
         }
-        let task = gnprl_gym::task_of(&config)?;
-        let program = gnprl_gym::load_program(&args.episode.individual, task.layout())?;
+        let layout = gnprl_gym::layout_beside(&args.episode.individual, &config)?;
+        let program = gnprl_gym::load_program(&args.episode.individual, &layout)?;
         let title = format!("{name} ({}): {}", config.env, shape(&program, None));
-        gnprl_gym::write_graph(&args.out, &program, task.layout(), &title)?;
+        gnprl_gym::write_graph(&args.out, &program, &layout, &title)?;
         println!("wrote {} (the program, no counts)", args.out.display());
         return Ok(());
     }

@@ -87,6 +87,11 @@ pub struct GymConfig {
     pub run: RunOptions,
     #[serde(default)]
     pub gnp: GnpConfig,
+    /// The environment runs outside this crate (Python's `gnprl.evolve` on any Gymnasium
+    /// environment): `env` names it without being one of the native ids, and the run's
+    /// `layout.json` says what its functions mean. Written only when true.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub external: bool,
 }
 
 impl GymConfig {
@@ -115,14 +120,39 @@ impl GymConfig {
                 ..RunOptions::default()
             },
             gnp,
+            external: false,
         };
         config.set_population(300);
         Ok(config)
     }
 
+    /// The defaults of [`GymConfig::new`] for an environment outside this crate named `env`,
+    /// whose episodes last at most `max_steps` steps and which counts `solved` as solved.
+    pub fn external(
+        env: &str,
+        subnodes: Subnodes,
+        max_steps: u32,
+        solved: Option<f64>,
+    ) -> GymConfig {
+        let mut config = GymConfig::new("CartPole-v1", subnodes).expect("CartPole-v1 is native");
+        config.env = env.to_string();
+        config.external = true;
+        config.gnp.episode.steps = max_steps;
+        config.run.stop_at = solved;
+        config
+    }
+
     /// Checks every value; the first problem names its key and value.
     pub fn validate(&self) -> Result<(), Error> {
-        gnprl_envs::make(&self.env).map_err(Error::from)?;
+        if !self.external {
+            gnprl_envs::make(&self.env).map_err(Error::from)?;
+        } else if self.env.is_empty() {
+            return Err(Error::Option {
+                key: "env",
+                value: "\"\"".into(),
+                expected: "a name for the environment",
+            });
+        }
         self.gnp.validate().map_err(Error::Config)?;
         let t = &self.task;
         let option = |key: &'static str, value: String, expected: &'static str| Error::Option {

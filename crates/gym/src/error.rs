@@ -63,6 +63,10 @@ pub enum Error {
     Io(#[from] gnprl_io::IoError),
     #[error(transparent)]
     Graph(#[from] gnp_graph::GraphError),
+    #[error(
+        "{env} runs outside gnprl (trained by gnprl.evolve in Python): play it from Python, where its environment is"
+    )]
+    External { env: String },
     #[error("interrupted")]
     Interrupted,
 }
@@ -84,6 +88,7 @@ impl Error {
                 | Error::Program { .. }
                 | Error::OtherRun { .. }
                 | Error::Exists { .. }
+                | Error::External { .. }
         )
     }
 }

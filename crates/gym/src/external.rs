@@ -249,9 +249,17 @@ pub struct Evolution {
     history: Vec<GenerationRow>,
     best: Option<Program>,
     steps: u64,
+    reward_scale: f64,
 }
 
 impl Evolution {
+    /// Sarsa learns from the environment's reward times `scale` (`task.reward_scale`); the
+    /// fitness stays the plain return.
+    pub fn with_reward_scale(mut self, scale: f64) -> Evolution {
+        self.reward_scale = scale;
+        self
+    }
+
     /// A run of `gnp` (validated here; fixed subnodes) from `seed` over `layout`, with `slots`
     /// environments stepped side by side.
     pub fn new(
@@ -292,7 +300,40 @@ impl Evolution {
             history: Vec::new(),
             best: None,
             steps: 0,
+            reward_scale: 1.0,
         })
+    }
+
+    /// A run continued at `generation` with `population` (from a checkpoint).
+    #[allow(clippy::too_many_arguments)]
+    pub fn resume(
+        gnp: GnpConfig,
+        seed: u64,
+        layout: Layout,
+        slots: usize,
+        generation: u32,
+        population: Vec<Program>,
+        history: Vec<GenerationRow>,
+        best: Option<Program>,
+        steps: u64,
+    ) -> Result<Evolution, Error> {
+        let mut evolution = Evolution::new(gnp, seed, layout, slots)?;
+        if population.len() != evolution.population.len() {
+            return Err(Error::Parse {
+                origin: "checkpoint".into(),
+                message: format!(
+                    "{} programs, but the population has {}",
+                    population.len(),
+                    evolution.population.len()
+                ),
+            });
+        }
+        evolution.generation = generation;
+        evolution.population = population;
+        evolution.history = history;
+        evolution.best = best;
+        evolution.steps = steps;
+        Ok(evolution)
     }
 
     fn slot(&mut self, slot: usize) -> Result<&mut Slot, Error> {
@@ -424,6 +465,7 @@ impl Evolution {
         }
         let max_steps = self.params.steps;
         let episodes = self.gnp.episode.episodes.max(1);
+        let scale = self.reward_scale;
         let s = self.slot(slot)?;
         let end = if terminated {
             Some(EpisodeEnd::Terminated)
@@ -432,7 +474,7 @@ impl Evolution {
         } else {
             None
         };
-        s.stepper.reward(&mut s.program, reward, end);
+        s.stepper.reward(&mut s.program, reward * scale, end);
         s.episode_return += reward;
         s.steps += 1;
         if end.is_none() && s.steps < max_steps {

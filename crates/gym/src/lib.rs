@@ -69,8 +69,8 @@ pub use space::{Actions, Feature, Layout, LayoutOptions, RangeSource, measure_ra
 pub use sweep::{GymRow, GymSweep, GymSweepError, GymTest, GymTestKind, GymTrained};
 pub use task::GymTask;
 pub use train::{
-    GenerationRow, GymSummary, Progress, TrainOptions, Trained, config_beside, load_program,
-    task_of, train, write_graph,
+    GenerationRow, GymSummary, Progress, TrainOptions, Trained, config_beside, layout_beside,
+    load_program, resume_external, save_external, task_of, train, write_graph,
 };
 
 /// The environments a run can name, with the return at which Gymnasium counts each solved

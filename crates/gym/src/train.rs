@@ -107,6 +107,11 @@ pub struct Trained {
 
 /// The task of `config`: its environment, the layout made from it, the reward scale.
 pub fn task_of(config: &GymConfig) -> Result<GymTask, Error> {
+    if config.external {
+        return Err(Error::External {
+            env: config.env.clone(),
+        });
+    }
     let env = gnprl_envs::make(&config.env)?;
     let layout = Layout::of(env.as_ref(), &config.task.layout())?;
     Ok(GymTask::new(env, layout)?.with_reward_scale(config.task.reward_scale))
@@ -369,4 +374,142 @@ pub fn checkpoint_generation(dir: &Path) -> Option<u32> {
     serde_json::from_str::<Head>(&text)
         .ok()
         .map(|h| h.generation)
+}
+
+/// The layout of the run whose program is `program` (a `best.json`): a native run's is made from
+/// its environment, an external run's read from its `layout.json`.
+pub fn layout_beside(program: &Path, config: &GymConfig) -> Result<Layout, Error> {
+    if !config.external {
+        return Ok(task_of(config)?.layout().clone());
+    }
+    let path = program.with_file_name("layout.json");
+    let text = gnprl_io::read_text(&path)?;
+    serde_json::from_str(&text).map_err(|e| Error::Parse {
+        origin: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// Writes an external run's files into `out` after a generation: `config.toml`, `layout.json`,
+/// `generations.csv`, `best.json` and, every `run.checkpoint_every` generations or when
+/// `finished`, `checkpoint.json` (then also `summary.json` when finished).
+pub fn save_external(
+    out: &Path,
+    config: &GymConfig,
+    evolution: &crate::Evolution,
+    finished: bool,
+) -> Result<(), Error> {
+    gnprl_io::create_dir(out)?;
+    let config_toml = config.to_toml();
+    let config_path = out.join("config.toml");
+    if config_path.is_file() && gnprl_io::read_text(&config_path)? != config_toml {
+        return Err(Error::OtherRun {
+            dir: out.to_path_buf(),
+        });
+    }
+    write(config_path, &config_toml)?;
+    write(out.join("layout.json"), &json(evolution.layout()))?;
+    let history = evolution.history();
+    write(out.join("generations.csv"), &generations_csv(history))?;
+    let best = evolution.best();
+    if let Some(best) = best {
+        write(out.join("best.json"), &best.to_json_string())?;
+    }
+    if finished
+        || evolution
+            .generation()
+            .is_multiple_of(config.run.checkpoint_every)
+    {
+        let checkpoint = Checkpoint {
+            format: CHECKPOINT_FORMAT.into(),
+            version: CHECKPOINT_VERSION,
+            config: config_toml.clone(),
+            generation: evolution.generation(),
+            history: history.to_vec(),
+            steps: evolution.steps(),
+            last_best: best.map(Program::to_document),
+            population: evolution
+                .population()
+                .iter()
+                .map(Program::to_document)
+                .collect(),
+        };
+        write(out.join("checkpoint.json"), &json(&checkpoint))?;
+    }
+    if finished {
+        let last = history.last().copied();
+        let target = config.run.stop_at;
+        let evaluated = history.len() as u32;
+        let summary = GymSummary {
+            env: config.env.clone(),
+            seed: config.seed,
+            subnodes: config.gnp.program.subnodes,
+            population: config.gnp.evolution.population,
+            generations: evaluated,
+            episodes: u64::from(evaluated)
+                * u64::from(config.gnp.evolution.population)
+                * u64::from(config.gnp.episode.episodes),
+            steps: evolution.steps(),
+            validation_episodes: history.iter().filter(|r| r.validation.is_some()).count() as u64
+                * u64::from(config.run.validation_episodes),
+            solved_generation: target.and_then(|t| {
+                history
+                    .iter()
+                    .find(|r| r.validation.is_some_and(|v| v >= t))
+                    .map(|r| r.generation)
+            }),
+            final_best: last.map_or(f64::NAN, |r| r.best),
+            final_mean: last.map_or(f64::NAN, |r| r.mean),
+            final_validation: last.and_then(|r| r.validation),
+        };
+        write(out.join("summary.json"), &json(&summary))?;
+    }
+    Ok(())
+}
+
+/// An external run continued from the checkpoint in `out`, if there is one for `config`.
+pub fn resume_external(
+    out: &Path,
+    config: &GymConfig,
+    layout: Layout,
+    slots: usize,
+) -> Result<Option<crate::Evolution>, Error> {
+    let path = out.join("checkpoint.json");
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let text = gnprl_io::read_text(&path)?;
+    let bad = |message: String| Error::Checkpoint {
+        path: path.clone(),
+        message,
+    };
+    let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    if checkpoint.config != config.to_toml() {
+        return Err(Error::OtherRun {
+            dir: out.to_path_buf(),
+        });
+    }
+    let library = layout.library();
+    let load = |doc: ProgramDocument| {
+        doc.into_program(&library)
+            .map_err(|e| bad(format!("a program: {e}")))
+    };
+    let population = checkpoint
+        .population
+        .into_iter()
+        .map(load)
+        .collect::<Result<Vec<_>, _>>()?;
+    let best = checkpoint.last_best.map(load).transpose()?;
+    crate::Evolution::resume(
+        config.gnp.clone(),
+        config.seed,
+        layout,
+        slots,
+        checkpoint.generation,
+        population,
+        checkpoint.history,
+        best,
+        checkpoint.steps,
+    )
+    .map(Some)
 }
