@@ -8,7 +8,10 @@ round is the closest to the cost of the code):
 * ``KheperaWallEnv.step`` called directly, with a fixed array of actions (the binding's cost:
   one call into Rust, a new observation array and info dict per step);
 * the same environment through ``gymnasium.make`` (Gymnasium's checking wrappers on top);
-* ``KheperaWallVectorEnv.step`` with 16 to 1024 robots per call (steps counted per robot).
+* ``KheperaWallVectorEnv.step`` with 16 to 1024 robots per call (steps counted per robot);
+* Gymnasium's own CartPole-v1 (``gymnasium.make``) stepped with fixed random actions, and a
+  GNP-RL program's ``GymProgram.act`` and ``reward`` over recorded CartPole observations: the
+  Python path's cost per step beside the environment's own.
 
 The actions are runs of random wheel speeds drawn once, mostly forward, so that the robot reaches
 walls and the simulator casts rays as it does in training (docs/PERFORMANCE.md has the
@@ -68,6 +71,44 @@ def vector(num_envs: int, steps: int) -> float:
     return steps * num_envs / (time.perf_counter() - start)
 
 
+def cartpole(steps: int) -> float:
+    """Steps per second of Gymnasium's CartPole-v1 with random actions (resets included)."""
+    env = gym.make("CartPole-v1")
+    plan = [int(a) for a in np.random.default_rng(0).integers(0, 2, steps)]
+    env.reset(seed=1)
+    step, reset = env.step, env.reset
+    start = time.perf_counter()
+    for a in plan:
+        _, _, terminated, truncated, _ = step(a)
+        if terminated or truncated:
+            reset()
+    return steps / (time.perf_counter() - start)
+
+
+def program_calls(program, observations: list) -> float:
+    """``GymProgram.act`` and ``reward`` calls per second over recorded observations."""
+    program.reset(1)
+    act, give = program.act, program.reward
+    start = time.perf_counter()
+    for obs in observations:
+        act(obs)
+        give(1.0, False, False)
+    return len(observations) / (time.perf_counter() - start)
+
+
+def observations(steps: int) -> list:
+    """CartPole-v1's observations under random actions, as float32 arrays."""
+    env = gym.make("CartPole-v1")
+    obs, _ = env.reset(seed=2)
+    out = []
+    for a in np.random.default_rng(1).integers(0, 2, steps):
+        out.append(obs)
+        obs, _, terminated, truncated, _ = env.step(int(a))
+        if terminated or truncated:
+            obs, _ = env.reset()
+    return out
+
+
 def rounds(measure, count: int) -> dict:
     values = [measure() for _ in range(count)]
     return {"best": max(values), "median": statistics.median(values), "rounds": count}
@@ -90,10 +131,22 @@ def main(argv=None) -> dict:
         results[f"KheperaWallVectorEnv({n}).step"] = rounds(
             lambda n=n: vector(n, max(200, steps // n)), count
         )
+    # A small trained program: its cost per step is its nodes', whatever it learned.
+    program = gnprl.evolve("CartPole-v1", 2, population=50, generations=10, episodes=1, seed=1, stop_at=None)
+    recorded = observations(steps)
+    results["CartPole-v1 step (Gymnasium)"] = rounds(lambda: cartpole(steps), count)
+    results["GymProgram.act + reward"] = rounds(lambda: program_calls(program, recorded), count)
+    gym_alone = 1 / results["CartPole-v1 step (Gymnasium)"]["best"]
+    overhead = 1 / results["GymProgram.act + reward"]["best"]
     width = max(map(len, results))
     print(f"gnprl {gnprl.__version__}: steps per second, one core ({count} rounds)")
     for name, r in results.items():
         print(f"{name:<{width}}  best {r['best']:>12,.0f}  median {r['median']:>12,.0f}")
+    print(
+        f"GymProgram.act + reward: {overhead * 1e6:.2f} µs per step, against {gym_alone * 1e6:.2f} µs "
+        f"for Gymnasium's own CartPole-v1 step: +{overhead / gym_alone:.0%} (best rounds)"
+    )
+    results["gym_program_overhead_seconds_per_step"] = overhead
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=2)

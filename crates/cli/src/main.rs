@@ -200,7 +200,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             gnprl::bench_all(&arena, args.quick, &mut |f| println!("{f}"));
             // A Gymnasium task's generation: its episodes end early and its environment is
             // cheaper than the simulator, so its cost is the program's (docs/PERFORMANCE.md).
-            let (warmup, repetitions) = if args.quick { (100, 3) } else { (200, 11) };
+            let (warmup, repetitions) = if args.quick { (300, 3) } else { (600, 11) };
             let g = gnprl_gym::bench_generation("CartPole-v1", 2, 600, warmup, repetitions)?;
             println!(
                 "(6) GNP-RL generation, CartPole-v1, 600 × 1 episode, m = 2, {} threads   {:.4} s ({} steps, {:.2} Msteps/s; median of {repetitions} generations after {warmup} of training)",

@@ -41,6 +41,8 @@ pub fn bench_generation(
     e.mutation = population - e.elite - e.crossover;
     e.tournament = e.tournament.min(population);
     e.generations = warmup + repetitions.max(1);
+    config.gnp.episode.episodes = 1;
+    config.run.stop_at = None;
     config.validate()?;
     let task = task_of(&config)?;
     let library = task.layout().library();

@@ -192,7 +192,18 @@ fn the_crate_graph_has_no_arrow_back_up() {
         ),
         // The Python package's extension: bindings over the library, the simulator and the
         // pictures; nothing depends on it.
-        ("python", &["gnp", "khepera", "gnprl-plot", "gnprl"]),
+        (
+            "python",
+            &[
+                "gnp",
+                "khepera",
+                "gnprl-plot",
+                "gnprl",
+                "gnprl-gym",
+                "gnprl-envs",
+                "gnprl-io",
+            ],
+        ),
     ];
     let workspace = [
         "gnprl-io",
