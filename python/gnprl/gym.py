@@ -145,6 +145,7 @@ def evolve(
     resume: bool = False,
     config: Optional[dict] = None,
     slots: int = 8,
+    vectorization: str = "sync",
 ) -> GymProgram:
     """Evolves a GNP-RL program for ``env`` and returns the last generation's best.
 
@@ -172,6 +173,9 @@ def evolve(
         config: further configuration keys as nested dicts, e.g.
             ``{"gnp": {"learning": {"epsilon": 0.05}}, "task": {"action_grid": 11}}``.
         slots: environment copies stepped side by side for an environment run in Python.
+        vectorization: ``"sync"``, the copies stepped one after another in this process, or
+            ``"async"``, a ``gymnasium.vector.AsyncVectorEnv`` stepping them in one process each
+            (for an environment whose own step is slow); the same program either way.
     """
     native = isinstance(env, str) and env in GYM_ENVIRONMENTS
     if isinstance(env, str):
@@ -200,6 +204,8 @@ def evolve(
     if config is not None and not isinstance(config, dict):
         raise TypeError(f"config: {config!r} is not a dict of configuration sections")
     keys = None if config is None else _toml(config)
+    if vectorization not in ("sync", "async"):
+        raise ValueError(f"vectorization: {vectorization!r} is not 'sync' or 'async'")
     if progress is not None and not callable(progress):
         raise TypeError(f"progress: {progress!r} is not callable")
 
@@ -218,6 +224,7 @@ def evolve(
             resume=bool(resume),
             keys=keys,
             slots=_count(slots, "slots"),
+            vectorization=vectorization,
         )
 
     def train(out: str) -> GymProgram:
@@ -353,7 +360,7 @@ def _step(env, action, name: str, slot: int, seed: int, t: int):
 
 def _evolve_external(
     make_env, *, subnodes, population, generations, episodes, seed, stop_at, progress,
-    checkpoint_dir, resume, keys, slots,
+    checkpoint_dir, resume, keys, slots, vectorization,
 ) -> GymProgram:
     first = make_env()
     spec = getattr(first, "spec", None)
@@ -388,26 +395,43 @@ def _evolve_external(
             f"checkpoint_dir: {checkpoint_dir} already holds a run (config.toml); pass resume=True "
             "to continue it, or choose another directory"
         )
-    envs = [first] + [make_env() for _ in range(min(slots, _population(config_toml)) - 1)]
-    evolution = _gnprl.GymEvolution(config_toml, layout, len(envs), checkpoint_dir if resume else None)
+    count = min(slots, _population(config_toml))
+    if vectorization == "async":
+        # One process per copy (gymnasium.vector.AsyncVectorEnv), for environments whose own
+        # step is the cost; resets are ours, with the seeds evaluation needs.
+        envs = gym.vector.AsyncVectorEnv(
+            [make_env] * count, autoreset_mode=gym.vector.AutoresetMode.DISABLED
+        )
+        evaluate = _evaluate_async
+    else:
+        envs = [first] + [make_env() for _ in range(count - 1)]
+        evaluate = _evaluate
+    evolution = _gnprl.GymEvolution(config_toml, layout, count, checkpoint_dir if resume else None)
     total = _generations(config_toml)
     validation_seeds = [2_000_000 + i for i in range(_validation_episodes(config_toml))]
-    while evolution.generation < total:
-        _evaluate(evolution, envs, flatten, unflatten, name)
-        row = evolution.advance()
-        validation = None
-        if target is not None:
-            validation = _validate(evolution, envs[0], flatten, unflatten, name, validation_seeds)
-            evolution.set_validation(validation)
-        done = evolution.generation >= total or (validation is not None and validation >= target)
-        if checkpoint_dir is not None:
-            evolution.save(checkpoint_dir, done)
-        if progress is not None:
-            progress({**row, "generations": total, "validation": validation})
-        if done:
-            break
-    for e in envs:
-        e.close()
+    try:
+        while evolution.generation < total:
+            evaluate(evolution, envs, flatten, unflatten, name)
+            row = evolution.advance()
+            validation = None
+            if target is not None:
+                validation = _validate(evolution, first, flatten, unflatten, name, validation_seeds)
+                evolution.set_validation(validation)
+            done = evolution.generation >= total or (validation is not None and validation >= target)
+            if checkpoint_dir is not None:
+                evolution.save(checkpoint_dir, done)
+            if progress is not None:
+                progress({**row, "generations": total, "validation": validation})
+            if done:
+                break
+    finally:
+        # Worker processes and copies end with the run, whatever ended it.
+        if vectorization == "async":
+            envs.close()
+        else:
+            for e in envs[1:]:
+                e.close()
+        first.close()
     return GymProgram(evolution.best_policy())
 
 
@@ -439,6 +463,59 @@ def _evaluate(evolution, envs, flatten, unflatten, name):
                 seeds[s], steps[s] = seed, 0
             elif status == "finished":
                 busy[s] = False
+
+
+def _evaluate_async(evolution, venv, flatten, unflatten, name):
+    """One generation over a ``gymnasium.vector.AsyncVectorEnv`` (autoreset disabled): every
+    copy steps at once; a copy whose episode ended is reset with the seed evaluation gives it,
+    or (no individual left) kept alive with seed 0 and a sampled action, its results unused."""
+    n = venv.num_envs
+    busy = [False] * n
+    seeds = [0] * n
+    steps = [0] * n
+    idle = venv.single_action_space
+    idle.seed(0)
+
+    def reset(mask: list, wanted: list):
+        if not any(mask):
+            return None
+        obs, _ = venv.reset(seed=wanted, options={"reset_mask": np.array(mask, dtype=np.bool_)})
+        return obs
+
+    mask, wanted = [True] * n, [0] * n
+    for s in range(n):
+        seed = evolution.start(s)
+        if seed is not None:
+            busy[s], seeds[s], wanted[s] = True, seed, seed
+    obs = reset(mask, wanted)
+    while any(busy):
+        actions = [unflatten(evolution.act(s, flatten(obs[s]))) if busy[s] else idle.sample() for s in range(n)]
+        try:
+            obs, rewards, terminated, truncated, _ = venv.step(np.stack([np.asarray(a) for a in actions]))
+        except Exception as e:
+            where = ", ".join(f"slot {s} at step {steps[s]} of the episode with seed {seeds[s]}" for s in range(n) if busy[s])
+            raise RuntimeError(
+                f"env {name}: a step in a worker process raised {type(e).__name__}: {e} ({where}); "
+                "the checkpoint is intact"
+            ) from e
+        mask, wanted = [False] * n, [0] * n
+        for s in range(n):
+            ended = bool(terminated[s]) or bool(truncated[s])
+            if not busy[s]:
+                mask[s] = ended
+                continue
+            steps[s] += 1
+            status, seed = evolution.reward(s, float(rewards[s]), bool(terminated[s]), bool(truncated[s]))
+            if status == "finished":
+                seed = evolution.start(s)
+                busy[s] = seed is not None
+            if status != "continue" or ended:
+                # A new episode, or (no individual left) a copy kept alive for the others.
+                mask[s], wanted[s] = True, seed if seed is not None else 0
+                seeds[s], steps[s] = wanted[s], 0
+        fresh = reset(mask, wanted)
+        if fresh is not None:
+            obs = np.where(np.array(mask).reshape((n,) + (1,) * (np.ndim(obs) - 1)), fresh, obs)
 
 
 def _validate(evolution, env, flatten, unflatten, name, seeds) -> float:

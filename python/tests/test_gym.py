@@ -211,17 +211,21 @@ def test_bad_input_is_a_clear_error_naming_it(cartpole):
 class Reach(gym.Env):
     """A user's own environment: a point on a line pushed by a Box action towards 0; its
     position is unbounded (the task measures its range), an episode lasts at most 50 steps.
-    ``fail_at``: step() raises at that step; ``nan_at``: the observation is NaN from then."""
+    ``fail_at``: step() raises at that step (in episodes whose seed is at least ``fail_from``:
+    not in the random rollouts that measure the position's range, seeds 0..99); ``nan_at``: the
+    observation is NaN from then."""
 
     metadata: dict = {}
 
-    def __init__(self, fail_at=None, nan_at=None):
+    def __init__(self, fail_at=None, nan_at=None, fail_from=0):
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (2,), np.float64)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
-        self.fail_at, self.nan_at = fail_at, nan_at
+        self.fail_at, self.nan_at, self.fail_from = fail_at, nan_at, fail_from
+        self.seed = 0
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
+        self.seed = seed if seed is not None else self.seed
         self.x = float(self.np_random.uniform(-3, 3))
         self.t = 0
         return self._obs(), {}
@@ -231,7 +235,7 @@ class Reach(gym.Env):
         return np.array([value, 1.0], dtype=np.float64)
 
     def step(self, action):
-        if self.fail_at is not None and self.t == self.fail_at:
+        if self.fail_at is not None and self.t == self.fail_at and self.seed >= self.fail_from:
             raise OSError("the robot's cable came loose")
         self.x += float(action[0])
         self.t += 1
@@ -245,6 +249,9 @@ def test_evolve_on_an_environment_in_python_is_the_native_run_for_a_native_envir
     python = gnprl.evolve(lambda: gym.make("CartPole-v1"), 2, slots=5, **kwargs)
     assert python.to_json() == native.to_json()
     assert "external = true" in python.config
+    # A gymnasium.vector.AsyncVectorEnv, one process per copy: the same program.
+    parallel = gnprl.evolve(lambda: gym.make("CartPole-v1"), 2, slots=3, vectorization="async", **kwargs)
+    assert parallel.to_json() == native.to_json()
 
 
 def test_evolve_on_a_user_s_own_environment(tmp_path):
@@ -311,3 +318,8 @@ def test_an_environment_that_fails_is_an_error_naming_it_and_the_checkpoint_stay
         gnprl.evolve("Blackjack-v1", population=10, generations=1)
     with pytest.raises(TypeError, match="function returning an environment"):
         gnprl.evolve(Reach(), population=10, generations=1)
+    with pytest.raises(ValueError, match="vectorization: 'threads'"):
+        gnprl.evolve(Reach, population=10, generations=1, vectorization="threads")
+    with pytest.raises(RuntimeError, match=r"env Reach: a step in a worker process raised .*cable came loose .*slot \d+ at step 3"):
+        gnprl.evolve(lambda: Reach(fail_at=3, fail_from=1000), 2, population=10, generations=1, episodes=1,
+                     seed=1, stop_at=None, slots=2, vectorization="async")
