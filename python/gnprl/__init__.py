@@ -55,17 +55,19 @@ def _is_gym_run(path: str) -> bool:
     return False
 
 
-def load(path):
+def load(path, env=None):
     """A trained program: a Gymnasium run's (its directory, or its ``best.json`` with the
-    run's ``config.toml`` beside it) as a :class:`GymProgram`; a wall follower's ``best.json``
-    as a :class:`Program` (its parameters and graph)."""
+    run's ``config.toml`` beside it) as a :class:`GymProgram`, bound to ``env``'s spaces if
+    given; a wall follower's ``best.json`` as a :class:`Program` (its parameters and graph)."""
     if not isinstance(path, (str, _os.PathLike)):
         raise TypeError(f"path: {path!r} is not a path")
     path = _os.fspath(path)
     if _is_gym_run(path):
         from .gym import load as _load_gym
 
-        return _load_gym(path)
+        return _load_gym(path, env)
+    if env is not None:
+        raise ValueError(f"env: {path} is a wall follower's program, which takes no environment")
     return _load_wall(path)
 
 #: The id ``gymnasium.make`` knows the environment by (after ``import gnprl``).

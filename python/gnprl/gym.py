@@ -51,8 +51,22 @@ class GymProgram:
     ``gnprl gym test`` uses for an episode of that seed); the Q values keep what was learned.
     """
 
-    def __init__(self, policy: "_gnprl.GymPolicy") -> None:
+    def __init__(self, policy: "_gnprl.GymPolicy", env: Any = None) -> None:
         self._policy = policy
+        self._flatten = None
+        self._unflatten = None
+        if env is not None:
+            self.bind(env)
+
+    def bind(self, env: Any) -> "GymProgram":
+        """Speaks ``env``'s spaces: observations flattened as in training, actions shifted by a
+        ``Discrete``/``MultiDiscrete`` space's ``start`` and shaped as its ``Box``. ``evolve``
+        binds its programs to the environment they were trained on; ``gnprl.load(path, env=env)``
+        does it for a loaded one (a native environment's spaces need nothing)."""
+        name = getattr(getattr(env, "spec", None), "id", None) or type(env).__name__
+        _, self._flatten = _observation_spec(env.observation_space, name)
+        _, self._unflatten = _action_spec(env.action_space, name)
+        return self
 
     @property
     def env(self) -> str:
@@ -83,9 +97,19 @@ class GymProgram:
         self._policy.reset(int(seed))
 
     def act(self, observation: Any) -> Any:
-        obs = np.asarray(observation, dtype=np.float64).reshape(-1)
-        action = self._policy.act(obs.tolist())
-        if isinstance(action, list):
+        """The action for ``observation``: an ``int`` (Discrete), an int64 array
+        (MultiDiscrete) or a float32 array (Box)."""
+        if self._flatten is not None:
+            obs = self._flatten(observation)
+        else:
+            obs = np.asarray(observation, dtype=np.float64).reshape(-1).tolist()
+        action = self._policy.act(obs)
+        if self._unflatten is not None:
+            return self._unflatten(action)
+        kind = self._policy.action_kind
+        if kind == "multi_discrete":
+            return np.asarray(action, dtype=np.int64)
+        if kind == "box":
             return np.asarray(action, dtype=np.float32)
         return action
 
@@ -115,12 +139,13 @@ class GymProgram:
         )
 
 
-def load(path: PathLike) -> GymProgram:
-    """The program of a gym run: its directory, or its ``best.json`` (``config.toml`` beside)."""
+def load(path: PathLike, env: Any = None) -> GymProgram:
+    """The program of a gym run: its directory, or its ``best.json`` (``config.toml`` beside);
+    with ``env``, bound to its spaces (:meth:`GymProgram.bind`)."""
     path = os.fspath(path)
     if os.path.isdir(path):
         path = os.path.join(path, "best.json")
-    return GymProgram(_gnprl.GymPolicy.load(path))
+    return GymProgram(_gnprl.GymPolicy.load(path), env)
 
 
 def _count(value: Any, name: str) -> Optional[int]:
@@ -155,9 +180,10 @@ def evolve(
             Gymnasium id, or a function returning an environment (a user's own): the programs
             run in Rust, the environment in Python, ``slots`` copies of it stepped side by
             side (a flat ``Box`` or ``Discrete`` observation; a ``Discrete``,
-            ``MultiDiscrete`` or ``Box`` action). For an environment whose spaces are a native
-            one's this gives the native run's program bit for bit.
-        subnodes: subnodes per node, 1 (standard GNP) to 64, or ``"adaptive"``.
+            ``MultiDiscrete`` or ``Box`` action). A native id made by a function (with its
+            own spaces) gets the native layout and gives the native run's program bit for bit.
+        subnodes: subnodes per node, 1 (standard GNP) to 64 (the adaptive mode trains only
+            natively, ``gnprl gym train -m adaptive``).
         population, generations, episodes: individuals per generation (the paper's shares of
             elite, crossover and mutation offspring), generations at most, episodes per
             evaluation (the generation shares their seeds); defaults 300, 1000, 3.
@@ -190,7 +216,12 @@ def evolve(
             "(evolve steps several copies of it: pass e.g. lambda: MyEnv())"
         )
     if isinstance(subnodes, bool) or not isinstance(subnodes, (int, np.integer, str)):
-        raise ValueError(f"subnodes: {subnodes!r} is not a number of subnodes or 'adaptive'")
+        raise ValueError(f"subnodes: {subnodes!r} is not a number of subnodes")
+    if str(subnodes) == "adaptive":
+        raise ValueError(
+            "subnodes: 'adaptive' trains only natively (gnprl gym train -m adaptive): a program "
+            "stepped from Python has a fixed number of subnodes"
+        )
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed: {seed!r} is not an integer >= 0")
     if stop_at == "solved":
@@ -374,15 +405,21 @@ def _evolve_external(
         name, subnodes, max_steps, solved, population, generations, episodes, seed, target, keys
     )
     thresholds, action_grid, rollouts = _task_options(config_toml)
-    native = name in GYM_ENVIRONMENTS and first.observation_space == gym.make(name).observation_space
+    native = False
+    if name in GYM_ENVIRONMENTS:
+        reference = gym.make(name)
+        native = (
+            first.observation_space == reference.observation_space
+            and first.action_space == reference.action_space
+        )
+        reference.close()
     saved = None if checkpoint_dir is None else os.path.join(checkpoint_dir, "layout.json")
     if resume and saved is not None and os.path.isfile(saved):
         # The run's own layout: a resumed run's functions mean what they meant.
         with open(saved, encoding="utf-8") as f:
             layout = f.read()
     elif native:
-        layout = _gnprl.gym_native_layout(name)
-        layout = json.dumps({**json.loads(layout), "env": name})
+        layout = _gnprl.gym_native_layout(name, config_toml)
     else:
         if observation[0] == "box":
             low, high, measured = _measure(make_env, observation[2], observation[3], rollouts, max_steps, name)
@@ -408,14 +445,20 @@ def _evolve_external(
         evaluate = _evaluate
     evolution = _gnprl.GymEvolution(config_toml, layout, count, checkpoint_dir if resume else None)
     total = _generations(config_toml)
+    episode_steps = _toml_value(config_toml, "gnp.episode", "steps")
     validation_seeds = [2_000_000 + i for i in range(_validation_episodes(config_toml))]
+    solved = target is not None and any(
+        h["validation"] is not None and h["validation"] >= target for h in evolution.history
+    )
     try:
-        while evolution.generation < total:
+        while evolution.generation < total and not solved:
             evaluate(evolution, envs, flatten, unflatten, name)
             row = evolution.advance()
             validation = None
             if target is not None:
-                validation = _validate(evolution, first, flatten, unflatten, name, validation_seeds)
+                validation = _validate(
+                    evolution, first, flatten, unflatten, name, validation_seeds, episode_steps
+                )
                 evolution.set_validation(validation)
             done = evolution.generation >= total or (validation is not None and validation >= target)
             if checkpoint_dir is not None:
@@ -432,7 +475,9 @@ def _evolve_external(
             for e in envs[1:]:
                 e.close()
         first.close()
-    return GymProgram(evolution.best_policy())
+    program = GymProgram(evolution.best_policy())
+    program._flatten, program._unflatten = flatten, unflatten
+    return program
 
 
 def _evaluate(evolution, envs, flatten, unflatten, name):
@@ -518,22 +563,24 @@ def _evaluate_async(evolution, venv, flatten, unflatten, name):
             obs = np.where(np.array(mask).reshape((n,) + (1,) * (np.ndim(obs) - 1)), fresh, obs)
 
 
-def _validate(evolution, env, flatten, unflatten, name, seeds) -> float:
-    """The best program's mean return over the validation seeds, each from a fresh copy."""
-    total = 0.0
+def _validate(evolution, env, flatten, unflatten, name, seeds, max_steps) -> float:
+    """The best program's mean return over the validation seeds, each episode from a fresh copy
+    and at most ``max_steps`` long, as ``gnprl_gym::play`` plays them."""
+    returns = []
     for seed in seeds:
         policy = evolution.best_policy()
         policy.reset(seed)
         obs, _ = env.reset(seed=seed)
-        t, done = 0, False
+        episode, t, done = 0.0, 0, False
         while not done:
             action = unflatten(policy.act(flatten(obs)))
             obs, reward, terminated, truncated, _ = _step(env, action, name, 0, seed, t)
             policy.reward(float(reward), bool(terminated), bool(truncated))
-            total += float(reward)
+            episode += float(reward)
             t += 1
-            done = terminated or truncated
-    return total / max(len(seeds), 1)
+            done = terminated or truncated or t >= max_steps
+        returns.append(episode)
+    return sum(returns) / max(len(returns), 1)
 
 
 def _toml_value(config_toml: str, section: str, key: str):

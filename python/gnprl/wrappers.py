@@ -6,7 +6,9 @@ fails, from step 200 features 0 and 3 too (failures accumulate until the next re
 feature reads 0 (``"zero"``, the paper's broken sensor), the last value it read before failing
 (``"freeze"``, a stuck sensor), or a uniformly random value of its range at every step
 (``"noise"``; the range is the space's bounds, for a native environment the range its judgments
-span, ``gnprl gym list``). Step ``s`` is the observation after ``s`` steps since the reset (the
+span, ``gnprl gym list``, and for an unbounded feature of another environment (-1, 1) unless
+``ranges`` says otherwise; the noise is drawn from ``numpy``'s generator of the reset's seed, not
+the native task's stream). Step ``s`` is the observation after ``s`` steps since the reset (the
 reset's own observation is step 0), as in ``gnprl gym test --faults``: with ``"zero"`` and
 ``"freeze"`` a native program sees exactly what it sees there.
 

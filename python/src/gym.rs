@@ -216,7 +216,9 @@ impl GymPolicy {
             })?;
         let layout = gnprl_gym::layout_beside(&path, &config).map_err(|e| from_gym("path", e))?;
         let program = gnprl_gym::load_program(&path, &layout).map_err(|e| from_gym("path", e))?;
-        let policy = Policy::new(program, layout, &config.gnp).map_err(|e| from_gym("path", e))?;
+        let policy = Policy::new(program, layout, &config.gnp)
+            .map_err(|e| from_gym("path", e))?
+            .with_reward_scale(config.task.reward_scale);
         Ok(GymPolicy { policy, config })
     }
 
@@ -259,6 +261,17 @@ impl GymPolicy {
     #[getter]
     fn env(&self) -> String {
         self.config.env.clone()
+    }
+
+    /// What `act` returns: "discrete" (an int), "multi_discrete" (a list of ints) or "box" (a
+    /// list of floats).
+    #[getter]
+    fn action_kind(&self) -> &'static str {
+        match self.policy.layout().actions {
+            gnprl_gym::Actions::Discrete { .. } => "discrete",
+            gnprl_gym::Actions::MultiDiscrete { .. } => "multi_discrete",
+            gnprl_gym::Actions::Grid { .. } => "box",
+        }
     }
 
     #[getter]
@@ -406,10 +419,14 @@ fn action_object<'py>(py: Python<'py>, action: PolicyAction) -> PyResult<Bound<'
     })
 }
 
-/// The native layout of `env` as JSON (what a gym run's `layout.json` holds).
+/// The native layout of `env` as JSON (what a gym run's `layout.json` holds), under the task
+/// options of `config_toml` (thresholds, action grid, range rollouts).
 #[pyfunction]
-pub fn gym_native_layout(env: &str) -> PyResult<String> {
-    let config = GymConfig::new(env, gnp::Subnodes::Fixed(2)).map_err(|e| from_gym("env", e))?;
+pub fn gym_native_layout(env: &str, config_toml: &str) -> PyResult<String> {
+    let given = GymConfig::from_toml(config_toml, "config").map_err(|e| from_gym("config", e))?;
+    let mut config =
+        GymConfig::new(env, gnp::Subnodes::Fixed(2)).map_err(|e| from_gym("env", e))?;
+    config.task = given.task;
     let task = gnprl_gym::task_of(&config).map_err(|e| from_gym("env", e))?;
     Ok(serde_json::to_string(task.layout()).expect("a layout serialises"))
 }
@@ -531,15 +548,19 @@ impl GymEvolution {
         let config =
             GymConfig::from_toml(config_toml, "config").map_err(|e| from_gym("config", e))?;
         let layout: Layout = serde_json::from_str(layout_json).map_err(|e| bad("layout", e))?;
+        layout.validate().map_err(|e| from_gym("layout", e))?;
+        let scale = config.task.reward_scale;
         if let Some(dir) = resume_dir
             && let Some(evolution) =
                 gnprl_gym::resume_external(&dir, &config, layout.clone(), slots)
                     .map_err(|e| from_gym("checkpoint_dir", e))?
         {
+            let evolution = evolution.with_reward_scale(scale);
             return Ok(GymEvolution { evolution, config });
         }
         let evolution = Evolution::new(config.gnp.clone(), config.seed, layout, slots)
-            .map_err(|e| from_gym("config", e))?;
+            .map_err(|e| from_gym("config", e))?
+            .with_reward_scale(scale);
         Ok(GymEvolution { evolution, config })
     }
 
@@ -608,7 +629,8 @@ impl GymEvolution {
             self.evolution.layout().clone(),
             &self.config.gnp,
         )
-        .map_err(|e| from_gym("config", e))?;
+        .map_err(|e| from_gym("config", e))?
+        .with_reward_scale(self.config.task.reward_scale);
         Ok(GymPolicy {
             policy,
             config: self.config.clone(),

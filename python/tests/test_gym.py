@@ -323,3 +323,68 @@ def test_an_environment_that_fails_is_an_error_naming_it_and_the_checkpoint_stay
     with pytest.raises(RuntimeError, match=r"env Reach: a step in a worker process raised .*cable came loose .*slot \d+ at step 3"):
         gnprl.evolve(lambda: Reach(fail_at=3, fail_from=1000), 2, population=10, generations=1, episodes=1,
                      seed=1, stop_at=None, slots=2, vectorization="async")
+
+
+def test_validation_and_reward_scale_in_python_are_the_native_ones(tmp_path):
+    # Episodes cut at 120 steps (below CartPole's 500), rewards scaled for Sarsa, a target never
+    # reached: every generation is validated, in Rust for the native id and in Python for the
+    # same environment made by a function.
+    kwargs = dict(population=20, generations=3, episodes=1, seed=2, stop_at=1e9,
+                  config={"gnp": {"episode": {"steps": 120}}, "task": {"reward_scale": 0.01}})
+    native = gnprl.evolve("CartPole-v1", 2, checkpoint_dir=tmp_path / "native", **kwargs)
+    python = gnprl.evolve(lambda: gym.make("CartPole-v1"), 2, checkpoint_dir=tmp_path / "python", **kwargs)
+    assert python.to_json() == native.to_json()
+
+    def validation(run):
+        rows = (run / "generations.csv").read_text().splitlines()[1:]
+        return [float(r.split(",")[5]) for r in rows]
+
+    assert validation(tmp_path / "python") == validation(tmp_path / "native")
+    assert all(0 < v <= 120 for v in validation(tmp_path / "native"))
+    # The scaled reward reaches the loaded program's Sarsa too: a plain loop is gnprl gym test.
+    seeds = [1_000_000, 1_000_001, 1_000_002]
+    loop = [play_in_gymnasium(tmp_path / "native", s) for s in seeds]
+    assert loop == _gnprl.gym_play(str(tmp_path / "native" / "best.json"), seeds)
+
+
+class Picker(gym.Env):
+    """Spaces with offsets: a Discrete(5, start=3) observation, a MultiDiscrete([3, 2],
+    start=[1, -1]) action; the reward is 1 when the action's first value matches the state."""
+
+    metadata: dict = {}
+
+    def __init__(self):
+        self.observation_space = gym.spaces.Discrete(5, start=3)
+        self.action_space = gym.spaces.MultiDiscrete([3, 2], start=[1, -1])
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.state, self.t = int(self.np_random.integers(3, 8)), 0
+        return self.state, {}
+
+    def step(self, action):
+        assert self.action_space.contains(action), action
+        self.t += 1
+        reward = float(int(action[0]) == 1 + self.state % 3)
+        self.state = int(self.np_random.integers(3, 8))
+        return self.state, reward, False, self.t >= 20, {}
+
+
+def test_a_program_speaks_its_environment_s_spaces(tmp_path):
+    program = gnprl.evolve(Picker, 2, population=20, generations=2, episodes=1, seed=1,
+                           stop_at=None, checkpoint_dir=tmp_path / "run")
+    env = Picker()
+    obs, _ = env.reset(seed=4)
+    program.reset(4)
+    for _ in range(5):
+        action = program.act(obs)
+        assert action.dtype == np.int64 and env.action_space.contains(action), action
+        obs, reward, terminated, truncated, _ = env.step(action)
+        program.reward(reward, terminated, truncated)
+    bare = gnprl.load(tmp_path / "run")
+    raw = bare.act(3)
+    assert raw.dtype == np.int64 and raw.shape == (2,) and 0 <= raw[0] < 3 and 0 <= raw[1] < 2
+    bound = gnprl.load(tmp_path / "run", env=Picker())
+    assert Picker().action_space.contains(bound.act(3))
+    with pytest.raises(ValueError, match="subnodes: 'adaptive' trains only natively"):
+        gnprl.evolve("CartPole-v1", subnodes="adaptive")

@@ -34,13 +34,8 @@ pub fn bench_generation(
     repetitions: u32,
 ) -> Result<GenerationBench, Error> {
     let mut config = GymConfig::new(env, Subnodes::Fixed(subnodes))?;
-    let e = &mut config.gnp.evolution;
-    e.population = population;
-    e.elite = 1.min(population);
-    e.crossover = (population - e.elite) * 2 / 5;
-    e.mutation = population - e.elite - e.crossover;
-    e.tournament = e.tournament.min(population);
-    e.generations = warmup + repetitions.max(1);
+    config.set_population(population);
+    config.gnp.evolution.generations = warmup + repetitions.max(1);
     config.gnp.episode.episodes = 1;
     config.run.stop_at = None;
     config.validate()?;

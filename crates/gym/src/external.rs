@@ -175,11 +175,13 @@ impl Layout {
                 }
             }
         };
-        Ok(Layout {
+        let layout = Layout {
             env: env.to_string(),
             features,
             actions,
-        })
+        };
+        layout.validate()?;
+        Ok(layout)
     }
 }
 
@@ -269,6 +271,7 @@ impl Evolution {
         slots: usize,
     ) -> Result<Evolution, Error> {
         gnp.validate().map_err(Error::Config)?;
+        layout.validate()?;
         if gnp.program.subnodes.is_adaptive() {
             return Err(Error::Option {
                 key: "program.subnodes",

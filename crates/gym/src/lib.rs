@@ -38,7 +38,9 @@
 //!
 //! ## Invariants
 //! * The algorithm is `gnp`'s, untouched: the crate implements [`gnp::Task`] and calls
-//!   `gnp::evolution::Run` and `gnp::run_episode`, the code path of the wall task.
+//!   `gnp::evolution::Run` and `gnp::run_episode`, the code path of the wall task; a program
+//!   stepped from outside ([`Policy`], [`Evolution`]) goes through `gnp::Stepper`, which is
+//!   `run_episode`'s episode one step at a time.
 //! * A run is a pure function of its configuration, and gives the same bytes on 1 or 2 threads:
 //!   every random stream derives from the run's seed or an episode's seed.
 //! * Every file is written atomically.

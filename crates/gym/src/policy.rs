@@ -2,10 +2,12 @@
 //! out, the reward handed back for Sarsa — over a layout, without an environment of its own
 //! (the Python package's `Program.act`).
 //!
-//! Invariant: driving a policy over an environment with `reset(seed)`, then `act` and
-//! `reward` for every step, is [`crate::play`]'s episode on that seed bit for bit (the same
-//! judgments, choices and Q values; tests/gym/policy.rs checks it), as long as the observations
-//! are the ones the program would see (faults applied outside, e.g. by the Python wrapper).
+//! Invariant: a policy made from a program, driven over an environment with `reset(seed)`, then
+//! `act` and `reward` for every step, is [`crate::play`]'s episode of that program on that seed
+//! bit for bit (the same judgments, choices and Q values; tests/gym/policy.rs checks it), as long
+//! as the observations are the ones the program would see (faults applied outside, e.g. by the
+//! Python wrapper) and the reward scale is the run's. `play` starts every episode from the
+//! program as given; a policy's later episodes start from what it learned in the earlier ones.
 
 use crate::error::Error;
 use crate::space::{Actions, Layout};
@@ -58,12 +60,20 @@ pub struct Policy {
     params: ExecParams,
     stepper: Stepper,
     rng: GnpRng,
+    reward_scale: f64,
 }
 
 impl Policy {
+    /// Sarsa learns from the rewards given times `scale` (`task.reward_scale`), as in training.
+    pub fn with_reward_scale(mut self, scale: f64) -> Policy {
+        self.reward_scale = scale;
+        self
+    }
+
     /// `program` for `layout` under `config` (its timing and learning), at the start of an
     /// episode with seed 0.
     pub fn new(program: Program, layout: Layout, config: &GnpConfig) -> Result<Policy, Error> {
+        layout.validate()?;
         let library = layout.library();
         program.validate(&library).map_err(|e| Error::Parse {
             origin: "program".into(),
@@ -83,6 +93,7 @@ impl Policy {
             params,
             stepper,
             rng,
+            reward_scale: 1.0,
         };
         policy.reset(0);
         Ok(policy)
@@ -152,7 +163,8 @@ impl Policy {
         } else {
             None
         };
-        self.stepper.reward(&mut self.program, reward, end);
+        self.stepper
+            .reward(&mut self.program, reward * self.reward_scale, end);
     }
 
     pub fn set_learning(&mut self, enabled: bool) {

@@ -284,8 +284,68 @@ impl Layout {
         })
     }
 
+    /// Checks what a layout read from a file must hold for the task to use it: 1 to 1024
+    /// features, each with a finite range `low < high` and 2 to 2^20 thresholds; a discrete
+    /// action of 1 to 2^31 − 1 values; a grid of 2 to 2^20 finite values per dimension. Errors
+    /// name the feature or dimension.
+    pub fn validate(&self) -> Result<(), Error> {
+        let bad = |message: String| Error::Parse {
+            origin: format!("layout of {}", self.env),
+            message,
+        };
+        if self.features.is_empty() || self.features.len() > 1024 {
+            return Err(bad(format!(
+                "{} features: expected 1 to 1024",
+                self.features.len()
+            )));
+        }
+        for (k, f) in self.features.iter().enumerate() {
+            if !(f.low.is_finite() && f.high.is_finite() && f.low < f.high) {
+                return Err(bad(format!(
+                    "feature {k} ({}): range [{}, {}]",
+                    f.name, f.low, f.high
+                )));
+            }
+            if !(2..=1 << 20).contains(&f.levels) {
+                return Err(bad(format!(
+                    "feature {k} ({}): {} thresholds, expected 2 to 1048576",
+                    f.name, f.levels
+                )));
+            }
+        }
+        let count = |n: u64| (1..=i32::MAX as u64).contains(&n);
+        match &self.actions {
+            Actions::Discrete { n, .. } if !count(*n) => Err(bad(format!(
+                "Discrete({n}) actions: expected 1 to 2147483647 values"
+            ))),
+            Actions::MultiDiscrete { nvec }
+                if nvec.is_empty() || !nvec.iter().all(|&n| count(n)) =>
+            {
+                Err(bad(format!("MultiDiscrete({nvec:?}) actions")))
+            }
+            Actions::Grid { grid, .. } => {
+                if grid.is_empty() {
+                    return Err(bad("a Box action of no dimension".into()));
+                }
+                for (d, values) in grid.iter().enumerate() {
+                    if !(2..=1 << 20).contains(&values.len())
+                        || !values.iter().all(|v| v.is_finite())
+                    {
+                        return Err(bad(format!(
+                            "action dimension {d}: {} grid values, expected 2 to 1048576 finite ones",
+                            values.len()
+                        )));
+                    }
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+
     /// The task's library: judgment `k` judges feature `k` (branch A: at least the threshold,
-    /// B: below), processing `d` sets action dimension `d`.
+    /// B: below), processing `d` sets action dimension `d`. For a layout of [`Layout::of`] or
+    /// [`Layout::external`], or one that passed [`Layout::validate`].
     pub fn library(&self) -> Library {
         let judgments = self
             .features

@@ -17,6 +17,9 @@
 //! subnodes = [1, 2, 3]
 //! ```
 //!
+//! The protocols' rows are `0..=fault_features`; an environment with fewer features gives rows
+//! up to its number of features, and the columns beyond are empty (NaN) in `runs.csv`.
+//!
 //! Invariants: a run is a pure function of its configuration and seed; a run's directory holds
 //! `gnprl gym train`'s files and the sweep's `result.json`; setting `env` also sets the episode
 //! length and the validation target to the environment's, where they were the previous

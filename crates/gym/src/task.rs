@@ -11,7 +11,9 @@
 //! environment's `reset(seed)` and the noise of `noise` faults) and the executor's stream; a
 //! judgment, a processing and the end of a step allocate nothing; an error of the environment
 //! (an action it refuses, a NaN or infinite observation) ends the episode as terminated and is
-//! kept ([`GymTask::error`]) for the caller to report.
+//! kept ([`GymTask::error`]): [`crate::play`] reports it; in training, where `gnp` evaluates
+//! copies of the task, it only ends the episode (the native environments refuse no action the
+//! layout allows and give finite observations).
 
 use crate::error::Error;
 use crate::faults::{FaultMode, FeatureSchedule, FeatureSet};

@@ -384,10 +384,12 @@ pub fn layout_beside(program: &Path, config: &GymConfig) -> Result<Layout, Error
     }
     let path = program.with_file_name("layout.json");
     let text = gnprl_io::read_text(&path)?;
-    serde_json::from_str(&text).map_err(|e| Error::Parse {
+    let layout: Layout = serde_json::from_str(&text).map_err(|e| Error::Parse {
         origin: path.display().to_string(),
         message: e.to_string(),
-    })
+    })?;
+    layout.validate()?;
+    Ok(layout)
 }
 
 /// Writes an external run's files into `out` after a generation: `config.toml`, `layout.json`,
@@ -484,11 +486,18 @@ pub fn resume_external(
         message,
     };
     let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    if checkpoint.format != CHECKPOINT_FORMAT || checkpoint.version != CHECKPOINT_VERSION {
+        return Err(bad(format!(
+            "format {:?} version {}, expected {CHECKPOINT_FORMAT:?} version {CHECKPOINT_VERSION}",
+            checkpoint.format, checkpoint.version
+        )));
+    }
     if checkpoint.config != config.to_toml() {
         return Err(Error::OtherRun {
             dir: out.to_path_buf(),
         });
     }
+    layout.validate()?;
     let library = layout.library();
     let load = |doc: ProgramDocument| {
         doc.into_program(&library)

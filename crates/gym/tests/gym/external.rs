@@ -160,3 +160,40 @@ fn an_external_layout_comes_from_the_spaces_and_bad_spaces_are_refused() {
     );
     assert!(evolution.advance().is_err());
 }
+
+#[test]
+fn a_layout_that_could_not_drive_a_program_is_refused_not_a_panic() {
+    let huge = Layout::external(
+        "Huge-v0",
+        ObservationSpace::Discrete { n: 1 << 40 },
+        ActionSpace::Discrete { n: 2 },
+        1024,
+        21,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(huge.contains("thresholds, expected 2 to 1048576"), "{huge}");
+    let good = task_of(&small_config("Pendulum-v1", 10, 1))
+        .unwrap()
+        .layout()
+        .clone();
+    assert!(good.validate().is_ok());
+    let mut text = serde_json::to_value(&good).unwrap();
+    text["features"][0]["levels"] = 1.into();
+    let bad: Layout = serde_json::from_value(text).unwrap();
+    let message = bad.validate().unwrap_err().to_string();
+    assert!(
+        message.contains("feature 0") && message.contains("1 thresholds"),
+        "{message}"
+    );
+    let mut text = serde_json::to_value(&good).unwrap();
+    text["actions"]["grid"]["grid"][0] = serde_json::json!([]);
+    let bad: Layout = serde_json::from_value(text).unwrap();
+    let message = bad.validate().unwrap_err().to_string();
+    assert!(
+        message.contains("action dimension 0: 0 grid values"),
+        "{message}"
+    );
+    let err = Evolution::new(small_config("Pendulum-v1", 10, 1).gnp, 1, bad, 1).unwrap_err();
+    assert!(err.to_string().contains("grid values"), "{err}");
+}
