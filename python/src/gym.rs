@@ -67,42 +67,41 @@ pub fn gym_schedule(text: &str, features: usize) -> PyResult<Vec<(u32, Vec<usize
         .collect())
 }
 
-/// The configuration `gnprl.evolve` trains with: the defaults of `env`, then the arguments
-/// given (None: the default), validated.
-#[allow(clippy::too_many_arguments)]
-fn evolve_config(
-    env: &str,
-    subnodes: &str,
+/// What `gnprl.evolve`'s arguments set in a configuration (None: the default stays).
+struct EvolveArguments<'a> {
     population: Option<u32>,
     generations: Option<u32>,
     episodes: Option<u32>,
     seed: u64,
     stop_at: Option<f64>,
-    keys_toml: Option<&str>,
-) -> PyResult<GymConfig> {
-    let subnodes: gnp::Subnodes = subnodes.parse().map_err(|e| bad("subnodes", e))?;
-    let mut config = GymConfig::new(env, subnodes).map_err(|e| from_gym("env", e))?;
-    if let Some(text) = keys_toml {
-        let mut table = toml::Table::try_from(&config).expect("a gym configuration serialises");
-        let overlay: toml::Table = toml::from_str(text).map_err(|e| bad("config", e))?;
-        merge(&mut table, overlay);
-        config = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| bad("config", e.message()))?;
+    keys_toml: Option<&'a str>,
+}
+
+impl EvolveArguments<'_> {
+    /// `config` with the keys of `keys_toml` laid over it, then the arguments, validated.
+    fn apply(&self, mut config: GymConfig) -> PyResult<GymConfig> {
+        if let Some(text) = self.keys_toml {
+            let mut table = toml::Table::try_from(&config).expect("a gym configuration serialises");
+            let overlay: toml::Table = toml::from_str(text).map_err(|e| bad("config", e))?;
+            merge(&mut table, overlay);
+            config = toml::Value::Table(table)
+                .try_into()
+                .map_err(|e: toml::de::Error| bad("config", e.message()))?;
+        }
+        if let Some(n) = self.population {
+            config.set_population(n);
+        }
+        if let Some(g) = self.generations {
+            config.gnp.evolution.generations = g;
+        }
+        if let Some(e) = self.episodes {
+            config.gnp.episode.episodes = e;
+        }
+        config.seed = self.seed;
+        config.run.stop_at = self.stop_at;
+        config.validate().map_err(|e| from_gym("config", e))?;
+        Ok(config)
     }
-    if let Some(n) = population {
-        config.set_population(n);
-    }
-    if let Some(g) = generations {
-        config.gnp.evolution.generations = g;
-    }
-    if let Some(e) = episodes {
-        config.gnp.episode.episodes = e;
-    }
-    config.seed = seed;
-    config.run.stop_at = stop_at;
-    config.validate().map_err(|e| from_gym("config", e))?;
-    Ok(config)
 }
 
 /// Lays `overlay`'s keys over `table`, tables key by key.
@@ -139,16 +138,16 @@ pub fn gym_train(
     resume: bool,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
-    let config = evolve_config(
-        env,
-        subnodes,
+    let subnodes: gnp::Subnodes = subnodes.parse().map_err(|e| bad("subnodes", e))?;
+    let config = EvolveArguments {
         population,
         generations,
         episodes,
         seed,
         stop_at,
-        config,
-    )?;
+        keys_toml: config,
+    }
+    .apply(GymConfig::new(env, subnodes).map_err(|e| from_gym("env", e))?)?;
     let stop = AtomicBool::new(false);
     let failure: Mutex<Option<PyErr>> = Mutex::new(None);
     let report = |p: &gnprl_gym::Progress| {
@@ -492,27 +491,15 @@ pub fn gym_external_config(
     keys_toml: Option<&str>,
 ) -> PyResult<String> {
     let subnodes: gnp::Subnodes = subnodes.parse().map_err(|e| bad("subnodes", e))?;
-    let mut config = GymConfig::external(env, subnodes, max_steps, solved);
-    if let Some(text) = keys_toml {
-        let mut table = toml::Table::try_from(&config).expect("a gym configuration serialises");
-        let overlay: toml::Table = toml::from_str(text).map_err(|e| bad("config", e))?;
-        merge(&mut table, overlay);
-        config = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| bad("config", e.message()))?;
+    let config = EvolveArguments {
+        population,
+        generations,
+        episodes,
+        seed,
+        stop_at,
+        keys_toml,
     }
-    if let Some(n) = population {
-        config.set_population(n);
-    }
-    if let Some(g) = generations {
-        config.gnp.evolution.generations = g;
-    }
-    if let Some(e) = episodes {
-        config.gnp.episode.episodes = e;
-    }
-    config.seed = seed;
-    config.run.stop_at = stop_at;
-    config.validate().map_err(|e| from_gym("config", e))?;
+    .apply(GymConfig::external(env, subnodes, max_steps, solved))?;
     Ok(config.to_toml())
 }
 

@@ -18,7 +18,7 @@
 //! slot; tests/gym/external.rs checks it against the native run).
 
 use crate::error::Error;
-use crate::policy::PolicyAction;
+use crate::policy::{Observed, PolicyAction};
 use crate::space::{Actions, Feature, Layout, RangeSource};
 use crate::train::GenerationRow;
 use gnp::evolution::{
@@ -182,31 +182,6 @@ impl Layout {
         };
         layout.validate()?;
         Ok(layout)
-    }
-}
-
-/// The observation a program judges and the action its processings set.
-#[derive(Clone, Debug)]
-struct Observed {
-    features: Vec<Feature>,
-    library: Library,
-    seen: Vec<f64>,
-    params: Vec<i32>,
-}
-
-impl Task for Observed {
-    fn library(&self) -> &Library {
-        &self.library
-    }
-    fn reset(&mut self, _seed: u64) {}
-    fn judge(&mut self, _agent: usize, function: usize, param: i32) -> usize {
-        usize::from(self.seen[function] < self.features[function].threshold(param))
-    }
-    fn process(&mut self, _agent: usize, function: usize, param: i32) {
-        self.params[function] = param;
-    }
-    fn end_step(&mut self, _agent: usize) -> f64 {
-        0.0
     }
 }
 
@@ -393,12 +368,7 @@ impl Evolution {
         }
         let mut rng = gnp::seed::rng(evaluation_seed(self.seed, self.generation, individual));
         let stepper = Stepper::new(&program, &self.params, &mut rng).map_err(Error::Config)?;
-        let observed = Observed {
-            features: self.layout.features.clone(),
-            library: self.library.clone(),
-            seen: vec![0.0; self.layout.features.len()],
-            params: self.layout.actions.initial(),
-        };
+        let observed = Observed::new(self.layout.clone());
         self.slots[slot] = Some(Slot {
             individual,
             episode: 0,
@@ -416,7 +386,6 @@ impl Evolution {
     /// The action of `slot`'s program for `observation`.
     pub fn act(&mut self, slot: usize, observation: &[f64]) -> Result<PolicyAction, Error> {
         let layout_env = self.layout.env.clone();
-        let actions = self.layout.actions.clone();
         let s = self.slot(slot)?;
         if observation.len() != s.observed.seen.len() {
             return Err(Error::Parse {
@@ -433,22 +402,13 @@ impl Evolution {
                 origin: "observation".into(),
                 message: format!(
                     "{layout_env}: observation[{k}] ({}) is {} at step {} of individual {}",
-                    s.observed.features[k].name, observation[k], s.steps, s.individual
+                    s.observed.layout.features[k].name, observation[k], s.steps, s.individual
                 ),
             });
         }
         s.observed.seen.copy_from_slice(observation);
         s.stepper.act(&mut s.program, &mut s.observed, &mut s.rng);
-        let p = &s.observed.params;
-        Ok(match &actions {
-            Actions::Discrete { .. } => PolicyAction::Discrete(p[0] as u64),
-            Actions::MultiDiscrete { .. } => {
-                PolicyAction::MultiDiscrete(p.iter().map(|&a| a as u64).collect())
-            }
-            Actions::Grid { grid, .. } => {
-                PolicyAction::Continuous(grid.iter().zip(p).map(|(g, &a)| g[a as usize]).collect())
-            }
-        })
+        Ok(s.observed.action())
     }
 
     /// The outcome of the step `slot`'s last action took. The episode also ends at the
@@ -487,14 +447,13 @@ impl Evolution {
         let steps = s.steps;
         self.steps += u64::from(steps);
         let params = self.params;
-        let initial = self.layout.actions.initial();
         let s = self.slot(slot)?;
         if s.episode + 1 < episodes {
             s.episode += 1;
             s.episode_return = 0.0;
             s.steps = 0;
             s.stepper = Stepper::new(&s.program, &params, &mut s.rng).map_err(Error::Config)?;
-            s.observed.params = initial;
+            s.observed.reset(0);
             let (individual, episode) = (s.individual, s.episode);
             return Ok(SlotStatus::NextEpisode(
                 self.episode_seed(individual, episode),

@@ -14,13 +14,41 @@ use crate::space::{Actions, Layout};
 use gnp::seed::{GnpRng, derive};
 use gnp::{EpisodeEnd, ExecParams, GnpConfig, Library, Program, Stepper, Task};
 
-/// The observation a program judges and the action its processings set.
+/// The observation a program judges and the action its processings set: the task of a program
+/// stepped from outside ([`Policy`], [`crate::Evolution`]).
 #[derive(Clone, Debug)]
-struct Observed {
-    layout: Layout,
+pub(crate) struct Observed {
+    pub(crate) layout: Layout,
     library: Library,
-    seen: Vec<f64>,
+    /// The observation as the program sees it, written by the caller before each step.
+    pub(crate) seen: Vec<f64>,
     params: Vec<i32>,
+}
+
+impl Observed {
+    /// A layout (validated) as a task, the action at its initial value.
+    pub(crate) fn new(layout: Layout) -> Observed {
+        Observed {
+            params: layout.actions.initial(),
+            seen: vec![0.0; layout.features.len()],
+            library: layout.library(),
+            layout,
+        }
+    }
+
+    /// The action the processings have set.
+    pub(crate) fn action(&self) -> PolicyAction {
+        let p = &self.params;
+        match &self.layout.actions {
+            Actions::Discrete { .. } => PolicyAction::Discrete(p[0] as u64),
+            Actions::MultiDiscrete { .. } => {
+                PolicyAction::MultiDiscrete(p.iter().map(|&a| a as u64).collect())
+            }
+            Actions::Grid { grid, .. } => {
+                PolicyAction::Continuous(grid.iter().zip(p).map(|(g, &a)| g[a as usize]).collect())
+            }
+        }
+    }
 }
 
 impl Task for Observed {
@@ -74,21 +102,17 @@ impl Policy {
     /// episode with seed 0.
     pub fn new(program: Program, layout: Layout, config: &GnpConfig) -> Result<Policy, Error> {
         layout.validate()?;
-        let library = layout.library();
-        program.validate(&library).map_err(|e| Error::Parse {
-            origin: "program".into(),
-            message: e.to_string(),
-        })?;
+        program
+            .validate(&layout.library())
+            .map_err(|e| Error::Parse {
+                origin: "program".into(),
+                message: e.to_string(),
+            })?;
         let params = ExecParams::from_config(config);
         let mut rng = gnp::seed::rng(0);
         let stepper = Stepper::new(&program, &params, &mut rng).map_err(Error::Config)?;
         let mut policy = Policy {
-            observed: Observed {
-                params: layout.actions.initial(),
-                seen: vec![0.0; layout.features.len()],
-                library,
-                layout,
-            },
+            observed: Observed::new(layout),
             program,
             params,
             stepper,
@@ -141,16 +165,7 @@ impl Policy {
         self.observed.seen.copy_from_slice(observation);
         self.stepper
             .act(&mut self.program, &mut self.observed, &mut self.rng);
-        let p = &self.observed.params;
-        Ok(match &self.observed.layout.actions {
-            Actions::Discrete { .. } => PolicyAction::Discrete(p[0] as u64),
-            Actions::MultiDiscrete { .. } => {
-                PolicyAction::MultiDiscrete(p.iter().map(|&a| a as u64).collect())
-            }
-            Actions::Grid { grid, .. } => {
-                PolicyAction::Continuous(grid.iter().zip(p).map(|(g, &a)| g[a as usize]).collect())
-            }
-        })
+        Ok(self.observed.action())
     }
 
     /// The reward of the step the last [`act`](Policy::act) chose, and how the episode ended

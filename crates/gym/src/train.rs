@@ -63,6 +63,41 @@ pub struct GymSummary {
     pub final_validation: Option<f64>,
 }
 
+impl GymSummary {
+    /// The summary of a run of `config` that evaluated the generations of `history` in `steps`
+    /// environment steps.
+    pub fn of(config: &GymConfig, history: &[GenerationRow], steps: u64) -> GymSummary {
+        let evaluated = history.len() as u32;
+        let last = history.last();
+        GymSummary {
+            env: config.env.clone(),
+            seed: config.seed,
+            subnodes: config.gnp.program.subnodes,
+            population: config.gnp.evolution.population,
+            generations: evaluated,
+            episodes: u64::from(evaluated)
+                * u64::from(config.gnp.evolution.population)
+                * u64::from(config.gnp.episode.episodes),
+            steps,
+            validation_episodes: history.iter().filter(|r| r.validation.is_some()).count() as u64
+                * u64::from(config.run.validation_episodes),
+            solved_generation: solved_generation(config, history),
+            final_best: last.map_or(f64::NAN, |r| r.best),
+            final_mean: last.map_or(f64::NAN, |r| r.mean),
+            final_validation: last.and_then(|r| r.validation),
+        }
+    }
+}
+
+/// The first generation whose best program reached `run.stop_at` in validation.
+fn solved_generation(config: &GymConfig, history: &[GenerationRow]) -> Option<u32> {
+    let target = config.run.stop_at?;
+    history
+        .iter()
+        .find(|r| r.validation.is_some_and(|v| v >= target))
+        .map(|r| r.generation)
+}
+
 /// What a checkpoint holds.
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -233,13 +268,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
         write(out.join("checkpoint.json"), &json(&checkpoint))?;
         write(out.join("generations.csv"), &generations_csv(history))
     };
-    let solved = |history: &[GenerationRow]| {
-        let target = config.run.stop_at?;
-        history
-            .iter()
-            .find(|r| r.validation.is_some_and(|v| v >= target))
-            .map(|r| r.generation)
-    };
+    let solved = |history: &[GenerationRow]| solved_generation(config, history);
     let generations = config.gnp.evolution.generations;
     while !run.is_finished() && solved(&history).is_none() {
         if options.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
@@ -294,25 +323,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
         path: checkpoint_path.clone(),
         message: "the run has no evaluated generation".into(),
     })?;
-    let last = history.last().copied().expect("a generation was evaluated");
-    let evaluated = history.len() as u32;
-    let summary = GymSummary {
-        env: config.env.clone(),
-        seed: config.seed,
-        subnodes: config.gnp.program.subnodes,
-        population: config.gnp.evolution.population,
-        generations: evaluated,
-        episodes: u64::from(evaluated)
-            * u64::from(config.gnp.evolution.population)
-            * u64::from(config.gnp.episode.episodes),
-        steps,
-        validation_episodes: history.iter().filter(|r| r.validation.is_some()).count() as u64
-            * u64::from(config.run.validation_episodes),
-        solved_generation: solved(&history),
-        final_best: last.best,
-        final_mean: last.mean,
-        final_validation: last.validation,
-    };
+    let summary = GymSummary::of(config, &history, steps);
     write(out.join("best.json"), &best.to_json_string())?;
     write(out.join("summary.json"), &json(&summary))?;
     Ok(Trained {
@@ -439,31 +450,7 @@ pub fn save_external(
         write(out.join("checkpoint.json"), &json(&checkpoint))?;
     }
     if finished {
-        let last = history.last().copied();
-        let target = config.run.stop_at;
-        let evaluated = history.len() as u32;
-        let summary = GymSummary {
-            env: config.env.clone(),
-            seed: config.seed,
-            subnodes: config.gnp.program.subnodes,
-            population: config.gnp.evolution.population,
-            generations: evaluated,
-            episodes: u64::from(evaluated)
-                * u64::from(config.gnp.evolution.population)
-                * u64::from(config.gnp.episode.episodes),
-            steps: evolution.steps(),
-            validation_episodes: history.iter().filter(|r| r.validation.is_some()).count() as u64
-                * u64::from(config.run.validation_episodes),
-            solved_generation: target.and_then(|t| {
-                history
-                    .iter()
-                    .find(|r| r.validation.is_some_and(|v| v >= t))
-                    .map(|r| r.generation)
-            }),
-            final_best: last.map_or(f64::NAN, |r| r.best),
-            final_mean: last.map_or(f64::NAN, |r| r.mean),
-            final_validation: last.and_then(|r| r.validation),
-        };
+        let summary = GymSummary::of(config, history, evolution.steps());
         write(out.join("summary.json"), &json(&summary))?;
     }
     Ok(())
