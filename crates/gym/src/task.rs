@@ -67,6 +67,7 @@ impl std::fmt::Debug for GymTask {
 impl GymTask {
     /// `env` with `layout` (made from it: [`Layout::of`]); no faults, rewards unscaled.
     pub fn new(env: Box<dyn Env>, layout: Layout) -> Result<GymTask, Error> {
+        layout.validate()?;
         let dim = env.observation_space().dim();
         if layout.env != env.id() || layout.features.len() != dim {
             return Err(Error::LayoutMismatch {
