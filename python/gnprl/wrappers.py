@@ -1,5 +1,7 @@
 """Gymnasium wrappers: :class:`ObservationFaults`, sensor faults for any environment with a
-``Box`` observation, in the command line's schedule syntax.
+``Box`` observation, in the command line's schedule syntax; :class:`Dynamics`, an environment
+with changed physics (a longer pole, a weaker engine), to test a program on dynamics it never
+trained on.
 
 ``ObservationFaults(env, "100:2,200:0+3", mode="zero")``: from step 100 observation feature 2
 fails, from step 200 features 0 and 3 too (failures accumulate until the next reset). A failed
@@ -135,3 +137,68 @@ def _default_ranges(env: gym.Env, space: gym.spaces.Box) -> list[tuple[float, fl
         finite = np.isfinite(lo) and np.isfinite(hi) and abs(lo) < 1e30 and abs(hi) < 1e30
         out.append((float(lo), float(hi)) if finite else (-1.0, 1.0))
     return out
+
+
+#: The physical parameters :class:`Dynamics` knows by name, per environment class: each name's
+#: attribute of ``env.unwrapped``.
+PARAMETERS: dict[str, dict[str, str]] = {
+    "CartPoleEnv": {
+        "pole_length": "length",
+        "pole_mass": "masspole",
+        "cart_mass": "masscart",
+        "force": "force_mag",
+        "gravity": "gravity",
+    },
+    "MountainCarEnv": {"force": "force", "gravity": "gravity"},
+    "Continuous_MountainCarEnv": {"power": "power"},
+    "AcrobotEnv": {
+        "link_length_1": "LINK_LENGTH_1",
+        "link_length_2": "LINK_LENGTH_2",
+        "link_mass_1": "LINK_MASS_1",
+        "link_mass_2": "LINK_MASS_2",
+    },
+    "PendulumEnv": {"mass": "m", "length": "l", "gravity": "g"},
+}
+
+
+class Dynamics(gym.Wrapper):
+    """``env`` with physical parameters scaled: ``Dynamics(gym.make("CartPole-v1"),
+    pole_length=2.0)`` is CartPole with a pole twice as long, ``Dynamics(gym.make(
+    "MountainCar-v0"), force=0.8)`` a weaker engine. The names are :data:`PARAMETERS`'s for
+    the classic-control environments; ``attributes={"name": factor}`` scales any numeric
+    attribute of ``env.unwrapped`` of any environment. Quantities Gymnasium derives once in the
+    constructor follow (CartPole's total mass and pole mass × length). The changes hold from
+    construction on, for every episode; the spaces are unchanged.
+
+    ``scales`` records the factors by attribute, ``original`` the values before.
+    """
+
+    def __init__(self, env: gym.Env, attributes: Optional[dict] = None, **named: float) -> None:
+        super().__init__(env)
+        base = env.unwrapped
+        kind = type(base).__name__
+        known = PARAMETERS.get(kind, {})
+        scales: dict[str, float] = {}
+        for name, factor in named.items():
+            if name not in known:
+                listed = ", ".join(sorted(known)) or "none: use attributes={...}"
+                raise ValueError(f"{name}: not a parameter of {kind} (its parameters: {listed})")
+            scales[known[name]] = factor
+        for attribute, factor in (attributes or {}).items():
+            scales[str(attribute)] = factor
+        self.original: dict[str, float] = {}
+        for attribute, factor in scales.items():
+            if isinstance(factor, bool) or not isinstance(factor, (int, float, np.integer, np.floating)):
+                raise ValueError(f"{attribute}: factor {factor!r} is not a number")
+            if not np.isfinite(factor) or factor <= 0:
+                raise ValueError(f"{attribute}: factor {factor!r} is not a finite number > 0")
+            value = getattr(base, attribute, None)
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+                raise ValueError(f"{attribute}: {kind} has no numeric attribute {attribute!r}")
+            self.original[attribute] = float(value)
+            setattr(base, attribute, float(value) * float(factor))
+        self.scales = {a: float(f) for a, f in scales.items()}
+        if kind == "CartPoleEnv":
+            # Gymnasium computes these once, in the constructor.
+            base.total_mass = base.masspole + base.masscart
+            base.polemass_length = base.masspole * base.length

@@ -388,3 +388,36 @@ def test_a_program_speaks_its_environment_s_spaces(tmp_path):
     assert Picker().action_space.contains(bound.act(3))
     with pytest.raises(ValueError, match="subnodes: 'adaptive' trains only natively"):
         gnprl.evolve("CartPole-v1", subnodes="adaptive")
+
+
+def test_dynamics_changes_the_physics_the_classic_environments_derive():
+    from gnprl.wrappers import Dynamics
+
+    longer = Dynamics(gym.make("CartPole-v1"), pole_length=2.0)
+    base = longer.unwrapped
+    assert (base.length, base.polemass_length, base.total_mass) == (1.0, 0.1, 1.1)
+    assert longer.scales == {"length": 2.0} and longer.original == {"length": 0.5}
+
+    def pushing_right(env):
+        env.reset(seed=3)
+        steps = 0
+        while True:
+            _, _, terminated, truncated, _ = env.step(1)
+            steps += 1
+            if terminated or truncated:
+                return steps
+
+    # A longer pole falls more slowly: pushed one way, it lasts longer.
+    assert pushing_right(longer) > pushing_right(gym.make("CartPole-v1"))
+    weak = Dynamics(gym.make("MountainCar-v0"), force=0.8)
+    assert weak.unwrapped.force == pytest.approx(0.0008)
+    heavy = Dynamics(gym.make("Pendulum-v1"), mass=1.5, attributes={"max_speed": 0.5})
+    assert (heavy.unwrapped.m, heavy.unwrapped.max_speed) == (1.5, 4.0)
+    acrobot = Dynamics(gym.make("Acrobot-v1"), link_length_1=1.5)
+    assert acrobot.unwrapped.LINK_LENGTH_1 == 1.5 and gym.make("Acrobot-v1").unwrapped.LINK_LENGTH_1 == 1.0
+    with pytest.raises(ValueError, match="pole_lenght: not a parameter of CartPoleEnv .*pole_length"):
+        Dynamics(gym.make("CartPole-v1"), pole_lenght=2.0)
+    with pytest.raises(ValueError, match="length: factor -1 is not a finite number > 0"):
+        Dynamics(gym.make("CartPole-v1"), pole_length=-1)
+    with pytest.raises(ValueError, match="CartPoleEnv has no numeric attribute 'friction'"):
+        Dynamics(gym.make("CartPole-v1"), attributes={"friction": 2.0})
