@@ -21,7 +21,7 @@ use crate::play::{PlayOptions, mean_sd, play, validation_seeds};
 use crate::space::Layout;
 use crate::task::GymTask;
 use gnp::evolution::Run;
-use gnp::{Program, ProgramDocument, Subnodes};
+use gnp::{Library, Program, ProgramDocument, Subnodes};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -110,6 +110,77 @@ struct Checkpoint {
     steps: u64,
     last_best: Option<ProgramDocument>,
     population: Vec<ProgramDocument>,
+}
+
+/// A checkpoint's contents with its programs loaded.
+struct Restored {
+    generation: u32,
+    history: Vec<GenerationRow>,
+    steps: u64,
+    last_best: Option<Program>,
+    population: Vec<Program>,
+}
+
+/// Reads `out/checkpoint.json` of the run whose configuration is `config_toml` (another run's
+/// is [`Error::OtherRun`]), its programs checked against `library`.
+fn read_checkpoint(out: &Path, config_toml: &str, library: &Library) -> Result<Restored, Error> {
+    let path = out.join("checkpoint.json");
+    let text = gnprl_io::read_text(&path)?;
+    let bad = |message: String| Error::Checkpoint {
+        path: path.clone(),
+        message,
+    };
+    let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    if checkpoint.format != CHECKPOINT_FORMAT || checkpoint.version != CHECKPOINT_VERSION {
+        return Err(bad(format!(
+            "format {:?} version {}, expected {CHECKPOINT_FORMAT:?} version {CHECKPOINT_VERSION}",
+            checkpoint.format, checkpoint.version
+        )));
+    }
+    if checkpoint.config != config_toml {
+        return Err(Error::OtherRun {
+            dir: out.to_path_buf(),
+        });
+    }
+    let load = |doc: ProgramDocument| {
+        doc.into_program(library)
+            .map_err(|e| bad(format!("a program: {e}")))
+    };
+    Ok(Restored {
+        generation: checkpoint.generation,
+        history: checkpoint.history,
+        steps: checkpoint.steps,
+        last_best: checkpoint.last_best.map(load).transpose()?,
+        population: checkpoint
+            .population
+            .into_iter()
+            .map(load)
+            .collect::<Result<Vec<_>, _>>()?,
+    })
+}
+
+/// Writes `out/checkpoint.json`: the run of `config_toml` at `generation` (the next to
+/// evaluate), with its history, steps, last best program and population.
+fn write_checkpoint(
+    out: &Path,
+    config_toml: &str,
+    generation: u32,
+    history: &[GenerationRow],
+    steps: u64,
+    last_best: Option<&Program>,
+    population: &[Program],
+) -> Result<(), Error> {
+    let checkpoint = Checkpoint {
+        format: CHECKPOINT_FORMAT.into(),
+        version: CHECKPOINT_VERSION,
+        config: config_toml.to_string(),
+        generation,
+        history: history.to_vec(),
+        steps,
+        last_best: last_best.map(Program::to_document),
+        population: population.iter().map(Program::to_document).collect(),
+    };
+    write(out.join("checkpoint.json"), &json(&checkpoint))
 }
 
 /// Progress after one generation.
@@ -201,71 +272,42 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
         }
     }
     let checkpoint_path = out.join("checkpoint.json");
-    let (mut run, mut history, mut steps, mut last_best) = if options.resume
-        && checkpoint_path.is_file()
-    {
-        let text = gnprl_io::read_text(&checkpoint_path)?;
-        let bad = |message: String| Error::Checkpoint {
-            path: checkpoint_path.clone(),
-            message,
+    let (mut run, mut history, mut steps, mut last_best) =
+        if options.resume && checkpoint_path.is_file() {
+            let restored = read_checkpoint(out, &config_toml, &library)?;
+            (
+                Run::resume(
+                    config.gnp.clone(),
+                    library.clone(),
+                    config.seed,
+                    restored.generation,
+                    restored.population,
+                ),
+                restored.history,
+                restored.steps,
+                restored.last_best,
+            )
+        } else {
+            (
+                Run::new(config.gnp.clone(), library.clone(), config.seed),
+                Vec::new(),
+                0,
+                None,
+            )
         };
-        let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
-        if checkpoint.format != CHECKPOINT_FORMAT || checkpoint.version != CHECKPOINT_VERSION {
-            return Err(bad(format!(
-                "format {:?} version {}, expected {CHECKPOINT_FORMAT:?} version {CHECKPOINT_VERSION}",
-                checkpoint.format, checkpoint.version
-            )));
-        }
-        if checkpoint.config != config_toml {
-            return Err(Error::OtherRun {
-                dir: out.to_path_buf(),
-            });
-        }
-        let load = |doc: ProgramDocument| {
-            doc.into_program(&library)
-                .map_err(|e| bad(format!("a program: {e}")))
-        };
-        let population = checkpoint
-            .population
-            .into_iter()
-            .map(load)
-            .collect::<Result<Vec<_>, _>>()?;
-        let last_best = checkpoint.last_best.map(load).transpose()?;
-        (
-            Run::resume(
-                config.gnp.clone(),
-                library.clone(),
-                config.seed,
-                checkpoint.generation,
-                population,
-            ),
-            checkpoint.history,
-            checkpoint.steps,
-            last_best,
-        )
-    } else {
-        (
-            Run::new(config.gnp.clone(), library.clone(), config.seed),
-            Vec::new(),
-            0,
-            None,
-        )
-    };
     write(config_path, &config_toml)?;
     write(out.join("layout.json"), &json(template.layout()))?;
 
     let save = |run: &Run, history: &[GenerationRow], steps: u64, best: &Option<Program>| {
-        let checkpoint = Checkpoint {
-            format: CHECKPOINT_FORMAT.into(),
-            version: CHECKPOINT_VERSION,
-            config: config_toml.clone(),
-            generation: run.generation(),
-            history: history.to_vec(),
+        write_checkpoint(
+            out,
+            &config_toml,
+            run.generation(),
+            history,
             steps,
-            last_best: best.as_ref().map(Program::to_document),
-            population: run.population().iter().map(Program::to_document).collect(),
-        };
-        write(out.join("checkpoint.json"), &json(&checkpoint))?;
+            best.as_ref(),
+            run.population(),
+        )?;
         write(out.join("generations.csv"), &generations_csv(history))
     };
     let solved = |history: &[GenerationRow]| solved_generation(config, history);
@@ -433,21 +475,15 @@ pub fn save_external(
             .generation()
             .is_multiple_of(config.run.checkpoint_every)
     {
-        let checkpoint = Checkpoint {
-            format: CHECKPOINT_FORMAT.into(),
-            version: CHECKPOINT_VERSION,
-            config: config_toml.clone(),
-            generation: evolution.generation(),
-            history: history.to_vec(),
-            steps: evolution.steps(),
-            last_best: best.map(Program::to_document),
-            population: evolution
-                .population()
-                .iter()
-                .map(Program::to_document)
-                .collect(),
-        };
-        write(out.join("checkpoint.json"), &json(&checkpoint))?;
+        write_checkpoint(
+            out,
+            &config_toml,
+            evolution.generation(),
+            history,
+            evolution.steps(),
+            best,
+            evolution.population(),
+        )?;
     }
     if finished {
         let summary = GymSummary::of(config, history, evolution.steps());
@@ -467,45 +503,18 @@ pub fn resume_external(
     if !path.is_file() {
         return Ok(None);
     }
-    let text = gnprl_io::read_text(&path)?;
-    let bad = |message: String| Error::Checkpoint {
-        path: path.clone(),
-        message,
-    };
-    let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
-    if checkpoint.format != CHECKPOINT_FORMAT || checkpoint.version != CHECKPOINT_VERSION {
-        return Err(bad(format!(
-            "format {:?} version {}, expected {CHECKPOINT_FORMAT:?} version {CHECKPOINT_VERSION}",
-            checkpoint.format, checkpoint.version
-        )));
-    }
-    if checkpoint.config != config.to_toml() {
-        return Err(Error::OtherRun {
-            dir: out.to_path_buf(),
-        });
-    }
     layout.validate()?;
-    let library = layout.library();
-    let load = |doc: ProgramDocument| {
-        doc.into_program(&library)
-            .map_err(|e| bad(format!("a program: {e}")))
-    };
-    let population = checkpoint
-        .population
-        .into_iter()
-        .map(load)
-        .collect::<Result<Vec<_>, _>>()?;
-    let best = checkpoint.last_best.map(load).transpose()?;
+    let restored = read_checkpoint(out, &config.to_toml(), &layout.library())?;
     crate::Evolution::resume(
         config.gnp.clone(),
         config.seed,
         layout,
         slots,
-        checkpoint.generation,
-        population,
-        checkpoint.history,
-        best,
-        checkpoint.steps,
+        restored.generation,
+        restored.population,
+        restored.history,
+        restored.last_best,
+        restored.steps,
     )
     .map(Some)
 }
