@@ -5,6 +5,7 @@
 //! Python side is `gnprl.evolve`, `gnprl.GymProgram` and `gnprl.wrappers`.
 
 use crate::errors::bad;
+use crate::progress::Bridge;
 use gnprl_gym::{
     ActionSpace, Error, Evolution, GymConfig, Layout, ObservationSpace, Policy, PolicyAction,
     SlotStatus, TrainOptions,
@@ -13,8 +14,6 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A gym error met while handling `argument`, as a Python exception.
 fn from_gym(argument: &str, error: Error) -> PyErr {
@@ -148,27 +147,15 @@ pub fn gym_train(
         keys_toml: config,
     }
     .apply(GymConfig::new(env, subnodes).map_err(|e| from_gym("env", e))?)?;
-    let stop = AtomicBool::new(false);
-    let failure: Mutex<Option<PyErr>> = Mutex::new(None);
+    let bridge = Bridge::new(progress);
     let report = |p: &gnprl_gym::Progress| {
-        Python::attach(|py| {
-            let outcome = py.check_signals().and_then(|()| match &progress {
-                Some(callback) => {
-                    let d = PyDict::new(py);
-                    d.set_item("generation", p.generation)?;
-                    d.set_item("generations", p.generations)?;
-                    d.set_item("best", p.best)?;
-                    d.set_item("mean", p.mean)?;
-                    d.set_item("validation", p.validation)?;
-                    callback.call1(py, (d,)).map(|_| ())
-                }
-                None => Ok(()),
-            });
-            if let Err(e) = outcome {
-                stop.store(true, Ordering::SeqCst);
-                let mut slot = failure.lock().unwrap_or_else(|p| p.into_inner());
-                slot.get_or_insert(e);
-            }
+        bridge.report(|d| {
+            d.set_item("generation", p.generation)?;
+            d.set_item("generations", p.generations)?;
+            d.set_item("best", p.best)?;
+            d.set_item("mean", p.mean)?;
+            d.set_item("validation", p.validation)?;
+            Ok(())
         })
     };
     let result = py.detach(|| {
@@ -178,11 +165,11 @@ pub fn gym_train(
             &TrainOptions {
                 resume,
                 progress: &report,
-                stop: Some(&stop),
+                stop: Some(bridge.stop()),
             },
         )
     });
-    if let Some(e) = failure.lock().unwrap_or_else(|p| p.into_inner()).take() {
+    if let Some(e) = bridge.failure() {
         return Err(e);
     }
     let trained = result.map_err(|e| from_gym("checkpoint_dir", e))?;

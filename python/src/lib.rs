@@ -13,6 +13,9 @@
 //! * [`gym`] — Gymnasium's environments: training on a native one (`gnprl_gym::train`, the
 //!   GIL released), a trained program as a policy ([`gym::GymPolicy`]), fault schedules.
 //!
+//! * [`progress`] — [`progress::Bridge`], a training run's progress callback and Ctrl-C while
+//!   the GIL is released (both `train`s use it).
+//!
 //! Errors never cross the boundary as panics: bad input is a `ValueError` (or `TypeError`) whose
 //! message starts with the argument's name, failures of the machine are `RuntimeError`/`OSError`,
 //! an interrupted training run is `KeyboardInterrupt`. The functions validate their input before
@@ -24,6 +27,7 @@ pub mod env;
 pub mod errors;
 pub mod gym;
 pub mod library;
+pub mod progress;
 
 /// The module `gnprl._gnprl`.
 #[pymodule]

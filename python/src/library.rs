@@ -5,6 +5,7 @@
 //! in, driven with given wheel speeds).
 
 use crate::errors::{bad, from_library};
+use crate::progress::Bridge;
 use gnp::Task;
 use gnprl::{
     ExperimentConfig, FaultOrder, FaultSchedule, Preset, Scenario, TestSetup, TrainOptions,
@@ -15,8 +16,6 @@ use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The program in the file `path` (a `best.json`), checked against the wall-following task's
 /// library, as its JSON document.
@@ -134,26 +133,14 @@ pub fn train(
     let arena = config
         .resolve_arena(Path::new("."))
         .map_err(|e| from_library("config", e))?;
-    let stop = AtomicBool::new(false);
-    let failure: Mutex<Option<PyErr>> = Mutex::new(None);
+    let bridge = Bridge::new(progress);
     let report = |p: &Progress| {
-        Python::attach(|py| {
-            let outcome = py.check_signals().and_then(|()| match &progress {
-                Some(callback) => {
-                    let d = PyDict::new(py);
-                    d.set_item("generation", p.generation)?;
-                    d.set_item("generations", p.generations)?;
-                    d.set_item("best", p.best)?;
-                    d.set_item("mean", p.mean)?;
-                    callback.call1(py, (d,)).map(|_| ())
-                }
-                None => Ok(()),
-            });
-            if let Err(e) = outcome {
-                stop.store(true, Ordering::SeqCst);
-                let mut slot = failure.lock().unwrap_or_else(|p| p.into_inner());
-                slot.get_or_insert(e);
-            }
+        bridge.report(|d| {
+            d.set_item("generation", p.generation)?;
+            d.set_item("generations", p.generations)?;
+            d.set_item("best", p.best)?;
+            d.set_item("mean", p.mean)?;
+            Ok(())
         })
     };
     let result = py.detach(|| {
@@ -164,11 +151,11 @@ pub fn train(
             &TrainOptions {
                 resume,
                 progress: &report,
-                stop: Some(&stop),
+                stop: Some(bridge.stop()),
             },
         )
     });
-    if let Some(e) = failure.lock().unwrap_or_else(|p| p.into_inner()).take() {
+    if let Some(e) = bridge.failure() {
         return Err(e);
     }
     let outcome = result.map_err(|e| match &e {
