@@ -2,7 +2,7 @@
 //! Flags become a [`GymConfig`] or test options; the library trains and plays.
 
 use crate::STOP;
-use crate::progress::progress_bar;
+use crate::progress::{finished_any, generation_done, progress_bar};
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use gnprl_gym::{
@@ -212,19 +212,8 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         let validation = p
             .validation
             .map_or(String::new(), |v| format!(" validation {v:.2}"));
-        match &bar {
-            Some(bar) => {
-                bar.set_position(u64::from(p.generation + 1));
-                bar.set_message(format!("best {:.2} mean {:.2}{validation}", p.best, p.mean));
-            }
-            None => eprintln!(
-                "generation {}/{} best {:.2} mean {:.2}{validation}",
-                p.generation + 1,
-                p.generations,
-                p.best,
-                p.mean
-            ),
-        }
+        let message = format!("best {:.2} mean {:.2}{validation}", p.best, p.mean);
+        generation_done(&bar, p.generation, p.generations, &message);
     };
     let started = Instant::now();
     let result = gnprl_gym::train(
@@ -236,20 +225,13 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
             stop: Some(&STOP),
         },
     );
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
-    let trained = match result {
-        Err(Error::Interrupted) => {
-            eprintln!(
-                "stopped: checkpoint saved in {}. Resume with: gnprl gym train --out {} --resume",
-                args.out.display(),
-                args.out.display()
-            );
-            return Err(Error::Interrupted.into());
-        }
-        other => other?,
-    };
+    let trained = finished_any(bar, result.map_err(anyhow::Error::from), || {
+        format!(
+            "stopped: checkpoint saved in {}. Resume with: gnprl gym train --out {} --resume",
+            args.out.display(),
+            args.out.display()
+        )
+    })?;
     let s = &trained.summary;
     println!(
         "{}: trained {} generations ({} episodes, {} steps) in {:.1} s: final best {:.2}, mean {:.2}{}; best program in {}",

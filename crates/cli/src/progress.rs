@@ -15,6 +15,23 @@ pub fn progress_bar(len: u64, template: &str) -> Option<ProgressBar> {
     Some(bar)
 }
 
+/// One run's progress after generation `generation` (0-based) of `generations`: the bar moved
+/// on with `message`, or without a terminal a line `generation G/N message`.
+pub fn generation_done(
+    bar: &Option<ProgressBar>,
+    generation: u32,
+    generations: u32,
+    message: &str,
+) {
+    match bar {
+        Some(bar) => {
+            bar.set_position(u64::from(generation + 1));
+            bar.set_message(message.to_string());
+        }
+        None => eprintln!("generation {}/{generations} {message}", generation + 1),
+    }
+}
+
 /// Progress of many runs: the bar, or (without a terminal, as in a Slurm log) a line per run and
 /// per twentieth of the generations.
 pub fn experiment_reporter(bar: Option<ProgressBar>) -> impl Fn(&Progress) + Sync {

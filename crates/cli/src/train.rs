@@ -2,7 +2,7 @@
 
 use crate::STOP;
 use crate::args::{Overrides, checked, layered};
-use crate::progress::{finished, progress_bar};
+use crate::progress::{finished, generation_done, progress_bar};
 use clap::Args;
 use gnprl::{ExperimentConfig, Subnodes, TrainOptions};
 use std::path::{Path, PathBuf};
@@ -54,18 +54,9 @@ pub fn command(args: TrainArgs) -> anyhow::Result<()> {
         u64::from(generations),
         "generation {pos}/{len} {msg} [{elapsed_precise}, ETA {eta}]",
     );
-    let progress = |p: &gnprl::TrainProgress| match &bar {
-        Some(bar) => {
-            bar.set_position(u64::from(p.generation + 1));
-            bar.set_message(format!("best {:.4} mean {:.4}", p.best, p.mean));
-        }
-        None => eprintln!(
-            "generation {}/{} best {:.4} mean {:.4}",
-            p.generation + 1,
-            p.generations,
-            p.best,
-            p.mean
-        ),
+    let progress = |p: &gnprl::TrainProgress| {
+        let message = format!("best {:.4} mean {:.4}", p.best, p.mean);
+        generation_done(&bar, p.generation, p.generations, &message);
     };
     let started = Instant::now();
     let result = gnprl::train(
