@@ -52,7 +52,7 @@ pub enum Error {
     #[error("{path}: {message}")]
     Checkpoint { path: PathBuf, message: String },
     #[error(
-        "{dir} holds a run with another configuration (its config.toml differs); use another --out, or --resume without changing the configuration"
+        "{dir} holds a run with another configuration (its config.toml differs): choose another output directory, or resume the run with its own configuration"
     )]
     OtherRun { dir: PathBuf },
     #[error(
