@@ -152,8 +152,13 @@ PARAMETERS: dict[str, dict[str, str]] = {
     "MountainCarEnv": {"force": "force", "gravity": "gravity"},
     "Continuous_MountainCarEnv": {"power": "power"},
     "AcrobotEnv": {
+        # Gymnasium's Acrobot dynamics read the first link's length and both links' centres of
+        # mass, masses and moment of inertia; the second link's length only draws it, so it is
+        # not a physical parameter here.
         "link_length_1": "LINK_LENGTH_1",
-        "link_length_2": "LINK_LENGTH_2",
+        "link_com_1": "LINK_COM_POS_1",
+        "link_com_2": "LINK_COM_POS_2",
+        "link_moi": "LINK_MOI",
         "link_mass_1": "LINK_MASS_1",
         "link_mass_2": "LINK_MASS_2",
     },

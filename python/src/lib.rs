@@ -13,6 +13,9 @@
 //! * [`gym`] — Gymnasium's environments: training on a native one (`gnprl_gym::train`, the
 //!   GIL released), a trained program as a policy ([`gym::GymPolicy`]), fault schedules.
 //!
+//! * [`stats`] — `gnprl-stats`' Mann-Whitney test, Holm's adjustment and A12 with its interval,
+//!   for studies written in Python (`gnprl.study`).
+//!
 //! * [`progress`] — [`progress::Bridge`], a training run's progress callback and Ctrl-C while
 //!   the GIL is released (both `train`s use it).
 //!
@@ -28,6 +31,7 @@ pub mod errors;
 pub mod gym;
 pub mod library;
 pub mod progress;
+pub mod stats;
 
 /// The module `gnprl._gnprl`.
 #[pymodule]
@@ -65,6 +69,11 @@ fn _gnprl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gym::gym_rollout, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_play, m)?)?;
     m.add_class::<gym::GymEvolution>()?;
+    m.add_class::<gym::GymNativeEnv>()?;
+    m.add_function(wrap_pyfunction!(stats::mann_whitney_greater, m)?)?;
+    m.add_function(wrap_pyfunction!(stats::holm, m)?)?;
+    m.add_function(wrap_pyfunction!(stats::a12, m)?)?;
+    m.add_function(wrap_pyfunction!(stats::a12_interval, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_native_layout, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_external_layout, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_external_config, m)?)?;

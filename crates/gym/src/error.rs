@@ -56,7 +56,7 @@ pub enum Error {
     )]
     OtherRun { dir: PathBuf },
     #[error(
-        "{dir} already holds a run (config.toml); pass --resume to continue it, or choose another --out"
+        "{dir} already holds a run (config.toml): resume it (--resume on the command line, resume=True in Python), or choose another output directory"
     )]
     Exists { dir: PathBuf },
     #[error(transparent)]

@@ -1,0 +1,382 @@
+"""The benchmark study: does GNP-RL adapt better than the tools a researcher would pick instead?
+
+SGNP and GNP-RL with 2, 3 and 4 subnodes (this library) against fracnetics, NEAT
+(neat-python) and CMA-ES on a linear policy (cma), on CartPole-v1, MountainCar-v0, Acrobot-v1
+and LunarLander-v3, with the same budget of training episodes per run, then each run's
+champion tested on unseen seeds through Gymnasium's own environments, under observation faults
+and under changed dynamics. ``python -m gnprl.study run`` trains and tests everything and
+writes the report; ``python -m gnprl.study report`` regenerates every table, figure and CSV
+from the committed runs (champions, curves, times) without training.
+
+What lives where:
+
+* :data:`METHODS`, :data:`SIZES` — the methods and the size of each environment's study.
+* :func:`train_all` — the training runs, in worker processes, each written as soon as it ends
+  (``runs/ENV/METHOD/seed-N.json``: the champion, its training curve, episodes, seconds), so an
+  interrupted study resumes where it stopped.
+* :func:`evaluate_all` — every champion's tests (:mod:`gnprl.study.evaluate`).
+* :mod:`gnprl.study.report` — the statistics, tables, figures and ``report.md``.
+* one module per method behind the interface of ``INTERFACE.md``: :mod:`.gnprl_method`,
+  :mod:`.fracnetics_peer`, :mod:`.neat_peer`, :mod:`.cma_peer`.
+
+Invariants: every number is deterministic for the runs' seeds whatever the number of workers
+(each run and each test depends on nothing but its own arguments: every random stream is
+seeded by the run or the episode, and a worker process reused by a later job carries nothing
+into it); the wall-clock seconds are measured, one core per run (``RAYON_NUM_THREADS=1`` in the
+workers), and are committed as inputs, never regenerated. A stored run must match the plan (its
+budget, its seed among the plan's runs) or the study refuses it. Files are written atomically.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import multiprocessing
+import os
+import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from typing import Any, Callable, Optional
+
+from .envs import training_env
+
+
+@dataclass(frozen=True)
+class Method:
+    key: str
+    label: str
+    module: str
+    options: tuple = ()
+    #: Also tested with Sarsa frozen (``learning=False``), as ``KEY-frozen``.
+    frozen_variant: bool = False
+
+
+METHODS = (
+    Method("sgnp", "SGNP", "gnprl_method", (("subnodes", 1),)),
+    Method("gnp-rl-2", "GNP-RL (2 subnodes)", "gnprl_method", (("subnodes", 2),), True),
+    Method("gnp-rl-3", "GNP-RL (3 subnodes)", "gnprl_method", (("subnodes", 3),), True),
+    Method("gnp-rl-4", "GNP-RL (4 subnodes)", "gnprl_method", (("subnodes", 4),), True),
+    Method("fracnetics", "fracnetics", "fracnetics_peer"),
+    Method("neat", "NEAT (neat-python)", "neat_peer"),
+    Method("cma-es", "CMA-ES (linear policy)", "cma_peer"),
+)
+METHOD_BY_KEY = {m.key: m for m in METHODS}
+#: The method the claims speak of as "GNP-RL": the library's default number of subnodes, fixed
+#: before the study ran.
+GNP_RL = "gnp-rl-2"
+
+
+@dataclass(frozen=True)
+class EnvPlan:
+    env: str
+    #: Training episodes per run, the same for every method.
+    budget: int
+    #: Gymnasium's solved return (None: no threshold).
+    solved: Optional[float]
+    test_episodes: int
+    #: Seeds per fault and per dynamics condition.
+    fault_episodes: int
+
+    def __post_init__(self) -> None:
+        from .envs import DYNAMICS
+
+        if self.env not in DYNAMICS:
+            raise ValueError(f"env: {self.env!r} has no dynamics conditions (gnprl.study.envs.DYNAMICS)")
+        if self.budget < 1:
+            raise ValueError(f"budget: {self.budget} is not a number of episodes >= 1")
+        if not 1 <= self.fault_episodes <= self.test_episodes:
+            raise ValueError(
+                f"fault_episodes: {self.fault_episodes} is not between 1 and test_episodes "
+                f"({self.test_episodes}): faults replay the first test seeds"
+            )
+
+
+@dataclass(frozen=True)
+class Size:
+    runs: int
+    envs: tuple
+
+
+SIZES = {
+    # Budgets: what a run of the slowest peer costs on 2 cores, so that the whole study (every
+    # method, 10 runs) trains and tests in about an hour. LunarLander's is small because its
+    # Box2D step costs about 115 µs in Python and it has no native copy: 4,000 episodes buy
+    # NEAT's example 5 generations.
+    "full": Size(
+        runs=10,
+        envs=(
+            EnvPlan("CartPole-v1", 20_000, 475.0, 100, 30),
+            EnvPlan("MountainCar-v0", 20_000, -110.0, 100, 30),
+            EnvPlan("Acrobot-v1", 10_000, -100.0, 100, 30),
+            EnvPlan("LunarLander-v3", 4_000, 200.0, 100, 10),
+        ),
+    ),
+    # What CI runs: every method, environment and test, a few episodes each; 800 episodes
+    # buy NEAT's example one generation (150 genomes x 5 episodes).
+    "tiny": Size(
+        runs=2,
+        envs=(
+            EnvPlan("CartPole-v1", 800, 475.0, 3, 2),
+            EnvPlan("MountainCar-v0", 800, -110.0, 3, 2),
+            EnvPlan("Acrobot-v1", 800, -100.0, 3, 2),
+            EnvPlan("LunarLander-v3", 800, 200.0, 3, 2),
+        ),
+    ),
+}
+
+
+class StudyError(RuntimeError):
+    """A run or a test of the study failed; the message names it."""
+
+
+#: The pip package each peer's adapter needs.
+PEER_PACKAGES = {"fracnetics_peer": "fracnetics", "neat_peer": "neat-python", "cma_peer": "cma"}
+
+
+def method_module(method: Method):
+    try:
+        return importlib.import_module(f"{__name__}.{method.module}")
+    except ImportError as e:
+        package = PEER_PACKAGES.get(method.module)
+        if package is None:
+            raise
+        raise StudyError(
+            f"{method.key}: the peer {package} is not installed here ({e}); "
+            "pip install -r python/requirements-study.txt"
+        ) from e
+
+
+def run_path(out: str, env: str, method: str, seed: int) -> str:
+    return os.path.join(out, "runs", env, method, f"seed-{seed}.json")
+
+
+def write_atomic(path: str, text: str) -> None:
+    """Writes ``text`` to ``path`` through a temporary file in the same directory."""
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=".tmp-")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _train_job(env: EnvPlan, method_key: str, seed: int, out: str) -> dict:
+    method = METHOD_BY_KEY[method_key]
+    module = method_module(method)
+    resets: list = []
+
+    def make_env():
+        # Every training episode's reset is timed, so that each point of a peer's curve gets
+        # the seconds by which its episodes had been played; counting them also checks the
+        # adapter's episode count. Only `reset` is replaced: a step costs what it did.
+        made = training_env(env.env)()
+        reset = made.reset
+
+        def timed_reset(*args: Any, **kwargs: Any) -> Any:
+            resets.append(time.perf_counter())
+            return reset(*args, **kwargs)
+
+        made.reset = timed_reset
+        return made
+
+    started = time.perf_counter()
+    result = module.train(env.env, make_env, env.budget, seed, env.solved, **dict(method.options))
+    ended = time.perf_counter()
+    seconds = ended - started
+    if resets:
+        # (GNP-RL on a native environment steps none of these, and times its own generations.)
+        if len(resets) != result["episodes"]:
+            raise RuntimeError(
+                f"{method_key} on {env.env}: {len(resets)} training episodes were played, "
+                f"{result['episodes']} counted"
+            )
+    if method.module != "gnprl_method":
+        for point in result["curve"]:
+            # The episodes of this point were over when the next one began (or training ended).
+            e = point["episodes"]
+            point["seconds"] = round((resets[e] if e < len(resets) else ended) - started, 3)
+    seconds_to_solve = next(
+        (p.get("seconds") for p in result["curve"] if p["episodes"] == result["solved_at"]), None
+    )
+    if result["episodes"] > env.budget:
+        raise RuntimeError(
+            f"{method_key} on {env.env}: {result['episodes']} episodes exceed the budget {env.budget}"
+        )
+    record = {
+        "env": env.env,
+        "method": method_key,
+        "seed": seed,
+        "budget": env.budget,
+        "episodes": result["episodes"],
+        "seconds": round(seconds, 3),
+        "solved_at": result["solved_at"],
+        "seconds_to_solve": seconds_to_solve,
+        "settings": result["settings"],
+        "settings_source": module.SETTINGS_SOURCE,
+        "curve": result["curve"],
+        "champion": result["champion"],
+    }
+    write_atomic(run_path(out, env.env, method_key, seed), json.dumps(record, separators=(",", ":")) + "\n")
+    return {k: record[k] for k in ("env", "method", "seed", "episodes", "seconds", "solved_at")} | {
+        "best": result["curve"][-1]["best"] if result["curve"] else None
+    }
+
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    # One core per run, so that the seconds compare methods; spawn, because forking a process
+    # whose Rayon pool already has threads can deadlock.
+    os.environ["RAYON_NUM_THREADS"] = "1"
+    os.environ["OMP_NUM_THREADS"] = "1"
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+
+
+def _cost(env: str) -> int:
+    # Longest jobs first, so that two workers finish together.
+    return {"LunarLander-v3": 0, "Acrobot-v1": 1, "MountainCar-v0": 2}.get(env, 3)
+
+
+def train_all(out: str, size: str = "full", workers: int = 2, methods: Optional[list] = None,
+              log: Callable[[str], Any] = print) -> None:
+    """Trains every run of ``size`` that ``out/runs`` does not already hold."""
+    plan = SIZES[size]
+    keys = methods or [m.key for m in METHODS]
+    read_runs(out, size)  # refuses stored runs of another plan before training more
+    jobs = [
+        (env, key, seed)
+        for env in sorted(plan.envs, key=lambda e: _cost(e.env))
+        for key in keys
+        for seed in range(1, plan.runs + 1)
+        if not os.path.exists(run_path(out, env.env, key, seed))
+    ]
+    if not jobs:
+        log("training: every run is done already")
+        return
+    log(f"training: {len(jobs)} runs on {workers} workers")
+    started = time.perf_counter()
+    with _pool(workers) as pool:
+        futures = {pool.submit(_train_job, env, key, seed, out): (env.env, key, seed) for env, key, seed in jobs}
+        for done, future in enumerate(as_completed(futures), 1):
+            env, key, seed = futures[future]
+            try:
+                r = future.result()
+            except Exception as e:
+                # Name the run, now rather than after the queue; the runs finished so far are on
+                # disk and are not trained again.
+                pool.shutdown(wait=False, cancel_futures=True)
+                raise StudyError(f"{env} {key} seed {seed}: {type(e).__name__}: {e}") from e
+            solved = "" if r["solved_at"] is None else f", solved at {r['solved_at']:,} episodes"
+            log(
+                f"[{done}/{len(jobs)}, {time.perf_counter() - started:.0f} s] {env} {key} seed {seed}: "
+                f"{r['seconds']:.1f} s, {r['episodes']:,} episodes, last best {r['best']}{solved}"
+            )
+
+
+def read_runs(out: str, size: Optional[str] = None) -> list:
+    """Every run record under ``out/runs``, in a fixed order; with ``size``, each checked
+    against that plan (its environment, method, seed and budget), a mismatch a ``StudyError``."""
+    records = []
+    root = os.path.join(out, "runs")
+    plan = None if size is None else {e.env: e for e in SIZES[size].envs}
+    runs = None if size is None else SIZES[size].runs
+    for env in sorted(os.listdir(root)) if os.path.isdir(root) else []:
+        if not os.path.isdir(os.path.join(root, env)):
+            continue
+        for method in sorted(os.listdir(os.path.join(root, env))):
+            directory = os.path.join(root, env, method)
+            if not os.path.isdir(directory):
+                continue
+            for name in sorted(os.listdir(directory), key=lambda n: (len(n), n)):
+                if not (name.startswith("seed-") and name.endswith(".json")):
+                    continue
+                path = os.path.join(directory, name)
+                try:
+                    with open(path, encoding="utf-8") as f:
+                        record = json.load(f)
+                except (OSError, ValueError) as e:
+                    raise StudyError(f"{path}: not a run record ({e})") from e
+                where = (record.get("env"), record.get("method"), f"seed-{record.get('seed')}.json")
+                if where != (env, method, name):
+                    raise StudyError(f"{path}: holds the run {where[0]} {where[1]} {where[2]}, not its path's")
+                if method not in METHOD_BY_KEY:
+                    raise StudyError(f"{path}: {method!r} is not a method of the study ({', '.join(METHOD_BY_KEY)})")
+                if plan is not None:
+                    if env not in plan:
+                        raise StudyError(f"{path}: {env} is not an environment of the {size} study")
+                    if record.get("budget") != plan[env].budget or not 1 <= record["seed"] <= runs:
+                        raise StudyError(
+                            f"{path}: a run of another plan (budget {record.get('budget')}, seed "
+                            f"{record['seed']}); the {size} study has {plan[env].budget} episodes "
+                            f"and seeds 1 to {runs}: use another --out"
+                        )
+                records.append(record)
+    return records
+
+
+def _chance_job(env: str, seeds: list) -> list:
+    from .evaluate import random_returns
+
+    return random_returns(env, seeds)
+
+
+def _evaluate_job(env: EnvPlan, method_key: str, seed: int, out: str, learning: bool, chance: list) -> list:
+    from .evaluate import evaluate
+
+    with open(run_path(out, env.env, method_key, seed), encoding="utf-8") as f:
+        record = json.load(f)
+    module = method_module(METHOD_BY_KEY[method_key])
+    if METHOD_BY_KEY[method_key].module == "gnprl_method":
+        make = lambda: module.player(record["champion"], env.env, learning=learning)  # noqa: E731
+    else:
+        make = lambda: module.player(record["champion"], env.env)  # noqa: E731
+    rows = evaluate(
+        make,
+        env.env,
+        test_episodes=env.test_episodes,
+        fault_episodes=env.fault_episodes,
+        solved=env.solved,
+        chance=chance,
+    )
+    label = method_key if learning else f"{method_key}-frozen"
+    return [{"env": env.env, "method": label, "seed": seed} | row for row in rows]
+
+
+def evaluate_all(out: str, size: str = "full", workers: int = 2, log: Callable[[str], Any] = print) -> tuple:
+    """Every champion's test rows and each environment's chance returns, in a fixed order."""
+    from .evaluate import TEST_SEED
+
+    plan = SIZES[size]
+    records = read_runs(out, size)
+    envs = {e.env: e for e in plan.envs}
+    started = time.perf_counter()
+    with _pool(workers) as pool:
+        chance_futures = {
+            e.env: pool.submit(_chance_job, e.env, [TEST_SEED + i for i in range(e.fault_episodes)])
+            for e in plan.envs
+        }
+        chance = {env: f.result() for env, f in chance_futures.items()}
+        jobs = []
+        for r in sorted(records, key=lambda r: (_cost(r["env"]), r["env"], r["method"], r["seed"])):
+            if r["env"] not in envs:
+                continue
+            method = METHOD_BY_KEY[r["method"]]
+            for learning in (True, False) if method.frozen_variant else (True,):
+                jobs.append((envs[r["env"]], r["method"], r["seed"], learning))
+        futures = [pool.submit(_evaluate_job, e, k, s, out, lr, chance[e.env]) for e, k, s, lr in jobs]
+        results = []
+        for i, future in enumerate(futures, 1):
+            try:
+                results.append(future.result())
+            except Exception as e:
+                pool.shutdown(wait=False, cancel_futures=True)
+                env, key, seed, learning = jobs[i - 1]
+                frozen = "" if learning else " (Sarsa frozen)"
+                raise StudyError(f"testing {env.env} {key} seed {seed}{frozen}: {type(e).__name__}: {e}") from e
+            if i % 10 == 0 or i == len(futures):
+                log(f"testing: {i}/{len(futures)} champions, {time.perf_counter() - started:.0f} s")
+    rows = [row for block in results for row in block]
+    return rows, chance

@@ -1,0 +1,571 @@
+"""fracnetics peer for the benchmark study: fracnetics 4.0.0 (GNP with variable-size networks)
+on Gymnasium environments with a discrete action space, behind INTERFACE.md.
+
+What lives here:
+
+* :data:`SETTINGS_SOURCE` and :data:`_EXAMPLES` — the settings of fracnetics' own Gymnasium
+  examples, one recipe per environment (CartPole-v1, MountainCar-v0, LunarLander-v3). An
+  environment without an example (Acrobot-v1) gets the CartPole recipe (the library's tutorial)
+  with the environment-dependent values derived from its spaces the way the examples derive
+  them: one judgment function per observation feature, one processing function per action,
+  node boundaries = the observation space's bounds, ``maxSteps`` = the episode limit.
+* :func:`train` — the examples' generation loop (``Population.gymnasium`` → tournament
+  selection → add/delete nodes → crossover → mutations), in this process.
+* :func:`player` — the champion, rebuilt from JSON, acting step by step through
+  ``Network.act`` on any Gymnasium env (wrapped ones included).
+
+Invariants:
+
+* Every random choice of the evolution comes from the population's ``std::mt19937_64`` seeded
+  with ``seed``; episode seeds from ``numpy.random.default_rng(seed)``, all in
+  ``[0, 1_000_000)``. No threads, no processes: same seed, same result, bit for bit.
+* Every individual runs one episode per seed of its generation (the examples give all
+  individuals the same seeds), so a generation costs ``individuals × seeds`` episodes. A
+  generation runs only if it fits in ``budget``; when a full one does not, the last generation
+  is shrunk to the individuals whose episodes fit (elites first), and training ends there.
+* The champion is the best individual of the last evaluated generation (the examples validate
+  the elite of the last generation), serialised right after its evaluation, before any variation
+  operator can touch it (``callAddDelNodes`` is not elite-protected in the examples).
+* The champion is plain JSON: the complete ``Network.__getstate__`` (every node field fracnetics
+  pickles), so ``player`` rebuilds the very network through ``__setstate__`` — no pickle bytes.
+* ``Player.play`` is the loop of fracnetics' own episode runner (``runEpisode`` in
+  ``GymnasiumWrapper.hpp``): ``env.reset(seed=seed)``, ``initPathTraversal``, then
+  ``act`` / ``env.step`` until terminated, truncated or ``maxSteps`` steps — so it takes the
+  same actions as ``Population.gymnasium`` on a population holding only the champion. The one
+  difference: the return is summed in Python floats, where fracnetics accumulates float32
+  (identical for integer rewards such as CartPole's, MountainCar's and Acrobot's).
+"""
+
+from __future__ import annotations
+
+import math
+from importlib.metadata import version as _package_version
+from typing import Any, Callable, Optional
+
+import fracnetics as fn
+import gymnasium as gym
+import numpy as np
+
+_REPO = "https://github.com/FabianKoehnke/fracnetics"
+# The GitHub snapshot read for the LunarLander example (not shipped in the 4.0.0 sdist).
+_COMMIT = "1d3eee34a6eebef3f713d4606db868396fe1a0ec"
+
+SETTINGS_SOURCE = (
+    "fracnetics' own Gymnasium examples. CartPole-v1: examples/example_CartPole.ipynb and "
+    "MountainCar-v0: examples/mountainCar.ipynb, both as shipped in the fracnetics 4.0.0 sdist "
+    "on PyPI (fracnetics-4.0.0.tar.gz, already in the 4.0.0 API: gymnasium(seeds=[...])), "
+    f"same values as {_REPO}/blob/{_COMMIT}/examples/example_CartPole.ipynb and "
+    f"{_REPO}/blob/{_COMMIT}/examples/mountainCar.ipynb. LunarLander-v3: "
+    f"{_REPO}/blob/{_COMMIT}/examples/lunarlander.ipynb (GitHub main only; its "
+    "gymnasiumMultiSeed(..., worstFitness=-500, seeds) call mapped to 4.0.0's "
+    "gymnasium(seeds=...), which has no worstFitness). Acrobot-v1 has no example: the CartPole "
+    "recipe, with jnf/pnf/boundaries/maxSteps derived from the env's spaces as the examples do."
+)
+
+_CARTPOLE_URL = f"{_REPO}/blob/{_COMMIT}/examples/example_CartPole.ipynb"
+_MOUNTAINCAR_URL = f"{_REPO}/blob/{_COMMIT}/examples/mountainCar.ipynb"
+_LUNARLANDER_URL = f"{_REPO}/blob/{_COMMIT}/examples/lunarlander.ipynb"
+
+# Highest episode seed (exclusive); test seeds start here (INTERFACE.md).
+_SEED_END = 1_000_000
+
+# Where every recipe departs from its example, and why (recorded in the returned settings).
+_COMMON_DEVIATIONS = [
+    "episode seeds from numpy.random.default_rng(seed) in [0, 1_000_000) instead of the "
+    "example's seed+g / random.randint(1, 10_000) (INTERFACE.md; keeps runs of different seeds "
+    "on different episodes)",
+    "Population seed = the run's seed (the example fixes one seed)",
+    "as many generations as the budget allows instead of the example's fixed count",
+]
+
+# One recipe per example. Keys mirror the fracnetics calls they feed; "ops" are the variation
+# operators in the example's order (4.0.0's order check wants crossover before mutations).
+# "anchor_seeds"/"fresh_seeds": seeds drawn once for the whole run / anew every generation;
+# "first_generation_fresh": whether generation 0 also gets the fresh seeds.
+_EXAMPLES: dict[str, dict[str, Any]] = {
+    "CartPole-v1": {
+        "example": "examples/example_CartPole.ipynb (fracnetics 4.0.0 sdist); " + _CARTPOLE_URL,
+        "population": {"ni": 1000, "jn": 1, "jnf": 4, "pn": 2, "pnf": 2,
+                       "fractalJudgment": False, "nFeatureValues": [0, 0, 0, 0]},
+        # The example's own values: the bounded features from the observation space (angle
+        # rounded to 0.418), the unbounded velocities hand-picked as ±5 and ±10.
+        "minFeatures": [-4.8, -5.0, -0.418, -10.0],
+        "maxFeatures": [4.8, 5.0, 0.418, 10.0],
+        "episode": {"dMax": 10, "maxSteps": 500, "maxConsecutiveP": 10},
+        # seeds=[seed+g]: one new seed per generation, shared by all individuals.
+        "anchor_seeds": 0, "fresh_seeds": 1, "first_generation_fresh": True,
+        "selection": {"N": 5, "E": 1},
+        "addDel": {"junk": 1.0, "noElite": False},
+        "ops": [
+            ("crossover", {"probability": 0.05, "type": "uniform"}),
+            ("callEdgeMutation", {"probInnerNodes": 0.05, "probStartNode": 0.05}),
+        ],
+        "example_generations": 75,
+        "deviations": [
+            "operator order of the 4.0.0 sdist notebook (crossover, then edge mutation); the "
+            "GitHub notebook mutates first, which 4.0.0's order check rejects",
+        ],
+    },
+    "MountainCar-v0": {
+        "example": "examples/mountainCar.ipynb (fracnetics 4.0.0 sdist); " + _MOUNTAINCAR_URL,
+        "population": {"ni": 1000, "jn": 2, "jnf": 2, "pn": 3, "pnf": 3,
+                       "fractalJudgment": False, "nFeatureValues": [0, 0]},
+        "minFeatures": [-1.2, -0.07],
+        "maxFeatures": [0.6, 0.07],
+        "episode": {"dMax": 20, "maxSteps": 1000, "maxConsecutiveP": 10},
+        "anchor_seeds": 0, "fresh_seeds": 1, "first_generation_fresh": True,
+        "selection": {"N": 4, "E": 1},
+        "addDel": {"junk": 0.5, "noElite": False},
+        "ops": [
+            ("crossover", {"probability": 0.1, "type": "uniform"}),
+            ("callEdgeMutation", {"probInnerNodes": 0.05, "probStartNode": 0.01}),
+            ("callBoundaryMutationUniform", {"probability": 0.05}),
+        ],
+        "example_generations": 100,
+        "deviations": [
+            "the example validates with dMax=10 and maxSteps=1500; the champion plays with its "
+            "training values (dMax=20, maxSteps=1000 >= the env's 200-step limit)",
+        ],
+    },
+    "LunarLander-v3": {
+        "example": "examples/lunarlander.ipynb (GitHub main " + _COMMIT[:7] + "); "
+                   + _LUNARLANDER_URL,
+        # The two leg contacts are categorical (2 values), as in the example.
+        "population": {"ni": 50, "jn": 1, "jnf": 8, "pn": 2, "pnf": 4,
+                       "fractalJudgment": False, "nFeatureValues": [0, 0, 0, 0, 0, 0, 2, 2]},
+        "minFeatures": [-2.5, -2.5, -10.0, -10.0, -6.2831855, -10.0, 0.0, 0.0],
+        "maxFeatures": [2.5, 2.5, 10.0, 10.0, 6.2831855, 10.0, 1.0, 1.0],
+        "episode": {"dMax": 50, "maxSteps": 1000, "maxConsecutiveP": 10},
+        # The example: 5 fixed seeds, plus 1 new seed every generation after the first.
+        "anchor_seeds": 5, "fresh_seeds": 1, "first_generation_fresh": False,
+        "selection": {"N": 2, "E": 2},
+        "addDel": {"junk": 0.5, "noElite": True},
+        "ops": [
+            ("crossover", {"probability": 0.2, "type": "randomWidth", "traversalNeighbor": True,
+                           "lowerBoundTraversalCounter": 0.99,
+                           "upperBoundTraversalCounter": 1.01}),
+            ("callEdgeMutation", {"probInnerNodes": 0.1, "probStartNode": 0.1,
+                                  "justUsedNodes": True, "k": 3}),
+            ("callBoundaryMutationNormal", {"probability": 0.04, "sigma": 0.05,
+                                            "justUsedNodes": True}),
+            ("callBoundaryMutationUniform", {"probability": 0.04, "justUsedNodes": True}),
+        ],
+        "example_generations": 2000,
+        "deviations": [
+            "worstFitness=-500 dropped: 4.0.0's gymnasium() has none; an invalid network (dMax "
+            "exceeded) or one past maxConsecutiveP plays fallbackAction 0 instead of ending the "
+            "episode with -500",
+            "gymnasiumMultiSeed(seeds) -> gymnasium(seeds=...), the same mean over seeds",
+            "plotting, landing-rate printing and video rendering of the notebook left out",
+        ],
+    },
+}
+
+# Used for environments without an example of their own.
+_DEFAULT_EXAMPLE = "CartPole-v1"
+
+# Defaults of Population.gymnasium()/Network.act(), written out so the player uses the same.
+_FALLBACK_ACTION = 0
+_HOLD_ACTION = -1
+
+_CHAMPION_FORMAT = "fracnetics-network/1"
+
+
+def _spaces(env: Any, field: str) -> tuple[np.ndarray, np.ndarray, int]:
+    """The 1-D Box bounds and Discrete size of ``env``'s spaces, or a ValueError."""
+    obs_space, act_space = env.observation_space, env.action_space
+    if not isinstance(obs_space, gym.spaces.Box) or len(obs_space.shape) != 1:
+        raise ValueError(f"{field}: fracnetics needs a 1-D Box observation space, "
+                         f"not {obs_space!r}")
+    if not isinstance(act_space, gym.spaces.Discrete) or int(act_space.start) != 0:
+        # Processing nodes emit their function index 0..pnf-1 as the action.
+        raise ValueError(f"{field}: fracnetics needs a Discrete(n) action space starting at 0, "
+                         f"not {act_space!r}")
+    return (np.asarray(obs_space.low, dtype=np.float64),
+            np.asarray(obs_space.high, dtype=np.float64), int(act_space.n))
+
+
+def _max_episode_steps(env_id: str, env: Any) -> int:
+    spec = getattr(env, "spec", None)
+    steps = getattr(spec, "max_episode_steps", None)
+    if steps is None:
+        steps = gym.spec(env_id).max_episode_steps
+    if steps is None:
+        raise ValueError(f"env_id: {env_id!r} has no max_episode_steps to derive maxSteps from")
+    return int(steps)
+
+
+def _recipe(env_id: str, env: Any) -> dict[str, Any]:
+    """The example's settings for ``env_id``, checked against (or derived from) ``env``."""
+    low, high, n_actions = _spaces(env, "make_env()")
+    if env_id in _EXAMPLES:
+        recipe = {k: (v.copy() if isinstance(v, (dict, list)) else v)
+                  for k, v in _EXAMPLES[env_id].items()}
+        recipe["population"] = dict(recipe["population"])
+        pop = recipe["population"]
+        if low.shape[0] != pop["jnf"] or n_actions != pop["pnf"]:
+            raise ValueError(
+                f"make_env(): {env_id}'s example expects {pop['jnf']} observation features and "
+                f"{pop['pnf']} actions, the environment has {low.shape[0]} and {n_actions}")
+        recipe["derived_from"] = env_id
+        return recipe
+    base = _EXAMPLES[_DEFAULT_EXAMPLE]
+    bad = [i for i in range(low.shape[0]) if not (math.isfinite(low[i]) and math.isfinite(high[i]))]
+    if bad:
+        # Only the CartPole example says what to do with unbounded features, and only for its own.
+        raise ValueError(f"env_id: {env_id!r} has unbounded observation features {bad}; no "
+                         "fracnetics example gives boundaries for them")
+    jnf = int(low.shape[0])
+    recipe = {k: (v.copy() if isinstance(v, (dict, list)) else v) for k, v in base.items()}
+    recipe["example"] = ("no example for this environment: the CartPole recipe, " + base["example"])
+    recipe["population"] = {**base["population"], "jnf": jnf, "pnf": n_actions,
+                            "nFeatureValues": [0] * jnf}
+    # Like MountainCar's and LunarLander's examples: the observation space's own bounds.
+    recipe["minFeatures"] = [float(np.float32(v)) for v in low]
+    recipe["maxFeatures"] = [float(np.float32(v)) for v in high]
+    # Like CartPole's maxSteps=500: the environment's episode limit.
+    recipe["episode"] = {**base["episode"], "maxSteps": _max_episode_steps(env_id, env)}
+    recipe["derived_from"] = _DEFAULT_EXAMPLE
+    recipe["deviations"] = list(base["deviations"]) + [
+        "no fracnetics example for this environment: jnf = observation features, pnf = actions, "
+        "boundaries = the observation space's bounds, maxSteps = the episode limit; everything "
+        "else as in the CartPole example",
+    ]
+    return recipe
+
+
+def _check_train_args(env_id: Any, make_env: Any, budget: Any, seed: Any, solved: Any) -> None:
+    if not isinstance(env_id, str) or not env_id:
+        raise ValueError(f"env_id: must be a non-empty string, not {env_id!r}")
+    if not callable(make_env):
+        raise ValueError(f"make_env: must be callable, not {make_env!r}")
+    if isinstance(budget, bool) or not isinstance(budget, (int, np.integer)) or budget < 1:
+        raise ValueError(f"budget: must be a positive integer, not {budget!r}")
+    # The population seed is a C++ int; numpy's generator wants it non-negative.
+    if (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))
+            or not 0 <= seed <= 2**31 - 1):
+        raise ValueError(f"seed: must be an integer in [0, 2**31 - 1], not {seed!r}")
+    if solved is not None and (isinstance(solved, bool) or not isinstance(solved, (int, float))
+                               or not math.isfinite(solved)):
+        raise ValueError(f"solved: must be a finite number or None, not {solved!r}")
+
+
+# --- champion <-> JSON -------------------------------------------------------------------------
+# Network.__getstate__ is (jn, jnf, pn, pnf, fractalJudgment, innerNodes, startNode, fitness,
+# decisions, caseScores, objectives); Node.__getstate__ the 13 fields below. JSON keeps every one
+# of them, so __setstate__ gets back exactly the tuple pickle would have carried.
+_NODE_FIELDS = ("id", "type", "f", "edges", "boundaries", "productionRuleParameter", "k_d",
+                "used", "gamma", "alpha", "edgeExperience", "everUsed", "unusedSince")
+
+
+def _node_to_json(node: Any) -> dict:
+    state = node.__getstate__()
+    if len(state) != len(_NODE_FIELDS):
+        raise RuntimeError(f"fracnetics Node state has {len(state)} fields, expected "
+                           f"{len(_NODE_FIELDS)}: another fracnetics version?")
+    out = dict(zip(_NODE_FIELDS, state))
+    out["id"], out["f"], out["unusedSince"] = int(out["id"]), int(out["f"]), int(out["unusedSince"])
+    out["type"] = str(out["type"])
+    out["edges"] = [int(e) for e in out["edges"]]
+    out["boundaries"] = [float(b) for b in out["boundaries"]]
+    out["productionRuleParameter"] = [float(p) for p in out["productionRuleParameter"]]
+    out["k_d"] = [int(v) for v in out["k_d"]]
+    out["used"], out["everUsed"] = bool(out["used"]), bool(out["everUsed"])
+    out["gamma"], out["alpha"] = float(out["gamma"]), float(out["alpha"])
+    out["edgeExperience"] = [[float(x) for x in e.__getstate__()[:4]] + [int(e.__getstate__()[4])]
+                             for e in out["edgeExperience"]]
+    return out
+
+
+def _network_to_json(net: Any) -> dict:
+    (jn, jnf, pn, pnf, fractal, inner, start, fitness, decisions, case_scores,
+     objectives) = net.__getstate__()
+    return {
+        "jn": int(jn), "jnf": int(jnf), "pn": int(pn), "pnf": int(pnf),
+        "fractalJudgment": bool(fractal),
+        "innerNodes": [_node_to_json(n) for n in inner],
+        "startNode": _node_to_json(start),
+        "fitness": float(fitness),
+        "decisions": [int(d) for d in decisions],
+        "caseScores": [float(s) for s in case_scores],
+        "objectives": [float(o) for o in objectives],
+    }
+
+
+def _field(obj: Any, key: str, kind: Any, where: str) -> Any:
+    if not isinstance(obj, dict) or key not in obj:
+        raise ValueError(f"{where}.{key}: missing")
+    value = obj[key]
+    if kind is int and (isinstance(value, bool) or not isinstance(value, int)):
+        raise ValueError(f"{where}.{key}: must be an integer, not {value!r}")
+    if kind is float and (isinstance(value, bool) or not isinstance(value, (int, float))):
+        raise ValueError(f"{where}.{key}: must be a number, not {value!r}")
+    if kind in (list, str, bool, dict) and not isinstance(value, kind):
+        raise ValueError(f"{where}.{key}: must be a {kind.__name__}, not {value!r}")
+    return value
+
+
+def _numbers(values: list, kind: type, where: str) -> None:
+    """Every element an int (``kind`` int) or a number (``kind`` float), bools excluded."""
+    allowed = (int,) if kind is int else (int, float)
+    for i, v in enumerate(values):
+        if isinstance(v, bool) or not isinstance(v, allowed):
+            raise ValueError(f"{where}[{i}]: must be {'an integer' if kind is int else 'a number'},"
+                             f" not {v!r}")
+
+
+def _node_from_json(data: Any, where: str) -> Any:
+    for key in _NODE_FIELDS:
+        _field(data, key, {"id": int, "type": str, "f": int, "edges": list, "boundaries": list,
+                           "productionRuleParameter": list, "k_d": list, "used": bool,
+                           "gamma": float, "alpha": float, "edgeExperience": list,
+                           "everUsed": bool, "unusedSince": int}[key], where)
+    _numbers(data["edges"], int, f"{where}.edges")
+    _numbers(data["boundaries"], float, f"{where}.boundaries")
+    _numbers(data["productionRuleParameter"], float, f"{where}.productionRuleParameter")
+    _numbers(data["k_d"], int, f"{where}.k_d")
+    if len(data["k_d"]) != 2:
+        raise ValueError(f"{where}.k_d: must be two integers, not {data['k_d']!r}")
+    experience = []
+    for i, e in enumerate(data["edgeExperience"]):
+        if not isinstance(e, list) or len(e) != 5:
+            raise ValueError(f"{where}.edgeExperience[{i}]: must be a list of 5 numbers, not {e!r}")
+        _numbers(e[:4], float, f"{where}.edgeExperience[{i}]")
+        _numbers(e[4:], int, f"{where}.edgeExperience[{i}][4:]")
+        exp = fn.EdgeExperience()
+        exp.__setstate__((float(e[0]), float(e[1]), float(e[2]), float(e[3]), int(e[4])))
+        experience.append(exp)
+    node = fn.Node.__new__(fn.Node)
+    node.__setstate__((data["id"], data["type"], data["f"], [int(e) for e in data["edges"]],
+                       [float(b) for b in data["boundaries"]],
+                       [float(p) for p in data["productionRuleParameter"]],
+                       (int(data["k_d"][0]), int(data["k_d"][1])), data["used"],
+                       float(data["gamma"]), float(data["alpha"]), experience,
+                       data["everUsed"], data["unusedSince"]))
+    return node
+
+
+def _check_graph(net: dict, where: str) -> None:
+    """Edges and functions in range: a bad index would be undefined behaviour in C++."""
+    nodes = net["innerNodes"]
+    n = len(nodes)
+    if n == 0:
+        raise ValueError(f"{where}.innerNodes: must not be empty")
+    start = net["startNode"]["edges"]
+    if len(start) != 1 or not 0 <= start[0] < n:
+        raise ValueError(f"{where}.startNode.edges: must be one node index < {n}, not {start!r}")
+    for i, node in enumerate(nodes):
+        w = f"{where}.innerNodes[{i}]"
+        if node["id"] != i:
+            raise ValueError(f"{w}.id: must be {i}, not {node['id']!r}")
+        edges = node["edges"]
+        if not edges or any(isinstance(e, bool) or not isinstance(e, int) or not 0 <= e < n
+                            for e in edges):
+            raise ValueError(f"{w}.edges: must be node indices < {n}, not {edges!r}")
+        if node["type"] == "P":
+            if len(edges) != 1 or not 0 <= node["f"] < net["pnf"]:
+                raise ValueError(f"{w}: a processing node needs one edge and f < pnf="
+                                 f"{net['pnf']}, not edges={edges!r}, f={node['f']!r}")
+        elif node["type"] in ("J", "JE"):
+            if not 0 <= node["f"] < net["jnf"]:
+                raise ValueError(f"{w}.f: must be < jnf={net['jnf']}, not {node['f']!r}")
+            if len(node["boundaries"]) != len(edges) + 1:
+                raise ValueError(f"{w}.boundaries: a judgment node with {len(edges)} edges needs "
+                                 f"{len(edges) + 1} boundaries, not {len(node['boundaries'])}")
+        else:
+            raise ValueError(f"{w}.type: must be 'P', 'J' or 'JE', not {node['type']!r}")
+
+
+def _network_from_json(data: Any, where: str = "champion.network") -> Any:
+    for key, kind in (("jn", int), ("jnf", int), ("pn", int), ("pnf", int),
+                      ("fractalJudgment", bool), ("innerNodes", list), ("startNode", dict),
+                      ("fitness", float), ("decisions", list), ("caseScores", list),
+                      ("objectives", list)):
+        _field(data, key, kind, where)
+    _numbers(data["decisions"], int, f"{where}.decisions")
+    _numbers(data["caseScores"], float, f"{where}.caseScores")
+    _numbers(data["objectives"], float, f"{where}.objectives")
+    inner = [_node_from_json(n, f"{where}.innerNodes[{i}]")
+             for i, n in enumerate(data["innerNodes"])]
+    start = _node_from_json(data["startNode"], f"{where}.startNode")
+    # After the field checks above, so that the graph check can trust the types.
+    _check_graph(data, where)
+    net = fn.Network.__new__(fn.Network)
+    net.__setstate__((data["jn"], data["jnf"], data["pn"], data["pnf"], data["fractalJudgment"],
+                      inner, start, float(data["fitness"]), [int(d) for d in data["decisions"]],
+                      [float(s) for s in data["caseScores"]],
+                      [float(o) for o in data["objectives"]]))
+    return net
+
+
+# --- training -----------------------------------------------------------------------------------
+
+def _draw_seeds(rng: np.random.Generator, n: int) -> list[int]:
+    return [int(s) for s in rng.integers(0, _SEED_END, size=n)]
+
+
+def train(env_id: str, make_env: Callable[[], Any], budget: int, seed: int,
+          solved: Optional[float]) -> dict:
+    """Evolves a fracnetics population on ``make_env()`` with the example's settings for
+    ``env_id`` until the next generation no longer fits in ``budget`` episodes."""
+    _check_train_args(env_id, make_env, budget, seed, solved)
+    budget, seed = int(budget), int(seed)
+    env = make_env()
+    recipe = _recipe(env_id, env)
+    pop_args, episode = recipe["population"], recipe["episode"]
+    per_individual_first = recipe["anchor_seeds"] + (
+        recipe["fresh_seeds"] if recipe["first_generation_fresh"] else 0)
+    if budget < per_individual_first:
+        raise ValueError(f"budget: {budget} is less than one individual's "
+                         f"{per_individual_first} episodes of the first generation")
+
+    rng = np.random.default_rng(seed)
+    pop = fn.Population(seed=seed, **pop_args)
+    min_f, max_f = list(recipe["minFeatures"]), list(recipe["maxFeatures"])
+    pop.setAllNodeBoundaries(min_f, max_f)
+    anchors = _draw_seeds(rng, recipe["anchor_seeds"])
+
+    episodes, generation = 0, 0
+    curve: list[dict] = []
+    champion_net: Optional[dict] = None
+    solved_at: Optional[int] = None
+    shrunk_to: Optional[int] = None
+    elites: list[int] = []
+    while True:
+        fresh = recipe["fresh_seeds"] if (generation > 0 or recipe["first_generation_fresh"]) else 0
+        seeds = anchors + _draw_seeds(rng, fresh)
+        n = len(pop.individuals)
+        fits = (budget - episodes) // len(seeds)
+        if fits < 1:
+            break
+        last = fits < n
+        if last:
+            # Shrink the last generation to what the budget allows, elites (unchanged since
+            # their last evaluation) first, then the others in the population's order.
+            order = elites + [i for i in range(n) if i not in elites]
+            individuals = pop.individuals
+            pop.individuals = [individuals[i] for i in order[:fits]]
+            shrunk_to = fits
+        pop.gymnasium(env, seeds=seeds, dMax=episode["dMax"], maxSteps=episode["maxSteps"],
+                      maxConsecutiveP=episode["maxConsecutiveP"],
+                      fallbackAction=_FALLBACK_ACTION, holdAction=_HOLD_ACTION)
+        evaluated = len(pop.individuals)
+        episodes += evaluated * len(seeds)
+        # fitness = mean return over this generation's seeds, float32 in fracnetics.
+        returns = [float(ind.fitness) for ind in pop.individuals]
+        best_index = int(np.argmax(returns))  # the first maximum, as fracnetics' setElite()
+        best = returns[best_index]
+        # Serialised now: selection copies it, but add/delete nodes may still change it.
+        champion_net = _network_to_json(pop.individuals[best_index])
+        curve.append({"generation": generation, "episodes": episodes, "best": best,
+                      "mean": float(np.mean(returns))})
+        if solved is not None and solved_at is None and best >= solved:
+            solved_at = episodes
+        if last or budget - episodes < len(anchors) + recipe["fresh_seeds"]:
+            break
+        pop.tournamentSelection(**recipe["selection"])
+        elites = [int(i) for i in pop.indicesElite]
+        pop.callAddDelNodes(min_f, max_f, recipe["addDel"]["junk"], recipe["addDel"]["noElite"])
+        for name, kwargs in recipe["ops"]:
+            getattr(pop, name)(**kwargs)
+        generation += 1
+    close = getattr(env, "close", None)
+    if close is not None:
+        close()
+
+    assert champion_net is not None  # the first generation always fits (checked above)
+    act = {"dMax": episode["dMax"], "maxConsecutiveP": episode["maxConsecutiveP"],
+           "fallbackAction": _FALLBACK_ACTION, "holdAction": _HOLD_ACTION,
+           "maxSteps": episode["maxSteps"]}
+    champion = {"format": _CHAMPION_FORMAT, "env_id": env_id,
+                "fracnetics_version": _package_version("fracnetics"),
+                "training_return": curve[-1]["best"], "act": act, "network": champion_net}
+    settings = {
+        "fracnetics_version": _package_version("fracnetics"),
+        "example": recipe["example"],
+        "derived_from": recipe["derived_from"],
+        "Population": {"seed": seed, **pop_args, "useExperience": False},
+        "setAllNodeBoundaries": {"minF": min_f, "maxF": max_f},
+        "gymnasium": {**episode, "fallbackAction": _FALLBACK_ACTION, "holdAction": _HOLD_ACTION},
+        "tournamentSelection": dict(recipe["selection"]),
+        "callAddDelNodes": dict(recipe["addDel"]),
+        "operators_in_order": [{"call": name, **kwargs} for name, kwargs in recipe["ops"]],
+        "seeds": {"anchor_seeds": recipe["anchor_seeds"], "fresh_seeds_per_generation":
+                  recipe["fresh_seeds"], "first_generation_fresh": recipe["first_generation_fresh"],
+                  "source": "numpy.random.default_rng(seed).integers(0, 1_000_000); all "
+                            "individuals of a generation share its seeds, as in the example",
+                  "anchors": anchors},
+        "episodes_per_individual_and_generation": len(anchors) + recipe["fresh_seeds"],
+        "example_generations": recipe["example_generations"],
+        "deviations_from_example": _COMMON_DEVIATIONS + list(recipe["deviations"]),
+        "generations": len(curve),
+        "last_generation_shrunk_to": shrunk_to,
+        "champion": "best training fitness of the last evaluated generation (first maximum), "
+                    "taken before variation",
+    }
+    return {"champion": champion, "curve": curve, "episodes": episodes,
+            "solved_at": solved_at, "settings": settings}
+
+
+# --- playing ------------------------------------------------------------------------------------
+
+class Player:
+    """A champion acting through ``Network.act`` (fracnetics' per-step decision API)."""
+
+    def __init__(self, champion: dict, env_id: str) -> None:
+        if not isinstance(champion, dict):
+            raise ValueError(f"champion: must be a dict, not {type(champion).__name__}")
+        fmt = champion.get("format")
+        if fmt != _CHAMPION_FORMAT:
+            raise ValueError(f"champion.format: must be {_CHAMPION_FORMAT!r}, not {fmt!r}")
+        if champion.get("env_id") != env_id:
+            raise ValueError(f"env_id: {env_id!r} is not the champion's "
+                             f"{champion.get('env_id')!r}")
+        act = _field(champion, "act", dict, "champion")
+        self._dmax = _field(act, "dMax", int, "champion.act")
+        self._max_p = _field(act, "maxConsecutiveP", int, "champion.act")
+        self._fallback = _field(act, "fallbackAction", int, "champion.act")
+        self._hold = _field(act, "holdAction", int, "champion.act")
+        self._max_steps = _field(act, "maxSteps", int, "champion.act")
+        for key, value in (("dMax", self._dmax), ("maxSteps", self._max_steps)):
+            if value < 1:
+                raise ValueError(f"champion.act.{key}: must be positive, not {value!r}")
+        self._net = _network_from_json(_field(champion, "network", dict, "champion"))
+        self._jnf = self._net.jnf
+
+    def play(self, env: Any, seed: int) -> float:
+        """One episode on ``env`` from ``env.reset(seed=seed)``; the undiscounted return."""
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+            raise ValueError(f"seed: must be an integer, not {seed!r}")
+        net = self._net
+        obs, _ = env.reset(seed=int(seed))
+        # As runEpisode(newRun=True): back to the start node, counters and invalid flag cleared.
+        net.initPathTraversal(0.0, True)
+        total, steps = 0.0, 0
+        while True:
+            action = net.act(self._observation(obs), self._dmax, self._max_p,
+                             self._fallback, self._hold)
+            obs, reward, terminated, truncated, _ = env.step(action)
+            total += float(reward)
+            steps += 1
+            # maxSteps >= every study env's own limit, so this only stops an env without one.
+            if terminated or truncated or steps >= self._max_steps:
+                return total
+
+    def _observation(self, obs: Any) -> list:
+        # float32 -> float64 is exact, and judge() rounds back to float32: same as fracnetics'
+        # own readObservation().
+        values = np.asarray(obs, dtype=np.float64).reshape(-1)
+        if values.shape[0] < self._jnf:
+            raise ValueError(f"observation: has {values.shape[0]} values, the champion reads "
+                             f"{self._jnf}")
+        if np.isnan(values[: self._jnf]).any():
+            # A NaN matches no interval in Node::judge() and would index edges[-1] in C++
+            # (±inf is fine: it falls into the first or last interval).
+            raise ValueError(f"observation: must not be NaN, not {values.tolist()!r}")
+        return values.tolist()
+
+
+def player(champion: dict, env_id: str) -> Player:
+    """The champion of :func:`train` as a :class:`Player` for ``env_id``."""
+    return Player(champion, env_id)
