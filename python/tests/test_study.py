@@ -76,6 +76,8 @@ def test_native_env_steps_as_gymnasium():
                     break
     with pytest.raises(ValueError, match="seed"):
         NativeEnv("CartPole-v1").reset()
+    with pytest.raises(ValueError, match="seed: -1"):
+        NativeEnv("CartPole-v1").reset(seed=-1)
     with pytest.raises(ValueError, match="env_id"):
         NativeEnv("LunarLander-v3")
     env = NativeEnv("CartPole-v1")

@@ -20,6 +20,7 @@ from __future__ import annotations
 from typing import Any, Optional
 
 import gymnasium as gym
+import numpy as np
 
 from .. import _gnprl
 from ..gym import GYM_ENVIRONMENTS
@@ -44,6 +45,8 @@ class NativeEnv(gym.Env):
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None) -> Any:
         if seed is None:
             raise ValueError("seed: a native environment's reset needs a seed")
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2**64:
+            raise ValueError(f"seed: {seed!r} is not an integer in [0, 2**64)")
         return self._native.reset(int(seed)), {}
 
     def step(self, action: Any) -> Any:

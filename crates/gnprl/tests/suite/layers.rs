@@ -190,8 +190,8 @@ fn the_crate_graph_has_no_arrow_back_up() {
                 "gnprl-sweep",
             ],
         ),
-        // The Python package's extension: bindings over the library, the simulator and the
-        // pictures; nothing depends on it.
+        // The Python package's extension: bindings over the library, the simulator, the
+        // pictures and the statistics (for studies written in Python); nothing depends on it.
         (
             "python",
             &[
@@ -202,6 +202,7 @@ fn the_crate_graph_has_no_arrow_back_up() {
                 "gnprl-gym",
                 "gnprl-envs",
                 "gnprl-io",
+                "gnprl-stats",
             ],
         ),
     ];
