@@ -345,12 +345,15 @@ def _evaluate_job(env: EnvPlan, method_key: str, seed: int, out: str, learning: 
     return [{"env": env.env, "method": label, "seed": seed} | row for row in rows]
 
 
-def evaluate_all(out: str, size: str = "full", workers: int = 2, log: Callable[[str], Any] = print) -> tuple:
-    """Every champion's test rows and each environment's chance returns, in a fixed order."""
+def evaluate_all(out: str, size: str = "full", workers: int = 2, records: Optional[list] = None,
+                 log: Callable[[str], Any] = print) -> tuple:
+    """Every champion's test rows and each environment's chance returns, in a fixed order
+    (``records``: the runs, if the caller has read them already)."""
     from .evaluate import TEST_SEED
 
     plan = SIZES[size]
-    records = read_runs(out, size)
+    if records is None:
+        records = read_runs(out, size)
     envs = {e.env: e for e in plan.envs}
     started = time.perf_counter()
     with _pool(workers) as pool:

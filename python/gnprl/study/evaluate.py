@@ -127,24 +127,24 @@ def evaluate(
     r_chance = float(np.mean(chance[:fault_episodes]))
     rows = [_row("test", None, None, clean, None)]
 
-    make_fault_env = training_env(env_id)
-    native = make_fault_env()
+    # One environment for every fault episode: each starts with a seeded reset, which sets
+    # all of its state, so a fresh copy per episode would only pay the construction again.
+    fault_env = training_env(env_id)()
     checked = fault_seeds if env_id in GYM_ENVIRONMENTS else []
     for i, seed in enumerate(checked):
-        again = player.play(native, seed)
+        again = player.play(fault_env, seed)
         if again != clean_f[i]:
             raise RuntimeError(
                 f"{env_id}: seed {seed} returns {again} on the environment the faults run on "
                 f"and {clean_f[i]} on Gymnasium's own; the native copy is not Gymnasium's"
             )
-    n_features = native.observation_space.shape[0]
+    n_features = fault_env.observation_space.shape[0]
 
     def faulted(schedules: list, mode: str) -> list:
-        out = []
-        for seed, schedule in zip(fault_seeds, schedules):
-            env = ObservationFaults(make_fault_env(), schedule, mode)
-            out.append(player.play(env, seed))
-        return out
+        return [
+            player.play(ObservationFaults(fault_env, schedule, mode), seed)
+            for seed, schedule in zip(fault_seeds, schedules)
+        ]
 
     zero_means = []
     for k in range(n_features):

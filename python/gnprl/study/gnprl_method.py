@@ -24,7 +24,7 @@ import time
 from typing import Any, Optional
 
 from .. import _gnprl
-from ..gym import GymProgram, evolve
+from ..gym import GYM_ENVIRONMENTS, GymProgram, evolve
 
 #: Individuals per generation and episodes per evaluation. Chosen in a pilot on CartPole-v1
 #: (seeds 1 and 2, a 20,000-episode budget) among 20, 50, 100 and 200 individuals × 1 or 3
@@ -58,7 +58,7 @@ def train(
         )
     with tempfile.TemporaryDirectory(prefix="gnprl-study-") as root:
         out = os.path.join(root, "run")
-        native = env_id in _gnprl_native()
+        native = env_id in GYM_ENVIRONMENTS
         # The seconds at the end of each generation, for the curve (the progress callback runs
         # after each one).
         started = time.perf_counter()
@@ -109,10 +109,6 @@ def train(
             "everything_else": "gnprl defaults (config.toml in the champion)",
         },
     }
-
-
-def _gnprl_native() -> set:
-    return {name for name, _ in _gnprl.gym_environments()}
 
 
 class Player:

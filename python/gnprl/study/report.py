@@ -172,7 +172,9 @@ def summarise(records: list, measures: dict, plans: dict) -> list:
             if m.frozen_variant:
                 keys.append(f"{m.key}-frozen")
         for key in keys:
-            base = key[: -len("-frozen")] if key.endswith("-frozen") else key
+            # A frozen variant is a test of the same runs: the training columns are its base's.
+            frozen = key.endswith("-frozen")
+            base = key[: -len("-frozen")] if frozen else key
             rs = runs.get((env, base), [])
             champions = [measures[(env, key, r["seed"])] for r in rs if (env, key, r["seed"]) in measures]
             if not champions:
@@ -198,12 +200,11 @@ def summarise(records: list, measures: dict, plans: dict) -> list:
                     "cumulative_share": _mean([c["cumulative_share"] for c in champions]),
                     "dynamics_share": _mean([c["dynamics_share"] for c in champions]),
                     "shares_defined": len(defined),
-                    "reached_solved": len(reached) if not key.endswith("-frozen") else "",
-                    "episodes_to_solve": float(np.median(reached)) if reached and not key.endswith("-frozen") else math.nan,
-                    "seconds_to_solve": _median([r.get("seconds_to_solve") for r in rs])
-                    if not key.endswith("-frozen") else math.nan,
-                    "seconds": seconds if not key.endswith("-frozen") else math.nan,
-                    "time_ratio": seconds / ref_seconds if ref_seconds and not key.endswith("-frozen") else math.nan,
+                    "reached_solved": "" if frozen else len(reached),
+                    "episodes_to_solve": math.nan if frozen or not reached else float(np.median(reached)),
+                    "seconds_to_solve": math.nan if frozen else _median([r.get("seconds_to_solve") for r in rs]),
+                    "seconds": math.nan if frozen else seconds,
+                    "time_ratio": math.nan if frozen or not ref_seconds else seconds / ref_seconds,
                 }
             )
     return rows
@@ -378,7 +379,7 @@ def write_report(out: str, size: str, workers: int) -> None:
     records = read_runs(out, size)
     if not records:
         raise StudyError(f"--out: {out}/runs holds no runs of the {size} study; `python -m gnprl.study run` trains them")
-    rows, chance = evaluate_all(out, size, workers)
+    rows, chance = evaluate_all(out, size, workers, records)
     write_outputs(out, size, records, rows, chance)
 
 
