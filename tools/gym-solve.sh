@@ -1,5 +1,6 @@
 #!/bin/bash
-# How long `gnprl gym train` takes to a CartPole-v1 champion, over several seeds: for each seed,
+# How long `gnprl gym train` takes to a CartPole-v1 champion at a validation target, over several
+# seeds (tools/gym-defaults.sh measures the defaults as they are): for each seed,
 # trains with the defaults (300 individuals × 3 shared episodes) until the generation's best
 # averages STOP_AT over the 100 validation episodes (or GENERATIONS pass), then tests the champion
 # on the 100 test seeds (1000000..1000099, unused by training and validation). Prints one line

@@ -46,7 +46,7 @@ class GymProgram:
     processings set the action) and returns the action: an ``int`` for a ``Discrete`` action
     space, a float32 array for a ``Box``. ``reward(r, terminated, truncated)`` hands the step's
     reward back, and Sarsa updates the Q values as in training (``learning=False`` freezes
-    them; a step whose reward is not given is not learned from). ``reset(seed)`` starts a new
+    them, ``mode`` names the test modes; a step whose reward is not given is not learned from). ``reset(seed)`` starts a new
     episode: the node pointer at the start, the exploration stream of ``seed`` (the one
     ``gnprl gym test`` uses for an episode of that seed); the Q values keep what was learned.
     """
@@ -85,6 +85,17 @@ class GymProgram:
     @learning.setter
     def learning(self, enabled: bool) -> None:
         self._policy.learning = bool(enabled)
+
+    @property
+    def mode(self) -> str:
+        """The test mode: ``"adapting"`` (Sarsa on, ε as trained: the default, and the paper's
+        tests), ``"adapting-greedy"`` (Sarsa on, ε = 0), ``"frozen-greedy"`` (Sarsa off, ε = 0:
+        a fixed policy) or ``"frozen"`` (Sarsa off, ε as trained)."""
+        return self._policy.mode
+
+    @mode.setter
+    def mode(self, mode: str) -> None:
+        self._policy.mode = mode
 
     @property
     def step(self) -> int:
@@ -139,13 +150,16 @@ class GymProgram:
         )
 
 
-def load(path: PathLike, env: Any = None) -> GymProgram:
+def load(path: PathLike, env: Any = None, mode: str = "adapting") -> GymProgram:
     """The program of a gym run: its directory, or its ``best.json`` (``config.toml`` beside);
-    with ``env``, bound to its spaces (:meth:`GymProgram.bind`)."""
+    with ``env``, bound to its spaces (:meth:`GymProgram.bind`); playing in test ``mode``
+    (:attr:`GymProgram.mode`)."""
     path = os.fspath(path)
     if os.path.isdir(path):
         path = os.path.join(path, "best.json")
-    return GymProgram(_gnprl.GymPolicy.load(path), env)
+    program = GymProgram(_gnprl.GymPolicy.load(path), env)
+    program.mode = mode
+    return program
 
 
 def _count(value: Any, name: str) -> Optional[int]:

@@ -244,6 +244,20 @@ impl GymPolicy {
         self.policy.set_learning(enabled);
     }
 
+    /// The test mode by name: "adapting" (Sarsa on, ε as trained), "adapting-greedy" (Sarsa
+    /// on, ε 0), "frozen" (Sarsa off, ε as trained) or "frozen-greedy" (Sarsa off, ε 0).
+    #[getter]
+    fn mode(&self) -> &'static str {
+        self.policy.mode().name()
+    }
+
+    #[setter]
+    fn set_mode(&mut self, mode: &str) -> PyResult<()> {
+        let mode: gnprl_gym::TestMode = mode.parse().map_err(|e| bad("mode", e))?;
+        self.policy.set_mode(mode);
+        Ok(())
+    }
+
     #[getter]
     fn env(&self) -> String {
         self.config.env.clone()
@@ -360,9 +374,10 @@ pub fn gym_rollout(
 }
 
 /// `gnprl gym test`'s episodes of the program `path` on `seeds`, natively: each episode's
-/// return, with the fault schedule `faults` (the command line's syntax) read as `mode` says.
+/// return, with the fault schedule `faults` (the command line's syntax) read as `mode` says;
+/// `learning` and `greedy` give the test mode (Sarsa on or off, ε as trained or 0).
 #[pyfunction]
-#[pyo3(signature = (path, seeds, faults="none", mode="zero", learning=true))]
+#[pyo3(signature = (path, seeds, faults="none", mode="zero", learning=true, greedy=false))]
 pub fn gym_play(
     py: Python<'_>,
     path: PathBuf,
@@ -370,6 +385,7 @@ pub fn gym_play(
     faults: &str,
     mode: &str,
     learning: bool,
+    greedy: bool,
 ) -> PyResult<Vec<f64>> {
     let config = gnprl_gym::config_beside(&path)
         .map_err(|e| from_gym("path", e))?
@@ -385,7 +401,7 @@ pub fn gym_play(
         .map_err(|e| from_gym("faults", e))?;
     let mode: gnprl_gym::FaultMode = mode.parse().map_err(|e| bad("mode", e))?;
     let options = gnprl_gym::PlayOptions {
-        learning,
+        test: gnprl_gym::TestMode::of(learning, greedy),
         schedule,
         mode,
         segment: 0,

@@ -69,10 +69,12 @@ def cartpole(tmp_path_factory):
     return out, program
 
 
-def play_in_gymnasium(run_dir, seed, schedule="none", mode="zero", learning=True):
+def play_in_gymnasium(run_dir, seed, schedule="none", mode="zero", learning=True, test_mode=None):
     """The run's program in a plain Gymnasium loop over Gymnasium's own environment."""
     program = gnprl.load(run_dir)
     program.learning = learning
+    if test_mode is not None:
+        program.mode = test_mode
     env = gym.make(program.env)
     if schedule != "none":
         env = ObservationFaults(env, schedule, mode=mode)
@@ -99,6 +101,19 @@ def test_a_program_in_a_gymnasium_loop_plays_the_native_test_s_episodes(cartpole
         native = _gnprl.gym_play(str(out / "best.json"), seeds, schedule, mode, learning)
         python = [play_in_gymnasium(out, s, schedule, mode, learning) for s in seeds]
         assert python == native, (schedule, mode, learning)
+    # The test modes by name: a loaded program in each plays the native test's episodes.
+    for test_mode, learning, greedy in [
+        ("adapting", True, False),
+        ("adapting-greedy", True, True),
+        ("frozen-greedy", False, True),
+        ("frozen", False, False),
+    ]:
+        native = _gnprl.gym_play(str(out / "best.json"), seeds, "none", "zero", learning, greedy)
+        python = [play_in_gymnasium(out, s, test_mode=test_mode) for s in seeds]
+        assert python == native, test_mode
+        assert gnprl.load(out, mode=test_mode).mode == test_mode
+    with pytest.raises(ValueError, match="mode.*greedy"):
+        gnprl.load(out, mode="greedy")
 
 
 def test_evolve_is_reproducible_and_writes_the_command_line_s_files(cartpole, tmp_path):

@@ -6,7 +6,7 @@ use crate::progress::{finished_any, generation_done, progress_bar};
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use gnprl_gym::{
-    Error, FaultMode, FeatureOrder, FeatureSchedule, GymConfig, PlayOptions, Protocol,
+    Error, FaultMode, FeatureOrder, FeatureSchedule, GymConfig, PlayOptions, Protocol, TestMode,
     TrainOptions, mean_sd,
 };
 use std::path::{Path, PathBuf};
@@ -20,6 +20,21 @@ pub enum GymCommand {
     Train(TrainArgs),
     /// Play a trained program on unseen seeds, with or without faults; prints mean and sd of the return
     Test(TestArgs),
+    /// The ablation of why champions hold or not (docs/results/gym/diagnosis.md): subnodes 1-4 × one factor at a time from the benchmark study's settings, on CartPole-v1 and Acrobot-v1
+    Diagnose(DiagnoseArgs),
+}
+
+#[derive(Args)]
+pub struct DiagnoseArgs {
+    /// Output directory: diagnosis.csv (one row per run) and diagnosis.md
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// full: 5 seeds per cell at the study's budgets (about 20 minutes on 2 cores); tiny: a few seconds, for tests
+    #[arg(long, value_name = "SIZE", default_value = "full", value_parser = |s: &str| s.parse::<gnprl_gym::DiagnosisSize>())]
+    size: gnprl_gym::DiagnosisSize,
+    /// Only rewrite diagnosis.md from the diagnosis.csv in DIR (no training)
+    #[arg(long)]
+    report_only: bool,
 }
 
 #[derive(Args)]
@@ -42,9 +57,24 @@ pub struct TrainArgs {
     /// The run's seed [default: 1]
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
-    /// Stop once a generation's best program averages at least this return over 100 validation episodes (seeds 2000000, ...), or "none" to train every generation [default: the environment's solved return (gnprl gym list), none for Pendulum-v1]
+    /// Stop once a generation's best program averages at least this return over 100 validation episodes (seeds 2000000, ...) and the lower bound of its confirmation reaches it too (--confirmation-episodes), or "none" to train every generation [default: the environment's solved return (gnprl gym list), none for Pendulum-v1]
     #[arg(long, value_name = "RETURN|none", allow_negative_numbers = true, value_parser = parse_stop_at)]
     stop_at: Option<StopAt>,
+    /// Exploration rate ε of Sarsa's ε-greedy choice of a subnode, in training and in adapting tests [default: 0: exploration makes champions that do not hold (docs/results/gym/diagnosis.md); the paper's is 0.1]
+    #[arg(long, value_name = "EPSILON")]
+    epsilon: Option<f64>,
+    /// Which program best.json keeps: "validated" (the generation's best with the highest mean over its held-out episodes, or the confirmed one) or "last-best" (the last generation's best) [default: validated]
+    #[arg(long, value_name = "CHAMPION", value_parser = parse_champion)]
+    champion: Option<gnprl_gym::Champion>,
+    /// Episodes of the confirmation: a program whose validation reaches --stop-at stops the run only if it also averages --stop-at over this many new episodes (seeds 3000000, ...; 0: no confirmation) [default: 200]
+    #[arg(long, value_name = "N")]
+    confirmation_episodes: Option<u32>,
+    /// Re-score a generation's N fittest on --rescore-episodes more episodes before the elite and the tournaments are chosen (0: off, the paper's procedure) [default: 5]
+    #[arg(long, value_name = "N")]
+    rescore_top: Option<u32>,
+    /// Episodes of that re-scoring [default: 10]
+    #[arg(long, value_name = "E")]
+    rescore_episodes: Option<u32>,
     /// A configuration file (TOML, as the run's config.toml); flags override it
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
@@ -80,16 +110,38 @@ pub struct TestArgs {
     #[arg(long, value_name = "ORDER", default_value = "usage")]
     order: String,
     /// What a failed feature reads: zero, freeze (its last value) or noise (uniform over its range)
-    #[arg(long, value_name = "MODE", default_value = "zero", value_parser = |s: &str| s.parse::<FaultMode>())]
-    mode: FaultMode,
-    /// Freeze the Q values (no Sarsa while testing)
-    #[arg(long)]
+    #[arg(long, value_name = "FAULT_MODE", default_value = "zero", value_parser = |s: &str| s.parse::<FaultMode>())]
+    fault_mode: FaultMode,
+    /// How the program plays: adapting (Sarsa on, ε as trained: the paper's tests), adapting-greedy (Sarsa on, ε 0), frozen-greedy (Sarsa off, ε 0: a fixed policy), or frozen (Sarsa off, ε as trained)
+    #[arg(long, value_name = "MODE", default_value = "adapting", value_parser = parse_test_mode)]
+    mode: TestMode,
+    /// The same as --mode frozen (Sarsa off while testing, ε as trained)
+    #[arg(long, conflicts_with = "mode")]
     frozen: bool,
+}
+
+/// `--mode`: a test mode; a fault mode there (its name before `--fault-mode` existed) says where
+/// it went.
+fn parse_test_mode(text: &str) -> Result<TestMode, String> {
+    if text.parse::<FaultMode>().is_ok() {
+        return Err(format!(
+            "{text:?} is a fault mode: give it as --fault-mode {text}; --mode is the test mode (adapting, adapting-greedy, frozen-greedy, frozen)"
+        ));
+    }
+    text.parse()
 }
 
 /// `--stop-at`: a return, or none.
 #[derive(Clone, Copy, Debug)]
 struct StopAt(Option<f64>);
+
+fn parse_champion(text: &str) -> Result<gnprl_gym::Champion, String> {
+    match text {
+        "validated" => Ok(gnprl_gym::Champion::Validated),
+        "last-best" => Ok(gnprl_gym::Champion::LastBest),
+        _ => Err(format!("{text:?}: expected validated or last-best")),
+    }
+}
 
 fn parse_stop_at(text: &str) -> Result<StopAt, String> {
     if text == "none" {
@@ -107,7 +159,43 @@ pub fn command(cmd: GymCommand) -> anyhow::Result<()> {
         GymCommand::List => list(),
         GymCommand::Train(args) => train(args),
         GymCommand::Test(args) => test(args),
+        GymCommand::Diagnose(args) => diagnose(args),
     }
+}
+
+/// The command that writes the committed diagnosis, as its report names it.
+const DIAGNOSE_COMMAND: &str = "gnprl gym diagnose --out docs/results/gym";
+
+fn diagnose(args: DiagnoseArgs) -> anyhow::Result<()> {
+    let rows = if args.report_only {
+        let path = args.out.join("diagnosis.csv");
+        let text = gnprl_io::read_text(&path)?;
+        gnprl_gym::diagnosis_from_csv(&text, &path.display().to_string())?
+    } else {
+        let started = Instant::now();
+        let progress = |row: &gnprl_gym::DiagnosisRow, done: usize, total: usize| {
+            eprintln!(
+                "[{done}/{total}] {} {} = {} m = {} seed {}: test {:.1} (adapting), {:.1} (frozen greedy) [{:.0} s]",
+                row.env,
+                row.factor,
+                row.level,
+                row.subnodes,
+                row.seed,
+                row.adapting,
+                row.frozen_greedy,
+                started.elapsed().as_secs_f64()
+            );
+        };
+        gnprl_gym::diagnose(args.size, &progress)?
+    };
+    gnprl_gym::write_diagnosis(&args.out, &rows, DIAGNOSE_COMMAND)?;
+    println!(
+        "{} runs: {} and {}",
+        rows.len(),
+        args.out.join("diagnosis.csv").display(),
+        args.out.join("diagnosis.md").display()
+    );
+    Ok(())
 }
 
 fn list() -> anyhow::Result<()> {
@@ -202,6 +290,21 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     if let Some(k) = args.checkpoint_every {
         config.run.checkpoint_every = k;
     }
+    if let Some(e) = args.epsilon {
+        config.gnp.learning.epsilon = e;
+    }
+    if let Some(c) = args.champion {
+        config.run.champion = c;
+    }
+    if let Some(n) = args.confirmation_episodes {
+        config.run.confirmation_episodes = n;
+    }
+    if let Some(n) = args.rescore_top {
+        config.gnp.episode.rescore_top = n;
+    }
+    if let Some(e) = args.rescore_episodes {
+        config.gnp.episode.rescore_episodes = e;
+    }
     config.validate()?;
     let generations = config.gnp.evolution.generations;
     let bar = progress_bar(
@@ -256,6 +359,13 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         },
         args.out.join("best.json").display()
     );
+    if let (Some(g), Some(held_out)) = (s.champion_generation, s.champion_held_out) {
+        println!(
+            "champion: the best program of generation {}, held-out mean {held_out:.2} (gnprl gym test --individual {} shows it beside the test)",
+            g + 1,
+            args.out.join("best.json").display()
+        );
+    }
     Ok(())
 }
 
@@ -300,8 +410,11 @@ fn test(args: TestArgs) -> anyhow::Result<()> {
     let program = gnprl_gym::load_program(&args.individual, task.layout())?;
     let features = task.layout().features.len();
     let seeds = gnprl_gym::test_seeds(args.episodes.max(1));
-    let learning = !args.frozen;
-    let sarsa = if learning { "on" } else { "off" };
+    let test_mode = if args.frozen {
+        TestMode::Frozen
+    } else {
+        args.mode
+    };
     let name = args.individual.display();
     if let Some(protocol) = &args.protocol {
         let order = match FeatureOrder::parse(&args.order, features)? {
@@ -319,7 +432,7 @@ fn test(args: TestArgs) -> anyhow::Result<()> {
             .map(|&k| task.layout().features[k].name.as_str())
             .collect();
         println!(
-            "{name} on {}: {}, features failing in the order {} ({}), mode {}, Sarsa {sarsa}, {} episodes",
+            "{name} on {}: {}, features failing in the order {} ({}), fault mode {}, test mode {test_mode}, {} episodes",
             config.env,
             if protocol == "sim1" {
                 "Simulation I"
@@ -332,7 +445,7 @@ fn test(args: TestArgs) -> anyhow::Result<()> {
                 .collect::<Vec<_>>()
                 .join(","),
             names.join(", "),
-            args.mode.name(),
+            args.fault_mode.name(),
             seeds.len()
         );
         if protocol == "sim1" {
@@ -344,8 +457,8 @@ fn test(args: TestArgs) -> anyhow::Result<()> {
                 &config.gnp,
                 &seeds,
                 &order,
-                args.mode,
-                learning,
+                args.fault_mode,
+                test_mode,
             )?;
             println!("failed  steps          mean return  share of segment 0");
             for (k, m) in means.iter().enumerate() {
@@ -368,8 +481,8 @@ fn test(args: TestArgs) -> anyhow::Result<()> {
                 &config.gnp,
                 &seeds,
                 &order,
-                args.mode,
-                learning,
+                args.fault_mode,
+                test_mode,
             )?;
             println!("k  mean return  sd       share of k = 0");
             let base = mean_sd(&returns[0]).0;
@@ -390,9 +503,9 @@ fn test(args: TestArgs) -> anyhow::Result<()> {
         &config.gnp,
         &seeds,
         &PlayOptions {
-            learning,
+            test: test_mode,
             schedule: schedule.clone(),
-            mode: args.mode,
+            mode: args.fault_mode,
             segment: 0,
         },
     )
@@ -402,12 +515,25 @@ fn test(args: TestArgs) -> anyhow::Result<()> {
     let min = returns.iter().copied().fold(f64::INFINITY, f64::min);
     let max = returns.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     println!(
-        "{name} on {}: {} episodes (seeds {}..{}), faults {schedule} ({}), Sarsa {sarsa}: mean return {mean:.2}, sd {sd:.2}, min {min:.2}, max {max:.2}",
+        "{name} on {}: {} episodes (seeds {}..{}), faults {schedule} ({}), mode {test_mode}: mean return {mean:.2}, sd {sd:.2}, min {min:.2}, max {max:.2}",
         config.env,
         seeds.len(),
         seeds[0],
         seeds[seeds.len() - 1],
-        args.mode.name()
+        args.fault_mode.name()
     );
+    for v in gnprl_gym::held_out_records(&args.individual)? {
+        println!(
+            "{} when it was chosen (generation {}): mean return {:.2}, sd {:.2} over {} episodes (seeds {}..{}), mode {}",
+            v.role,
+            v.generation + 1,
+            v.mean,
+            v.sd,
+            v.episodes,
+            v.first_seed,
+            v.first_seed + u64::from(v.episodes.max(1)) - 1,
+            v.mode
+        );
+    }
     Ok(())
 }

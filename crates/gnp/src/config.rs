@@ -173,6 +173,33 @@ pub struct EpisodeConfig {
     /// before the key existed are unchanged).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub shared_seeds: bool,
+    /// After a generation's evaluation, its `rescore_top` fittest individuals (the elite among
+    /// them when it is) play `rescore_episodes` more episodes, which every one of them shares,
+    /// and their fitness becomes the mean over all their episodes before the elite, the
+    /// generation's best and the tournaments are chosen: selection on more than one lucky draw
+    /// ([`crate::evolution::rescore`]). Default 0: off, the paper's procedure (written only
+    /// when set, so that configurations saved before the key existed are unchanged).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub rescore_top: u32,
+    /// Episodes of that re-scoring (used when `rescore_top` > 0).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub rescore_episodes: u32,
+}
+
+fn is_zero(value: &u32) -> bool {
+    *value == 0
+}
+
+impl EpisodeConfig {
+    /// Episodes one generation of `population` individuals plays in training.
+    pub fn per_generation(&self, population: u32) -> u64 {
+        let rescored = if self.rescore_top > 0 {
+            u64::from(self.rescore_top.min(population)) * u64::from(self.rescore_episodes)
+        } else {
+            0
+        };
+        u64::from(population) * u64::from(self.episodes.max(1)) + rescored
+    }
 }
 
 impl Default for EpisodeConfig {
@@ -181,6 +208,8 @@ impl Default for EpisodeConfig {
             steps: 1000,
             episodes: 1,
             shared_seeds: false,
+            rescore_top: 0,
+            rescore_episodes: 0,
         }
     }
 }
@@ -300,6 +329,21 @@ impl GnpConfig {
         }
         if self.episode.steps == 0 {
             return Err(ConfigError::new("episode.steps", 0, "expected at least 1"));
+        }
+        let ep = &self.episode;
+        if ep.rescore_top > e.population {
+            return Err(ConfigError::new(
+                "episode.rescore_top",
+                ep.rescore_top,
+                format!("expected 0..={} (the population size)", e.population),
+            ));
+        }
+        if ep.rescore_top > 0 && ep.rescore_episodes == 0 {
+            return Err(ConfigError::new(
+                "episode.rescore_episodes",
+                0,
+                "expected at least 1 when episode.rescore_top is set",
+            ));
         }
         Ok(())
     }

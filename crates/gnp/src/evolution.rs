@@ -1,7 +1,9 @@
 //! How programs change: initialisation, evaluation, selection, crossover and mutation (paper §2.4).
 //!
 //! One generation reads like the paper's procedure:
-//! 1. evaluate every individual for one episode (Sarsa learning as it runs) — [`evaluate_population`];
+//! 1. evaluate every individual for one episode (Sarsa learning as it runs) — [`evaluate_population`]
+//!    (and, where the configuration asks, re-score the fittest few on more episodes — [`rescore`],
+//!    not the paper's);
 //! 2. copy the elite unchanged, with its Q values — [`next_generation`];
 //! 3. fill the crossover share with pairs of tournament-selected parents exchanging whole nodes
 //!    with probability `Pc` each — [`crossover`];
@@ -110,6 +112,61 @@ pub fn evaluate_population<T: Task + Clone + Send + Sync>(
             )
         })
         .collect()
+}
+
+/// Re-scores the `config.episode.rescore_top` fittest individuals (ties: the lower index) on
+/// `config.episode.rescore_episodes` more episodes, the same task seeds for all of them (those
+/// of [`task_seed`] at a purpose of their own), each with its own ε-greedy stream, Sarsa learning
+/// on as in any evaluation. Their fitness becomes the mean over all their episodes, so that the
+/// elite, the generation's best and the tournaments see a mean over `episodes +
+/// rescore_episodes` draws where it matters, and one lucky episode no longer wins a generation.
+/// `outcomes` gain the steps and transitions played. Off (nothing changes) when `rescore_top`
+/// is 0.
+pub fn rescore<T: Task + Clone + Send + Sync>(
+    population: &mut [Program],
+    outcomes: &mut [EpisodeOutcome],
+    template: &T,
+    config: &GnpConfig,
+    run_seed: u64,
+    generation: u32,
+) {
+    let top = config.episode.rescore_top.min(population.len() as u32) as usize;
+    if top == 0 || config.episode.rescore_episodes == 0 {
+        return;
+    }
+    let mut order: Vec<usize> = (0..population.len()).collect();
+    // Stable: among equal fitness the lower index ranks first.
+    order.sort_by(|&a, &b| outcomes[b].fitness.total_cmp(&outcomes[a].fitness));
+    order.truncate(top);
+    let mut again = config.clone();
+    again.episode.episodes = config.episode.rescore_episodes;
+    again.learning.reset_q_before_evaluation = false;
+    let task_seed = derive(
+        run_seed,
+        &[purpose::RESCORE, u64::from(generation), purpose::TASK],
+    );
+    let mut chosen: Vec<(usize, Program)> =
+        order.iter().map(|&i| (i, population[i].clone())).collect();
+    let extra: Vec<EpisodeOutcome> = chosen
+        .par_iter_mut()
+        .map(|(i, program)| {
+            let stream = derive(
+                run_seed,
+                &[purpose::RESCORE, u64::from(generation), *i as u64],
+            );
+            evaluate(program, template, &again, task_seed, stream)
+        })
+        .collect();
+    let first = f64::from(config.episode.episodes.max(1));
+    let more = f64::from(config.episode.rescore_episodes);
+    for ((i, program), extra) in chosen.into_iter().zip(extra) {
+        population[i] = program;
+        let o = &mut outcomes[i];
+        o.fitness = (o.fitness * first + extra.fitness * more) / (first + more);
+        o.total_reward += extra.total_reward;
+        o.steps += extra.steps;
+        o.transitions += extra.transitions;
+    }
 }
 
 /// Tournament selection: `size` individuals drawn uniformly with replacement, the fittest wins
@@ -382,8 +439,16 @@ impl Run {
     /// One generation: evaluate the population, then breed its successor.
     pub fn advance<T: Task + Clone + Send + Sync>(&mut self, template: &T) -> GenerationReport {
         let generation = self.generation;
-        let outcomes = evaluate_population(
+        let mut outcomes = evaluate_population(
             &mut self.population,
+            template,
+            &self.config,
+            self.seed,
+            generation,
+        );
+        rescore(
+            &mut self.population,
+            &mut outcomes,
             template,
             &self.config,
             self.seed,

@@ -61,6 +61,6 @@ pub use exec::{
 };
 pub use program::{NodeId, NodeKind, Program, ProgramError};
 pub use seed::GnpRng;
-pub use serial::{FORMAT_VERSION, LoadError, ProgramDocument};
+pub use serial::{FORMAT_VERSION, LoadError, ProgramDocument, ValidationDocument};
 pub use subnodes::{Subnodes, SubnodesError};
 pub use task::{EpisodeEnd, Library, LibraryError, ParamRange, Task};

@@ -16,6 +16,8 @@ pub mod purpose {
     pub const EVALUATE: u64 = 2;
     pub const TASK: u64 = 3;
     pub const BREED: u64 = 4;
+    /// The re-scoring of a generation's fittest ([`crate::evolution::rescore`]).
+    pub const RESCORE: u64 = 5;
     /// Testing a trained program after its training (the test episodes' streams derive from
     /// the run seed and this purpose).
     pub const TEST: u64 = 0x7e57;

@@ -61,6 +61,28 @@ pub struct ProgramDocument {
     /// The start node's connection.
     pub start: u32,
     pub nodes: Vec<NodeDocument>,
+    /// How the program scored on held-out episodes when its trainer chose it (written by the
+    /// trainer, ignored when the program is loaded; absent in documents without it).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub validation: Vec<ValidationDocument>,
+}
+
+/// One held-out evaluation of a program: which episodes, in which test mode, and the mean and
+/// sample standard deviation of their returns.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ValidationDocument {
+    /// What this evaluation was for, e.g. "validation" or "confirmation".
+    pub role: String,
+    /// The episodes' seeds are `first_seed .. first_seed + episodes`.
+    pub first_seed: u64,
+    pub episodes: u32,
+    /// The test mode the episodes were played in, e.g. "adapting".
+    pub mode: String,
+    pub mean: f64,
+    pub sd: f64,
+    /// The generation whose best program this was.
+    pub generation: u32,
 }
 
 #[derive(Deserialize)]
@@ -219,6 +241,7 @@ impl Program {
             branches: self.branches,
             start: self.start_next,
             nodes,
+            validation: Vec::new(),
         }
     }
 

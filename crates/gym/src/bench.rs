@@ -37,6 +37,10 @@ pub fn bench_generation(
     config.set_population(population);
     config.gnp.evolution.generations = warmup + repetitions.max(1);
     config.gnp.episode.episodes = 1;
+    // The paper's generation, without the trainer's re-scoring, so that the figure compares
+    // with the earlier ones.
+    config.gnp.episode.rescore_top = 0;
+    config.gnp.episode.rescore_episodes = 0;
     config.run.stop_at = None;
     config.validate()?;
     let task = task_of(&config)?;

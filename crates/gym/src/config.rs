@@ -58,8 +58,42 @@ pub struct RunOptions {
     /// Stop as soon as a generation's best program averages at least this return over the
     /// validation episodes (`None`: train every generation).
     pub stop_at: Option<f64>,
-    /// Episodes of the validation (seeds [`crate::VALIDATION_SEEDS`]), when `stop_at` is set.
+    /// Episodes of the validation (seeds [`crate::VALIDATION_SEEDS`]), when `stop_at` is set
+    /// or the champion is chosen on validation.
     pub validation_episodes: u32,
+    /// Which program the run keeps as `best.json` (default `last-best`, as runs before the key
+    /// existed; written only when it is `validated`).
+    #[serde(skip_serializing_if = "Champion::is_last_best")]
+    pub champion: Champion,
+    /// Episodes of the confirmation (0: none): a program whose validation mean reaches
+    /// `stop_at` is played on this many further episodes, seeds new for each confirmation
+    /// and disjoint from training, validation and test ([`crate::confirmation_seeds`]), and the
+    /// run stops only if their one-sided 95 % lower prediction bound on a 100-episode test's
+    /// mean reaches `stop_at` too ([`crate::train::lower_bound`]; written only when set).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub confirmation_episodes: u32,
+}
+
+fn is_zero(value: &u32) -> bool {
+    *value == 0
+}
+
+/// Which program a run keeps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Champion {
+    /// The last evaluated generation's best (by training fitness).
+    #[default]
+    LastBest,
+    /// Of the generations' best programs, the one whose validation mean is highest (the first
+    /// of equals), or the confirmed one when the run stopped on a confirmation.
+    Validated,
+}
+
+impl Champion {
+    fn is_last_best(&self) -> bool {
+        *self == Champion::LastBest
+    }
 }
 
 impl Default for RunOptions {
@@ -68,7 +102,16 @@ impl Default for RunOptions {
             checkpoint_every: 10,
             stop_at: None,
             validation_episodes: 100,
+            champion: Champion::LastBest,
+            confirmation_episodes: 0,
         }
+    }
+}
+
+impl RunOptions {
+    /// Whether each generation's best is played on the validation episodes.
+    pub fn validates(&self) -> bool {
+        self.stop_at.is_some() || self.champion == Champion::Validated
     }
 }
 
@@ -97,10 +140,12 @@ pub struct GymConfig {
 impl GymConfig {
     /// The defaults for `env`: the paper's algorithm (Table 2) with `subnodes` subnodes, but
     /// 300 individuals (the paper's shares: 1 elite, 120 crossover, 179 mutation offspring) and
-    /// 3 episodes per evaluation whose seeds the generation shares, episodes as long as the
-    /// environment's time limit, at most 1000 generations, stopping once a generation's best
-    /// program reaches the environment's solved return over 100 validation episodes (where it
-    /// has one). docs/MODEL.md ("Gymnasium environments") says why.
+    /// 3 episodes per evaluation whose seeds the generation shares, ε = 0, the 5 fittest of a
+    /// generation re-scored on 10 more episodes, episodes as long as the environment's time
+    /// limit, at most 1000 generations, the champion chosen on 100 validation episodes and the
+    /// run stopped once a generation's best reaches the environment's solved return there and
+    /// on a 200-episode confirmation's lower bound (where it has one). docs/MODEL.md
+    /// ("Gymnasium environments") says why.
     pub fn new(env: &str, subnodes: Subnodes) -> Result<GymConfig, Error> {
         let max_steps = gnprl_envs::make(env)
             .map_err(Error::from)?
@@ -111,12 +156,19 @@ impl GymConfig {
         gnp.episode.episodes = 3;
         gnp.episode.shared_seeds = true;
         gnp.evolution.generations = 1000;
+        gnp.episode.rescore_top = 5;
+        gnp.episode.rescore_episodes = 10;
+        // No exploration in training: docs/MODEL.md ("Gymnasium environments") and
+        // docs/results/gym/diagnosis.md say why.
+        gnp.learning.epsilon = 0.0;
         let mut config = GymConfig {
             env: env.to_string(),
             seed: 1,
             task: TaskOptions::default(),
             run: RunOptions {
                 stop_at: crate::solved_return(env),
+                champion: Champion::Validated,
+                confirmation_episodes: 200,
                 ..RunOptions::default()
             },
             gnp,
@@ -139,6 +191,12 @@ impl GymConfig {
         config.external = true;
         config.gnp.episode.steps = max_steps;
         config.run.stop_at = solved;
+        // The Python-stepped evolution neither re-scores, confirms nor keeps a validated
+        // champion yet (crate::external).
+        config.gnp.episode.rescore_top = 0;
+        config.gnp.episode.rescore_episodes = 0;
+        config.run.champion = Champion::LastBest;
+        config.run.confirmation_episodes = 0;
         config
     }
 
@@ -193,12 +251,45 @@ impl GymConfig {
         {
             return Err(option("run.stop_at", target.to_string(), "a finite return"));
         }
-        if r.stop_at.is_some() && r.validation_episodes == 0 {
+        if r.validates() && r.validation_episodes == 0 {
             return Err(option(
                 "run.validation_episodes",
                 "0".into(),
-                "at least 1 when run.stop_at is set",
+                "at least 1 when run.stop_at is set or run.champion is \"validated\"",
             ));
+        }
+        let most = crate::play::VALIDATION_SPAN;
+        if u64::from(r.validation_episodes) > most || u64::from(r.confirmation_episodes) > most {
+            return Err(option(
+                "run.validation_episodes + run.confirmation_episodes",
+                format!("{} + {}", r.validation_episodes, r.confirmation_episodes),
+                "at most 100000 each (the validation seeds' range)",
+            ));
+        }
+        if self.external {
+            // The Python-stepped evolution (crate::external) has its own loop, which neither
+            // re-scores nor confirms nor keeps a validated champion yet.
+            if self.gnp.episode.rescore_top > 0 {
+                return Err(option(
+                    "gnp.episode.rescore_top",
+                    self.gnp.episode.rescore_top.to_string(),
+                    "0 for an environment stepped from Python (not supported there yet)",
+                ));
+            }
+            if r.confirmation_episodes > 0 {
+                return Err(option(
+                    "run.confirmation_episodes",
+                    r.confirmation_episodes.to_string(),
+                    "0 for an environment stepped from Python (not supported there yet)",
+                ));
+            }
+            if r.champion != Champion::LastBest {
+                return Err(option(
+                    "run.champion",
+                    "\"validated\"".into(),
+                    "\"last-best\" for an environment stepped from Python (not supported there yet)",
+                ));
+            }
         }
         Ok(())
     }

@@ -497,6 +497,8 @@ impl Evolution {
             median: stats.median,
             worst: stats.worst,
             validation: None,
+            confirmation: None,
+            confirmation_lower: None,
         };
         self.history.push(row);
         self.generation += 1;

@@ -35,6 +35,8 @@
 //!   `gnprl.evolve` on any Gymnasium environment), and [`Layout::external`].
 //! * `sweep`: [`GymSweep`] — gym runs as a task of `gnprl-sweep` (`task = "gym"` in a spec).
 //! * `bench`: [`bench_generation`], one generation's seconds.
+//! * `diagnose`: [`diagnose`] — the ablation behind `docs/results/gym/diagnosis.md`
+//!   (`gnprl gym diagnose`).
 //!
 //! ## Invariants
 //! * The algorithm is `gnp`'s, untouched: the crate implements [`gnp::Task`] and calls
@@ -47,6 +49,7 @@
 
 mod bench;
 mod config;
+mod diagnose;
 mod error;
 mod external;
 mod faults;
@@ -58,21 +61,27 @@ mod task;
 mod train;
 
 pub use bench::{GenerationBench, bench_generation};
-pub use config::{GymConfig, RunOptions, TaskOptions};
+pub use config::{Champion, GymConfig, RunOptions, TaskOptions};
+pub use diagnose::{
+    DiagnosisRow, DiagnosisSize, diagnose, from_csv as diagnosis_from_csv,
+    report as diagnosis_report, to_csv as diagnosis_csv, write_report as write_diagnosis,
+};
 pub use error::Error;
 pub use external::{ActionSpace, Evolution, ObservationSpace, SlotStatus};
 pub use faults::{FaultMode, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, Protocol};
 pub use play::{
-    EpisodeResult, PlayOptions, TEST_SEEDS, VALIDATION_SEEDS, mean_sd, play, simulation_one,
-    simulation_two, test_seeds, usage_order, validation_seeds,
+    CONFIRMATION_SEEDS, EpisodeResult, PlayOptions, TEST_SEEDS, TestMode, VALIDATION_SEEDS,
+    VALIDATION_SPAN, confirmation_seeds, mean_sd, play, simulation_one, simulation_two, test_seeds,
+    usage_order, validation_seeds,
 };
 pub use policy::{Policy, PolicyAction};
 pub use space::{Actions, Feature, Layout, LayoutOptions, RangeSource, measure_ranges, short};
 pub use sweep::{GymRow, GymSweep, GymSweepError, GymTest, GymTestKind, GymTrained};
 pub use task::GymTask;
 pub use train::{
-    GenerationRow, GymSummary, Progress, TrainOptions, Trained, config_beside, layout_beside,
-    load_program, resume_external, save_external, task_of, train, write_graph,
+    GenerationRow, GymSummary, PREDICTED_TEST_EPISODES, Progress, TrainOptions, Trained,
+    config_beside, held_out_records, layout_beside, load_program, lower_bound, resume_external,
+    save_external, task_of, train, write_graph,
 };
 
 /// The environments a run can name, with the return at which Gymnasium counts each solved

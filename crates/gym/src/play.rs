@@ -27,16 +27,119 @@ pub fn test_seeds(n: u32) -> Vec<u64> {
     (0..u64::from(n)).map(|i| TEST_SEEDS + i).collect()
 }
 
+/// Validation and confirmation sets hold at most this many episodes.
+pub const VALIDATION_SPAN: u64 = 100_000;
+/// Confirmation `c` of a run (`run.confirmation_episodes` = `n`) uses seeds
+/// `CONFIRMATION_SEEDS + c·n ..`: new seeds for every confirmation, above the validation seeds.
+pub const CONFIRMATION_SEEDS: u64 = 3_000_000;
+
 /// `n` validation seeds.
 pub fn validation_seeds(n: u32) -> Vec<u64> {
     (0..u64::from(n)).map(|i| VALIDATION_SEEDS + i).collect()
 }
 
+/// The `n` seeds of a run's confirmation number `c` (0-based).
+pub fn confirmation_seeds(c: u32, n: u32) -> Vec<u64> {
+    let first = CONFIRMATION_SEEDS + u64::from(c) * u64::from(n);
+    (0..u64::from(n)).map(|i| first + i).collect()
+}
+
+/// How a trained program behaves in a test, by name (docs/MODEL.md, "Gymnasium environments":
+/// test modes): whether Sarsa learns during the episode and whether the choice of a subnode
+/// explores with the ε it was trained with or is greedy (ε = 0).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TestMode {
+    /// Sarsa on, ε as trained: the paper's tests, and what its adaptation claim is about.
+    #[default]
+    Adapting,
+    /// Sarsa on, ε = 0: learning re-ranks the subnodes, but nothing is explored.
+    AdaptingGreedy,
+    /// Sarsa off, ε as trained: the Q values the program was trained to, still exploring.
+    Frozen,
+    /// Sarsa off, ε = 0: always the subnode of largest Q, a fixed policy.
+    FrozenGreedy,
+}
+
+impl TestMode {
+    /// The modes the study and `gnprl gym test` report side by side.
+    pub const NAMED: [TestMode; 3] = [
+        TestMode::Adapting,
+        TestMode::AdaptingGreedy,
+        TestMode::FrozenGreedy,
+    ];
+    pub const ALL: [TestMode; 4] = [
+        TestMode::Adapting,
+        TestMode::AdaptingGreedy,
+        TestMode::Frozen,
+        TestMode::FrozenGreedy,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            TestMode::Adapting => "adapting",
+            TestMode::AdaptingGreedy => "adapting-greedy",
+            TestMode::Frozen => "frozen",
+            TestMode::FrozenGreedy => "frozen-greedy",
+        }
+    }
+
+    /// Whether Sarsa updates the Q values during the episode.
+    pub fn learning(self) -> bool {
+        matches!(self, TestMode::Adapting | TestMode::AdaptingGreedy)
+    }
+
+    /// Whether the choice is greedy (ε = 0) instead of ε as trained.
+    pub fn greedy(self) -> bool {
+        matches!(self, TestMode::AdaptingGreedy | TestMode::FrozenGreedy)
+    }
+
+    /// The mode of Sarsa on or off and ε as trained or 0.
+    pub fn of(learning: bool, greedy: bool) -> TestMode {
+        match (learning, greedy) {
+            (true, false) => TestMode::Adapting,
+            (true, true) => TestMode::AdaptingGreedy,
+            (false, false) => TestMode::Frozen,
+            (false, true) => TestMode::FrozenGreedy,
+        }
+    }
+
+    /// The execution parameters of `config` in this mode.
+    pub fn params(self, config: &GnpConfig) -> ExecParams {
+        let mut params = ExecParams::from_config(config);
+        params.learning.enabled = self.learning();
+        if self.greedy() {
+            params.learning.epsilon = 0.0;
+        }
+        params
+    }
+}
+
+impl std::fmt::Display for TestMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for TestMode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        TestMode::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                format!(
+                    "test mode {s:?}: expected adapting, adapting-greedy, frozen or frozen-greedy"
+                )
+            })
+    }
+}
+
 /// How the episodes are played.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlayOptions {
-    /// Sarsa learns during the episode (the paper's tests), or the Q values are frozen.
-    pub learning: bool,
+    /// Sarsa and ε during the episode ([`TestMode`]).
+    pub test: TestMode,
     pub schedule: FeatureSchedule,
     pub mode: FaultMode,
     /// Report the return of every segment of this many steps (Simulation I), 0 for none.
@@ -46,7 +149,7 @@ pub struct PlayOptions {
 impl Default for PlayOptions {
     fn default() -> Self {
         PlayOptions {
-            learning: true,
+            test: TestMode::Adapting,
             schedule: FeatureSchedule::none(),
             mode: FaultMode::Zero,
             segment: 0,
@@ -76,8 +179,7 @@ pub fn play(
     seeds: &[u64],
     options: &PlayOptions,
 ) -> Result<Vec<EpisodeResult>, Error> {
-    let mut params = ExecParams::from_config(config);
-    params.learning.enabled = options.learning;
+    let params = options.test.params(config);
     let task = template
         .clone()
         .with_segments(options.segment)
@@ -157,7 +259,7 @@ pub fn simulation_one(
     seeds: &[u64],
     order: &[usize],
     mode: FaultMode,
-    learning: bool,
+    test: TestMode,
 ) -> Result<Vec<f64>, Error> {
     let steps = config.episode.steps;
     let segment = Protocol::segment(steps, order.len());
@@ -167,7 +269,7 @@ pub fn simulation_one(
         config,
         seeds,
         &PlayOptions {
-            learning,
+            test,
             schedule: Protocol::sim1(order, steps),
             mode,
             segment,
@@ -196,7 +298,7 @@ pub fn simulation_two(
     seeds: &[u64],
     order: &[usize],
     mode: FaultMode,
-    learning: bool,
+    test: TestMode,
 ) -> Result<Vec<Vec<f64>>, Error> {
     (0..=order.len())
         .map(|k| {
@@ -206,7 +308,7 @@ pub fn simulation_two(
                 config,
                 seeds,
                 &PlayOptions {
-                    learning,
+                    test,
                     schedule: Protocol::sim2(order, k, config.episode.steps),
                     mode,
                     segment: 0,

@@ -10,6 +10,7 @@
 //! program as given; a policy's later episodes start from what it learned in the earlier ones.
 
 use crate::error::Error;
+use crate::play::TestMode;
 use crate::space::{Actions, Layout};
 use gnp::seed::{GnpRng, derive};
 use gnp::{EpisodeEnd, ExecParams, GnpConfig, Library, Program, Stepper, Task};
@@ -86,6 +87,10 @@ pub struct Policy {
     program: Program,
     observed: Observed,
     params: ExecParams,
+    /// The ε the program was trained with (the non-greedy test modes use it).
+    trained_epsilon: f64,
+    /// ε is 0 (a greedy test mode) instead of the trained one.
+    greedy: bool,
     stepper: Stepper,
     rng: GnpRng,
     reward_scale: f64,
@@ -114,6 +119,8 @@ impl Policy {
         let mut policy = Policy {
             observed: Observed::new(layout),
             program,
+            trained_epsilon: params.learning.epsilon,
+            greedy: false,
             params,
             stepper,
             rng,
@@ -128,10 +135,8 @@ impl Policy {
     /// values keep what was learned.
     pub fn reset(&mut self, seed: u64) {
         self.rng = gnp::seed::rng(derive(seed, &[crate::purpose::TEST_CHOICES]));
-        let learning = self.stepper.is_learning();
         self.stepper = Stepper::new(&self.program, &self.params, &mut self.rng)
             .expect("the configuration was accepted by Policy::new");
-        self.stepper.set_learning(learning);
         self.observed.reset(seed);
     }
 
@@ -185,6 +190,24 @@ impl Policy {
     pub fn set_learning(&mut self, enabled: bool) {
         self.stepper.set_learning(enabled);
         self.params.learning.enabled = enabled;
+    }
+
+    /// Plays in `mode` from the next choice on: Sarsa on or off, ε as trained or 0.
+    pub fn set_mode(&mut self, mode: TestMode) {
+        self.set_learning(mode.learning());
+        let epsilon = if mode.greedy() {
+            0.0
+        } else {
+            self.trained_epsilon
+        };
+        self.greedy = mode.greedy();
+        self.params.learning.epsilon = epsilon;
+        self.stepper.set_epsilon(epsilon);
+    }
+
+    /// The test mode it plays in.
+    pub fn mode(&self) -> TestMode {
+        TestMode::of(self.is_learning(), self.greedy)
     }
 
     pub fn is_learning(&self) -> bool {

@@ -29,7 +29,7 @@ use crate::config::GymConfig;
 use crate::error::Error;
 use crate::faults::FaultMode;
 use crate::play::{
-    PlayOptions, mean_sd, play, simulation_one, simulation_two, test_seeds, usage_order,
+    PlayOptions, TestMode, mean_sd, play, simulation_one, simulation_two, test_seeds, usage_order,
     validation_seeds,
 };
 use crate::train::{TrainOptions, task_of, train};
@@ -61,6 +61,16 @@ pub struct GymTest {
     pub features: u32,
     /// Sarsa while testing.
     pub learning: bool,
+    /// ε = 0 while testing (the greedy test modes); written only when true.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub greedy: bool,
+}
+
+impl GymTest {
+    /// The test mode of `learning` and `greedy`.
+    pub fn test_mode(&self) -> TestMode {
+        TestMode::of(self.learning, self.greedy)
+    }
 }
 
 /// One row: the mean return (Simulation I: the segment's) and its sd over the episodes (none
@@ -99,6 +109,10 @@ struct TestKeys {
     fault_features: u32,
     #[serde(default = "default_learning")]
     learning: bool,
+    /// The test mode by name (`adapting`, `adapting-greedy`, `frozen-greedy`); overrides
+    /// `learning`.
+    #[serde(default)]
+    test_mode: Option<TestMode>,
 }
 
 fn default_tests() -> Vec<GymTestKind> {
@@ -172,6 +186,7 @@ impl gnprl_sweep::Task for GymSweep {
                 crate::MAX_FEATURES
             ));
         }
+        let test_mode = keys.test_mode.unwrap_or(TestMode::of(keys.learning, false));
         let mut tests: Vec<GymTest> = Vec::new();
         for kind in keys.tests {
             if tests.iter().any(|t| t.kind == kind) {
@@ -182,7 +197,8 @@ impl gnprl_sweep::Task for GymSweep {
                 episodes: keys.test_episodes,
                 mode: keys.fault_mode,
                 features: keys.fault_features,
-                learning: keys.learning,
+                learning: test_mode.learning(),
+                greedy: test_mode.greedy(),
             });
         }
         Ok(tests)
@@ -328,7 +344,7 @@ impl gnprl_sweep::Task for GymSweep {
             }
             let order = &order[..wanted.min(order.len())];
             let options = PlayOptions {
-                learning: test.learning,
+                test: test.test_mode(),
                 ..PlayOptions::default()
             };
             let row = |values: &[f64]| {
@@ -347,7 +363,7 @@ impl gnprl_sweep::Task for GymSweep {
                     &seeds,
                     order,
                     test.mode,
-                    test.learning,
+                    test.test_mode(),
                 )?
                 .into_iter()
                 .map(|mean| GymRow { mean, sd: None })
@@ -359,7 +375,7 @@ impl gnprl_sweep::Task for GymSweep {
                     &seeds,
                     order,
                     test.mode,
-                    test.learning,
+                    test.test_mode(),
                 )?
                 .iter()
                 .map(|r| row(r))

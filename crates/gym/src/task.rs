@@ -49,6 +49,8 @@ pub struct GymTask {
     noise: GnpRng,
     /// Judgments per feature this episode, for the usage order.
     reads: Vec<u32>,
+    /// Environment steps each program step takes with the same action (1: the paper's one).
+    action_repeat: u32,
     /// Steps per segment whose returns are kept (0: none), and those returns.
     segment: u32,
     segment_returns: Vec<f64>,
@@ -101,6 +103,7 @@ impl GymTask {
             over: None,
             error: None,
             noise: gnp::seed::rng(0),
+            action_repeat: 1,
             segment: 0,
             segment_returns: Vec::new(),
         })
@@ -109,6 +112,14 @@ impl GymTask {
     /// Keeps the return of every `steps` steps of an episode (Simulation I's segments).
     pub fn with_segments(mut self, steps: u32) -> GymTask {
         self.segment = steps;
+        self
+    }
+
+    /// Each program step takes `repeat` environment steps with the same action (or fewer, when
+    /// the episode ends first), and Sarsa's reward is their sum: the persistence of the action,
+    /// a factor of the diagnosis ([`crate::diagnose`]). 1 (the default) is one step per action.
+    pub fn with_action_repeat(mut self, repeat: u32) -> GymTask {
+        self.action_repeat = repeat.max(1);
         self
     }
 
@@ -226,6 +237,38 @@ impl GymTask {
         }
         self.failed = now;
     }
+
+    /// One environment step with the action as it stands; Sarsa's (scaled) reward.
+    fn env_step(&mut self) -> f64 {
+        let action = to_action(&self.layout.actions, &self.params, &mut self.values);
+        match self.env.step(action) {
+            Ok(step) => {
+                if let Some(i) = self.step.checked_div(self.segment) {
+                    let i = i as usize;
+                    if self.segment_returns.len() <= i {
+                        self.segment_returns.resize(i + 1, 0.0);
+                    }
+                    self.segment_returns[i] += step.reward;
+                }
+                self.step += 1;
+                self.episode_return += step.reward;
+                self.over = if step.terminated {
+                    Some(EpisodeEnd::Terminated)
+                } else if step.truncated {
+                    Some(EpisodeEnd::Truncated)
+                } else {
+                    None
+                };
+                self.observe();
+                step.reward * self.reward_scale
+            }
+            Err(e) => {
+                self.error = Some(format!("{} at step {}: {e}", self.env.id(), self.step));
+                self.over = Some(EpisodeEnd::Terminated);
+                0.0
+            }
+        }
+    }
 }
 
 impl Task for GymTask {
@@ -266,37 +309,14 @@ impl Task for GymTask {
     }
 
     fn end_step(&mut self, _agent: usize) -> f64 {
-        if self.over.is_some() {
-            return 0.0;
-        }
-        let action = to_action(&self.layout.actions, &self.params, &mut self.values);
-        match self.env.step(action) {
-            Ok(step) => {
-                if let Some(i) = self.step.checked_div(self.segment) {
-                    let i = i as usize;
-                    if self.segment_returns.len() <= i {
-                        self.segment_returns.resize(i + 1, 0.0);
-                    }
-                    self.segment_returns[i] += step.reward;
-                }
-                self.step += 1;
-                self.episode_return += step.reward;
-                self.over = if step.terminated {
-                    Some(EpisodeEnd::Terminated)
-                } else if step.truncated {
-                    Some(EpisodeEnd::Truncated)
-                } else {
-                    None
-                };
-                self.observe();
-                step.reward * self.reward_scale
+        let mut reward = 0.0;
+        for _ in 0..self.action_repeat {
+            if self.over.is_some() {
+                break;
             }
-            Err(e) => {
-                self.error = Some(format!("{} at step {}: {e}", self.env.id(), self.step));
-                self.over = Some(EpisodeEnd::Terminated);
-                0.0
-            }
+            reward += self.env_step();
         }
+        reward
     }
 
     #[inline]

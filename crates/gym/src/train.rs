@@ -15,13 +15,14 @@
 //! and resuming gives the same bytes as a run that was never stopped; a run that reached
 //! `run.stop_at` stops after that generation.
 
+use crate::config::Champion;
 use crate::config::GymConfig;
 use crate::error::Error;
-use crate::play::{PlayOptions, mean_sd, play, validation_seeds};
+use crate::play::{PlayOptions, confirmation_seeds, mean_sd, play, validation_seeds};
 use crate::space::Layout;
 use crate::task::GymTask;
 use gnp::evolution::Run;
-use gnp::{Library, Program, ProgramDocument, Subnodes};
+use gnp::{Library, Program, ProgramDocument, Subnodes, ValidationDocument};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -39,6 +40,31 @@ pub struct GenerationRow {
     pub worst: f64,
     /// The best program's mean return over the validation episodes, when validated.
     pub validation: Option<f64>,
+    /// Its mean over a confirmation's episodes, when its validation reached `run.stop_at` and
+    /// the run confirms (`run.confirmation_episodes`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub confirmation: Option<f64>,
+    /// The confirmation's one-sided 95 % lower prediction bound on a test's mean
+    /// ([`lower_bound`]): the run stops when it reaches `run.stop_at`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub confirmation_lower: Option<f64>,
+}
+
+/// The normal quantile of a one-sided 95 % bound.
+const Z_95: f64 = 1.644_853_626_951_472_2;
+
+/// The episodes of the test the confirmation predicts (`gnprl gym test`'s default).
+pub const PREDICTED_TEST_EPISODES: u32 = 100;
+
+/// The one-sided 95 % lower prediction bound, from a confirmation of `n` episodes, on the mean
+/// of a test of [`PREDICTED_TEST_EPISODES`] new episodes: `mean − z·sd·√(1/n + 1/100)` (normal
+/// approximation). A program whose bound reaches the target scores at least the target on
+/// such a test with probability about 95 % or more: the rule's false-pass rate is about 5 % per
+/// confirmation, whatever the program's true mean.
+pub fn lower_bound(record: &ValidationDocument) -> f64 {
+    let n = f64::from(record.episodes.max(1));
+    let test = f64::from(PREDICTED_TEST_EPISODES);
+    record.mean - Z_95 * record.sd * (1.0 / n + 1.0 / test).sqrt()
 }
 
 /// The headline numbers of a finished run (`summary.json`).
@@ -50,7 +76,8 @@ pub struct GymSummary {
     pub population: u32,
     /// Generations evaluated (fewer than configured when `stop_at` was reached).
     pub generations: u32,
-    /// Training episodes: generations × population × episodes per evaluation.
+    /// Training episodes: generations × (population × episodes per evaluation + the re-scored
+    /// individuals' episodes).
     pub episodes: u64,
     /// Environment steps of those episodes.
     pub steps: u64,
@@ -61,12 +88,23 @@ pub struct GymSummary {
     pub final_best: f64,
     pub final_mean: f64,
     pub final_validation: Option<f64>,
+    /// The generation whose best program `best.json` holds, and its mean over every held-out
+    /// episode it played (validation and confirmation), when it was validated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub champion_generation: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub champion_held_out: Option<f64>,
 }
 
 impl GymSummary {
     /// The summary of a run of `config` that evaluated the generations of `history` in `steps`
     /// environment steps.
-    pub fn of(config: &GymConfig, history: &[GenerationRow], steps: u64) -> GymSummary {
+    pub fn of(
+        config: &GymConfig,
+        history: &[GenerationRow],
+        steps: u64,
+        champion: Option<&ProgramDocument>,
+    ) -> GymSummary {
         let evaluated = history.len() as u32;
         let last = history.last();
         GymSummary {
@@ -76,26 +114,52 @@ impl GymSummary {
             population: config.gnp.evolution.population,
             generations: evaluated,
             episodes: u64::from(evaluated)
-                * u64::from(config.gnp.evolution.population)
-                * u64::from(config.gnp.episode.episodes),
+                * config
+                    .gnp
+                    .episode
+                    .per_generation(config.gnp.evolution.population),
             steps,
             validation_episodes: history.iter().filter(|r| r.validation.is_some()).count() as u64
-                * u64::from(config.run.validation_episodes),
+                * u64::from(config.run.validation_episodes)
+                + history.iter().filter(|r| r.confirmation.is_some()).count() as u64
+                    * u64::from(config.run.confirmation_episodes),
             solved_generation: solved_generation(config, history),
             final_best: last.map_or(f64::NAN, |r| r.best),
             final_mean: last.map_or(f64::NAN, |r| r.mean),
             final_validation: last.and_then(|r| r.validation),
+            champion_generation: champion
+                .and_then(|d| d.validation.first())
+                .map(|v| v.generation),
+            champion_held_out: champion.and_then(held_out_mean),
         }
     }
 }
 
-/// The first generation whose best program reached `run.stop_at` in validation.
+/// The first generation whose best program reached `run.stop_at` in validation (and, when the
+/// run confirms, whose confirmation's lower bound reached it).
 fn solved_generation(config: &GymConfig, history: &[GenerationRow]) -> Option<u32> {
     let target = config.run.stop_at?;
+    let confirms = config.run.confirmation_episodes > 0;
     history
         .iter()
-        .find(|r| r.validation.is_some_and(|v| v >= target))
+        .find(|r| {
+            r.validation.is_some_and(|v| v >= target)
+                && (!confirms || r.confirmation_lower.is_some_and(|c| c >= target))
+        })
         .map(|r| r.generation)
+}
+
+/// A validated program's mean over all its held-out episodes (validation and confirmation
+/// pooled), `None` without a validation record.
+fn held_out_mean(doc: &ProgramDocument) -> Option<f64> {
+    let episodes: f64 = doc.validation.iter().map(|v| f64::from(v.episodes)).sum();
+    (episodes > 0.0).then(|| {
+        doc.validation
+            .iter()
+            .map(|v| v.mean * f64::from(v.episodes))
+            .sum::<f64>()
+            / episodes
+    })
 }
 
 /// What a checkpoint holds.
@@ -110,6 +174,9 @@ struct Checkpoint {
     steps: u64,
     last_best: Option<ProgramDocument>,
     population: Vec<ProgramDocument>,
+    /// The champion so far with its held-out records (`run.champion = "validated"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    champion: Option<ProgramDocument>,
 }
 
 /// A checkpoint's contents with its programs loaded.
@@ -118,7 +185,10 @@ struct Restored {
     history: Vec<GenerationRow>,
     steps: u64,
     last_best: Option<Program>,
+    /// The last best's held-out records (kept in its document).
+    last_records: Vec<ValidationDocument>,
     population: Vec<Program>,
+    champion: Option<ProgramDocument>,
 }
 
 /// Reads `out/checkpoint.json` of the run whose configuration is `config_toml` (another run's
@@ -146,29 +216,40 @@ fn read_checkpoint(out: &Path, config_toml: &str, library: &Library) -> Result<R
         doc.into_program(library)
             .map_err(|e| bad(format!("a program: {e}")))
     };
+    if let Some(champion) = &checkpoint.champion {
+        load(champion.clone())?;
+    }
     Ok(Restored {
         generation: checkpoint.generation,
         history: checkpoint.history,
         steps: checkpoint.steps,
+        last_records: checkpoint
+            .last_best
+            .as_ref()
+            .map(|d| d.validation.clone())
+            .unwrap_or_default(),
         last_best: checkpoint.last_best.map(load).transpose()?,
         population: checkpoint
             .population
             .into_iter()
             .map(load)
             .collect::<Result<Vec<_>, _>>()?,
+        champion: checkpoint.champion,
     })
 }
 
 /// Writes `out/checkpoint.json`: the run of `config_toml` at `generation` (the next to
-/// evaluate), with its history, steps, last best program and population.
+/// evaluate), with its history, steps, last best program, population and champion.
+#[allow(clippy::too_many_arguments)]
 fn write_checkpoint(
     out: &Path,
     config_toml: &str,
     generation: u32,
     history: &[GenerationRow],
     steps: u64,
-    last_best: Option<&Program>,
+    last_best: Option<(&Program, &[ValidationDocument])>,
     population: &[Program],
+    champion: Option<&ProgramDocument>,
 ) -> Result<(), Error> {
     let checkpoint = Checkpoint {
         format: CHECKPOINT_FORMAT.into(),
@@ -177,8 +258,13 @@ fn write_checkpoint(
         generation,
         history: history.to_vec(),
         steps,
-        last_best: last_best.map(Program::to_document),
+        last_best: last_best.map(|(program, records)| {
+            let mut doc = program.to_document();
+            doc.validation = records.to_vec();
+            doc
+        }),
         population: population.iter().map(Program::to_document).collect(),
+        champion: champion.cloned(),
     };
     write(out.join("checkpoint.json"), &json(&checkpoint))
 }
@@ -223,20 +309,70 @@ pub fn task_of(config: &GymConfig) -> Result<GymTask, Error> {
     Ok(GymTask::new(env, layout)?.with_reward_scale(config.task.reward_scale))
 }
 
-fn generations_csv(history: &[GenerationRow]) -> String {
-    let mut out = String::from("generation,best,mean,median,worst,validation\n");
+/// `generations.csv`; the `confirmation` column only when the run confirms, so that the files
+/// of runs without it keep their bytes.
+fn generations_csv(history: &[GenerationRow], confirms: bool) -> String {
+    let mut out = String::from("generation,best,mean,median,worst,validation");
+    out.push_str(if confirms {
+        ",confirmation,confirmation_lower\n"
+    } else {
+        "\n"
+    });
+    let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
     for r in history {
         out.push_str(&format!(
-            "{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{}",
             r.generation,
             r.best,
             r.mean,
             r.median,
             r.worst,
-            r.validation.map_or(String::new(), |v| v.to_string())
+            cell(r.validation)
         ));
+        if confirms {
+            out.push(',');
+            out.push_str(&cell(r.confirmation));
+            out.push(',');
+            out.push_str(&cell(r.confirmation_lower));
+        }
+        out.push('\n');
     }
     out
+}
+
+/// The mean and sample sd of `program`'s returns over `seeds` in *adapting* mode (the mode it
+/// trained in), as a held-out record of `role`.
+fn held_out(
+    program: &Program,
+    template: &GymTask,
+    config: &GymConfig,
+    seeds: &[u64],
+    role: &str,
+    generation: u32,
+) -> Result<ValidationDocument, Error> {
+    let played = play(
+        program,
+        template,
+        &config.gnp,
+        seeds,
+        &PlayOptions::default(),
+    )?;
+    let returns: Vec<f64> = played.iter().map(|e| e.total).collect();
+    let (mean, sd) = mean_sd(&returns);
+    Ok(ValidationDocument {
+        role: role.to_string(),
+        first_seed: seeds.first().copied().unwrap_or(0),
+        episodes: seeds.len() as u32,
+        mode: crate::TestMode::Adapting.name().to_string(),
+        mean,
+        sd,
+        generation,
+    })
+}
+
+/// `best.json`'s text: the document, pretty, as [`Program::to_json_string`] writes it.
+fn document_json(doc: &ProgramDocument) -> String {
+    serde_json::to_string_pretty(doc).expect("a program always serialises")
 }
 
 fn write(path: PathBuf, text: &str) -> Result<(), Error> {
@@ -272,7 +408,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
         }
     }
     let checkpoint_path = out.join("checkpoint.json");
-    let (mut run, mut history, mut steps, mut last_best) =
+    let (mut run, mut history, mut steps, mut last_best, mut last_records, mut champion) =
         if options.resume && checkpoint_path.is_file() {
             let restored = read_checkpoint(out, &config_toml, &library)?;
             (
@@ -286,6 +422,8 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
                 restored.history,
                 restored.steps,
                 restored.last_best,
+                restored.last_records,
+                restored.champion,
             )
         } else {
             (
@@ -293,28 +431,40 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
                 Vec::new(),
                 0,
                 None,
+                Vec::new(),
+                None,
             )
         };
     write(config_path, &config_toml)?;
     write(out.join("layout.json"), &json(template.layout()))?;
 
-    let save = |run: &Run, history: &[GenerationRow], steps: u64, best: &Option<Program>| {
+    let confirms = config.run.confirmation_episodes > 0;
+    let save = |run: &Run,
+                history: &[GenerationRow],
+                steps: u64,
+                best: &Option<Program>,
+                records: &[ValidationDocument],
+                champion: &Option<ProgramDocument>| {
         write_checkpoint(
             out,
             &config_toml,
             run.generation(),
             history,
             steps,
-            best.as_ref(),
+            best.as_ref().map(|b| (b, records)),
             run.population(),
+            champion.as_ref(),
         )?;
-        write(out.join("generations.csv"), &generations_csv(history))
+        write(
+            out.join("generations.csv"),
+            &generations_csv(history, confirms),
+        )
     };
     let solved = |history: &[GenerationRow]| solved_generation(config, history);
     let generations = config.gnp.evolution.generations;
     while !run.is_finished() && solved(&history).is_none() {
         if options.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
-            save(&run, &history, steps, &last_best)?;
+            save(&run, &history, steps, &last_best, &last_records, &champion)?;
             return Err(Error::Interrupted);
         }
         let report = run.advance(&template);
@@ -323,21 +473,36 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
             .iter()
             .map(|o| u64::from(o.steps))
             .sum::<u64>();
-        let validation = match config.run.stop_at {
-            Some(_) => {
-                let seeds = validation_seeds(config.run.validation_episodes);
-                let played = play(
+        let mut records = Vec::new();
+        if config.run.validates() {
+            let seeds = validation_seeds(config.run.validation_episodes);
+            records.push(held_out(
+                &report.best,
+                &template,
+                config,
+                &seeds,
+                "validation",
+                report.generation,
+            )?);
+            if let Some(target) = config.run.stop_at
+                && confirms
+                && records[0].mean >= target
+            {
+                let c = history.iter().filter(|r| r.confirmation.is_some()).count() as u32;
+                let seeds = confirmation_seeds(c, config.run.confirmation_episodes);
+                records.push(held_out(
                     &report.best,
                     &template,
-                    &config.gnp,
+                    config,
                     &seeds,
-                    &PlayOptions::default(),
-                )?;
-                let returns: Vec<f64> = played.iter().map(|e| e.total).collect();
-                Some(mean_sd(&returns).0)
+                    "confirmation",
+                    report.generation,
+                )?);
             }
-            None => None,
-        };
+        }
+        let validation = records.first().map(|v| v.mean);
+        let confirmation = records.get(1).map(|v| v.mean);
+        let confirmation_lower = records.get(1).map(lower_bound);
         let s = report.stats;
         let row = GenerationRow {
             generation: report.generation,
@@ -346,8 +511,23 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
             median: s.median,
             worst: s.worst,
             validation,
+            confirmation,
+            confirmation_lower,
         };
         history.push(row);
+        let now_solved = solved(&history).is_some();
+        if config.run.champion == Champion::Validated && !records.is_empty() {
+            let mut doc = report.best.to_document();
+            doc.validation = records.clone();
+            let better = match champion.as_ref().and_then(held_out_mean) {
+                None => true,
+                Some(kept) => held_out_mean(&doc).is_some_and(|m| m > kept),
+            };
+            if now_solved || better {
+                champion = Some(doc);
+            }
+        }
+        last_records = records;
         last_best = Some(report.best);
         (options.progress)(&Progress {
             generation: row.generation,
@@ -356,17 +536,32 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
             mean: row.mean,
             validation,
         });
-        let done = run.is_finished() || solved(&history).is_some();
+        let done = run.is_finished() || now_solved;
         if done || run.generation() % config.run.checkpoint_every == 0 {
-            save(&run, &history, steps, &last_best)?;
+            save(&run, &history, steps, &last_best, &last_records, &champion)?;
         }
     }
-    let best = last_best.ok_or_else(|| Error::Checkpoint {
+    let last = last_best.ok_or_else(|| Error::Checkpoint {
         path: checkpoint_path.clone(),
         message: "the run has no evaluated generation".into(),
     })?;
-    let summary = GymSummary::of(config, &history, steps);
-    write(out.join("best.json"), &best.to_json_string())?;
+    let kept = match champion {
+        Some(doc) => doc,
+        None => {
+            let mut doc = last.to_document();
+            doc.validation = last_records;
+            doc
+        }
+    };
+    let best = kept
+        .clone()
+        .into_program(&library)
+        .map_err(|e| Error::Checkpoint {
+            path: checkpoint_path.clone(),
+            message: format!("the champion: {e}"),
+        })?;
+    let summary = GymSummary::of(config, &history, steps, Some(&kept));
+    write(out.join("best.json"), &document_json(&kept))?;
     write(out.join("summary.json"), &json(&summary))?;
     Ok(Trained {
         summary,
@@ -383,6 +578,17 @@ pub fn load_program(path: &Path, layout: &Layout) -> Result<Program, Error> {
         path: path.display().to_string(),
         source,
     })
+}
+
+/// The held-out records a program file (`best.json`) carries: how its trainer validated it
+/// (empty for a program trained without validation).
+pub fn held_out_records(path: &Path) -> Result<Vec<ValidationDocument>, Error> {
+    let text = gnprl_io::read_text(path)?;
+    let doc: ProgramDocument = serde_json::from_str(&text).map_err(|e| Error::Parse {
+        origin: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    Ok(doc.validation)
 }
 
 /// The gym run's configuration beside a program file (`DIR/config.toml` for `DIR/best.json`),
@@ -465,7 +671,10 @@ pub fn save_external(
     write(config_path, &config_toml)?;
     write(out.join("layout.json"), &json(evolution.layout()))?;
     let history = evolution.history();
-    write(out.join("generations.csv"), &generations_csv(history))?;
+    write(
+        out.join("generations.csv"),
+        &generations_csv(history, false),
+    )?;
     let best = evolution.best();
     if let Some(best) = best {
         write(out.join("best.json"), &best.to_json_string())?;
@@ -481,12 +690,13 @@ pub fn save_external(
             evolution.generation(),
             history,
             evolution.steps(),
-            best,
+            best.map(|b| (b, &[][..])),
             evolution.population(),
+            None,
         )?;
     }
     if finished {
-        let summary = GymSummary::of(config, history, evolution.steps());
+        let summary = GymSummary::of(config, history, evolution.steps(), None);
         write(out.join("summary.json"), &json(&summary))?;
     }
     Ok(())

@@ -40,6 +40,15 @@ SETTINGS_SOURCE = (
 
 _FILES = ("best.json", "config.toml", "layout.json")
 
+#: The study's selection: the last generation's best, no re-scoring, no validation (it spends
+#: its whole budget on training). The library's defaults for Gymnasium tasks re-score the
+#: fittest and keep a validated champion (README, "Selection that generalises"); the study keeps
+#: the settings its committed runs were trained with until it is rerun with tuned ones.
+SELECTION = {
+    "gnp": {"episode": {"rescore_top": 0, "rescore_episodes": 0}},
+    "run": {"champion": "last-best", "confirmation_episodes": 0},
+}
+
 
 def train(
     env_id: str,
@@ -72,6 +81,7 @@ def train(
             seed=seed,
             stop_at=None,
             checkpoint_dir=out,
+            config=SELECTION,
             progress=lambda _: stamps.append(time.perf_counter() - started),
         )
         curve = []

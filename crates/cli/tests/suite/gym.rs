@@ -46,9 +46,14 @@ fn gym_train_then_test_and_show_a_program() {
     let run = dir.path().join("run");
     let (code, out, err) = train_tiny(&run, &[]);
     assert_eq!(code, 0, "{err}");
-    // 30 individuals × 3 episodes × 3 generations, and the validation target not reached.
-    assert!(out.contains("trained 3 generations (270 episodes"), "{out}");
+    // 30 individuals × 3 episodes and the 5 fittest re-scored on 10 more, 3 generations, and
+    // the validation target not reached: the champion is the best-validated generation's best.
+    assert!(out.contains("trained 3 generations (420 episodes"), "{out}");
     assert!(out.contains("did not reach 475"), "{out}");
+    assert!(
+        out.contains("champion: the best program of generation "),
+        "{out}"
+    );
     for file in [
         "config.toml",
         "layout.json",
@@ -66,6 +71,12 @@ fn gym_train_then_test_and_show_a_program() {
         out.contains("10 episodes (seeds 1000000..1000009), faults none"),
         "{out}"
     );
+    // Beside the test, the figure the champion was chosen on.
+    assert!(
+        out.contains("validation when it was chosen (generation ")
+            && out.contains("over 100 episodes (seeds 2000000..2000099), mode adapting"),
+        "{out}"
+    );
     let (code, faulty, err) = run_gnprl(&[
         "gym",
         "test",
@@ -75,7 +86,7 @@ fn gym_train_then_test_and_show_a_program() {
         "10",
         "--faults",
         "5:2+3",
-        "--mode",
+        "--fault-mode",
         "freeze",
     ]);
     assert_eq!(code, 0, "{err}");
@@ -188,9 +199,29 @@ fn bad_gym_input_exits_with_code_2_naming_it() {
     ]);
     assert_eq!(code, 2);
     assert!(err.contains("\"9\""), "{err}");
-    let (code, _, err) = run_gnprl(&["gym", "test", "--individual", best, "--mode", "melt"]);
+    let (code, _, err) = run_gnprl(&["gym", "test", "--individual", best, "--fault-mode", "melt"]);
     assert_eq!(code, 2);
     assert!(err.contains("melt"), "{err}");
+    // A fault mode given where the test mode goes says where it belongs.
+    let (code, _, err) = run_gnprl(&["gym", "test", "--individual", best, "--mode", "freeze"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--fault-mode freeze"), "{err}");
+    // The test modes by name: greedy and frozen-greedy give one policy each, and frozen-greedy
+    // never learns, so its episodes are the same whatever ran before them.
+    for mode in ["adapting", "adapting-greedy", "frozen-greedy", "frozen"] {
+        let (code, out, err) = run_gnprl(&[
+            "gym",
+            "test",
+            "--individual",
+            best,
+            "--episodes",
+            "5",
+            "--mode",
+            mode,
+        ]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains(&format!("mode {mode}:")), "{out}");
+    }
 }
 
 #[test]

@@ -61,6 +61,12 @@ impl Stepper {
         self.params.learning.enabled = enabled;
     }
 
+    /// The ε of the choices from now on (a test mode's greedy ε = 0, or ε as trained).
+    pub fn set_epsilon(&mut self, epsilon: f64) {
+        self.params.learning.epsilon = epsilon;
+        self.exploration = Exploration::new(epsilon);
+    }
+
     /// Whether Sarsa updates the Q values.
     pub fn is_learning(&self) -> bool {
         self.params.learning.enabled

@@ -334,3 +334,68 @@ fn shared_seeds_are_saved_only_when_on() {
     assert!(text.contains("shared_seeds = true"), "{text}");
     assert_eq!(toml::from_str::<GnpConfig>(&text).unwrap(), config);
 }
+
+#[test]
+fn rescoring_gives_the_fittest_few_the_mean_of_all_their_episodes() {
+    let task = PaysItsSeed {
+        library: Library::new(vec![ParamRange::new(0, 1)], vec![ParamRange::new(0, 1)], 2).unwrap(),
+        seed: 0,
+    };
+    let mut config = small_config(2, 30);
+    config.episode.steps = 3;
+    let mut population = evolution::initial_population(&config, &task.library, 9);
+    let before = evolution::evaluate_population(&mut population, &task, &config, 9, 0);
+    // Off (the paper's procedure): nothing changes.
+    let mut off = before.clone();
+    evolution::rescore(&mut population.clone(), &mut off, &task, &config, 9, 0);
+    assert_eq!(off, before);
+
+    config.episode.rescore_top = 3;
+    config.episode.rescore_episodes = 4;
+    config.validate().unwrap();
+    let mut after = before.clone();
+    evolution::rescore(&mut population, &mut after, &task, &config, 9, 0);
+    let mut order: Vec<usize> = (0..30).collect();
+    order.sort_by(|&a, &b| before[b].fitness.total_cmp(&before[a].fitness));
+    let mut top = order[..3].to_vec();
+    top.sort_unstable();
+    let changed: Vec<usize> = (0..30).filter(|&i| after[i] != before[i]).collect();
+    assert_eq!(changed, top, "only the three fittest are re-scored");
+    // Each played 4 more episodes of 3 steps on seeds they share: the same extra mean for all.
+    let extra: Vec<f64> = top
+        .iter()
+        .map(|&i| (after[i].fitness * 5.0 - before[i].fitness) / 4.0)
+        .collect();
+    for (&i, x) in top.iter().zip(&extra) {
+        assert_eq!(after[i].steps, before[i].steps + 12);
+        assert!((x - extra[0]).abs() < 1e-9, "{extra:?}");
+    }
+    // The re-scoring's seeds are not the generation's: the extra mean is another draw.
+    assert!(
+        top.iter()
+            .any(|&i| (extra[0] - before[i].fitness).abs() > 1e-9)
+    );
+}
+
+#[test]
+fn rescoring_is_checked_and_saved_only_when_on() {
+    let mut config = small_config(2, 30);
+    let text = toml::to_string(&config).unwrap();
+    assert!(!text.contains("rescore"), "{text}");
+    config.episode.rescore_top = 31;
+    config.episode.rescore_episodes = 2;
+    let error = config.validate().unwrap_err().to_string();
+    assert!(error.contains("episode.rescore_top = 31"), "{error}");
+    config.episode.rescore_top = 3;
+    config.episode.rescore_episodes = 0;
+    let error = config.validate().unwrap_err().to_string();
+    assert!(error.contains("episode.rescore_episodes = 0"), "{error}");
+    config.episode.rescore_episodes = 2;
+    let text = toml::to_string(&config).unwrap();
+    assert!(
+        text.contains("rescore_top = 3") && text.contains("rescore_episodes = 2"),
+        "{text}"
+    );
+    assert_eq!(toml::from_str::<GnpConfig>(&text).unwrap(), config);
+    assert_eq!(config.episode.per_generation(30), 30 + 3 * 2);
+}

@@ -4,7 +4,7 @@
 use super::{constant_program, small_config, task};
 use gnp::Task;
 use gnprl_gym::{
-    FaultMode, FeatureOrder, FeatureSchedule, FeatureSet, PlayOptions, Protocol, play,
+    FaultMode, FeatureOrder, FeatureSchedule, FeatureSet, PlayOptions, Protocol, TestMode, play,
     simulation_one, simulation_two, test_seeds,
 };
 
@@ -114,7 +114,7 @@ fn the_protocols_report_a_segment_per_fault_level_and_an_episode_set_per_k() {
         &seeds,
         &[0, 1],
         FaultMode::Zero,
-        true,
+        TestMode::Adapting,
     )
     .unwrap();
     assert_eq!(segments.len(), 3);
@@ -138,7 +138,7 @@ fn the_protocols_report_a_segment_per_fault_level_and_an_episode_set_per_k() {
         &seeds,
         &[0, 1],
         FaultMode::Zero,
-        true,
+        TestMode::Adapting,
     )
     .unwrap();
     assert_eq!(per_k.len(), 3);

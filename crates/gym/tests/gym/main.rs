@@ -2,6 +2,7 @@
 //! environment stepped by hand, faults, training (determinism, resume, stopping at a target) and
 //! the test protocols.
 
+mod diagnosis;
 mod external;
 mod faults;
 mod layout;
@@ -36,11 +37,16 @@ pub fn constant_program(task: &GymTask, param: i32) -> Program {
     p
 }
 
-/// A small, quick configuration for `id`: one episode per evaluation, no validation target.
+/// A small, quick configuration for `id`: one episode per evaluation, no validation target,
+/// the paper's selection (no re-scoring, the last generation's best kept, no confirmation).
 pub fn small_config(id: &str, population: u32, generations: u32) -> GymConfig {
     let mut config = GymConfig::new(id, Subnodes::Fixed(2)).unwrap();
     config.gnp.episode.episodes = 1;
+    config.gnp.episode.rescore_top = 0;
+    config.gnp.episode.rescore_episodes = 0;
     config.run.stop_at = None;
+    config.run.champion = gnprl_gym::Champion::LastBest;
+    config.run.confirmation_episodes = 0;
     let e = &mut config.gnp.evolution;
     e.population = population;
     e.elite = 1;

@@ -2,7 +2,7 @@
 
 use super::small_config;
 use gnprl_envs::Action;
-use gnprl_gym::{PlayOptions, Policy, PolicyAction, TrainOptions, play, task_of, train};
+use gnprl_gym::{PlayOptions, Policy, PolicyAction, TestMode, TrainOptions, play, task_of, train};
 
 #[test]
 fn a_policy_driven_over_the_environment_plays_the_episode_play_plays() {
@@ -20,18 +20,26 @@ fn a_policy_driven_over_the_environment_plays_the_episode_play_plays() {
         )
         .unwrap();
         let task = task_of(&config).unwrap();
-        for seed in [1_000_000, 1_000_001, 77] {
+        for (seed, mode) in [1_000_000, 1_000_001, 77]
+            .into_iter()
+            .flat_map(|seed| TestMode::ALL.map(|mode| (seed, mode)))
+        {
             let expected = play(
                 &trained.best,
                 &task,
                 &config.gnp,
                 &[seed],
-                &PlayOptions::default(),
+                &PlayOptions {
+                    test: mode,
+                    ..PlayOptions::default()
+                },
             )
             .unwrap()
             .remove(0);
             let mut policy =
                 Policy::new(trained.best.clone(), task.layout().clone(), &config.gnp).unwrap();
+            policy.set_mode(mode);
+            assert_eq!(policy.mode(), mode);
             policy.reset(seed);
             let mut env = gnprl_envs::make(id).unwrap();
             env.reset(seed);
@@ -55,8 +63,15 @@ fn a_policy_driven_over_the_environment_plays_the_episode_play_plays() {
             assert_eq!(
                 (total, steps),
                 (expected.total, expected.steps),
-                "{id} seed {seed}"
+                "{id} seed {seed} mode {mode}"
             );
+            if !mode.learning() {
+                assert_eq!(
+                    policy.program().q_values(),
+                    trained.best.q_values(),
+                    "{mode} learned"
+                );
+            }
         }
     }
 }
@@ -81,4 +96,27 @@ fn a_policy_refuses_an_observation_of_the_wrong_length_or_not_finite() {
         "{message}"
     );
     assert_eq!(policy.act(&[0.0; 4]).unwrap(), PolicyAction::Discrete(1));
+}
+
+#[test]
+fn test_modes_have_the_names_the_cli_and_python_use() {
+    for mode in TestMode::ALL {
+        assert_eq!(mode.name().parse::<TestMode>(), Ok(mode));
+        assert_eq!(TestMode::of(mode.learning(), mode.greedy()), mode);
+    }
+    let names: Vec<&str> = TestMode::NAMED.iter().map(|m| m.name()).collect();
+    assert_eq!(names, ["adapting", "adapting-greedy", "frozen-greedy"]);
+    let error = "greedy".parse::<TestMode>().unwrap_err();
+    assert!(
+        error.contains("\"greedy\"") && error.contains("frozen-greedy"),
+        "{error}"
+    );
+    let config = gnprl_gym::GymConfig::new("CartPole-v1", gnp::Subnodes::Fixed(2)).unwrap();
+    let greedy = TestMode::AdaptingGreedy.params(&config.gnp);
+    assert_eq!(
+        (greedy.learning.epsilon, greedy.learning.enabled),
+        (0.0, true)
+    );
+    let adapting = TestMode::Adapting.params(&config.gnp);
+    assert_eq!(adapting.learning.epsilon, config.gnp.learning.epsilon);
 }

@@ -1,5 +1,5 @@
 //! The task against the environment stepped by hand: the same episode, its early end, the
-//! return as fitness, a step without processing keeping the action.
+//! return as fitness, a step without processing keeping the action, an action repeated.
 
 use super::{constant_program, task};
 use gnp::{ExecParams, GnpConfig, NodeId, Program, ProgramConfig, Subnodes, Task, run_episode};
@@ -44,6 +44,20 @@ fn a_program_that_always_pushes_right_plays_the_episode_the_environment_plays_by
         );
         assert_eq!(task.steps(), steps);
     }
+}
+
+#[test]
+fn with_an_action_repeat_each_program_step_takes_that_many_environment_steps() {
+    // Pushing right, the pole falls after the same environment steps whatever the repeat; the
+    // program takes a third of them (rounded up: the last program step stops at the end).
+    let (total, steps) = by_hand("CartPole-v1", 7, Action::Discrete(1));
+    let mut task = task("CartPole-v1").with_action_repeat(3);
+    let mut program = constant_program(&task, 1);
+    task.reset(7);
+    let mut rng = gnp::seed::rng(1);
+    let outcome = run_episode(&mut program, &mut task, &params(500), &mut rng, &mut ());
+    assert_eq!((task.steps(), outcome.fitness), (steps, total));
+    assert_eq!(outcome.steps, steps.div_ceil(3));
 }
 
 #[test]

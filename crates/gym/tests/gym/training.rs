@@ -52,8 +52,16 @@ fn a_run_gives_the_same_bytes_on_one_and_two_threads() {
 
 #[test]
 fn an_interrupted_run_resumes_to_the_bytes_of_one_never_stopped() {
+    // With the library's selection for Gymnasium tasks: re-scoring, a validated champion (kept
+    // in the checkpoint), a confirmation.
     let mut config = small_config("Acrobot-v1", 20, 5);
     config.run.checkpoint_every = 2;
+    config.gnp.episode.rescore_top = 2;
+    config.gnp.episode.rescore_episodes = 2;
+    config.run.champion = gnprl_gym::Champion::Validated;
+    config.run.stop_at = Some(1e9);
+    config.run.validation_episodes = 3;
+    config.run.confirmation_episodes = 2;
     let straight = tempfile::tempdir().unwrap();
     train(&config, straight.path(), &quiet(false)).unwrap();
 
@@ -202,4 +210,102 @@ fn another_environment_brings_its_time_limit_and_solved_return_unless_they_were_
     assert_eq!(pendulum.run.stop_at, None);
     assert!(pendulum.set_env("Pendulum-v9").is_err());
     assert_eq!(pendulum.env, "Pendulum-v1");
+}
+
+#[test]
+fn the_validated_champion_is_the_generation_best_with_the_highest_held_out_mean() {
+    // A target nobody reaches: every generation is validated, none stops the run.
+    let mut config = small_config("CartPole-v1", 20, 6);
+    config.run.stop_at = Some(1e9);
+    config.run.validation_episodes = 5;
+    config.run.confirmation_episodes = 7;
+    config.run.champion = gnprl_gym::Champion::Validated;
+    let dir = tempfile::tempdir().unwrap();
+    let trained = train(&config, dir.path(), &quiet(false)).unwrap();
+    assert_eq!(trained.summary.generations, 6);
+    assert_eq!(trained.summary.solved_generation, None);
+    let (argmax, max) = trained
+        .history
+        .iter()
+        .map(|r| (r.generation, r.validation.unwrap()))
+        .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+    // No validation reached 1e9, so nothing was confirmed.
+    assert!(trained.history.iter().all(|r| r.confirmation.is_none()));
+    let records = gnprl_gym::held_out_records(&dir.path().join("best.json")).unwrap();
+    assert_eq!(records.len(), 1, "{records:?}");
+    let v = &records[0];
+    assert_eq!(
+        (v.role.as_str(), v.generation, v.mean),
+        ("validation", argmax, max)
+    );
+    assert_eq!(
+        (v.first_seed, v.episodes, v.mode.as_str()),
+        (2_000_000, 5, "adapting")
+    );
+    assert_eq!(trained.summary.champion_generation, Some(argmax));
+    assert_eq!(trained.summary.champion_held_out, Some(max));
+    // The champion is that generation's best: its validation replays to the same mean.
+    let replay = play(
+        &trained.best,
+        &gnprl_gym::task_of(&config).unwrap(),
+        &config.gnp,
+        &gnprl_gym::validation_seeds(5),
+        &PlayOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(
+        gnprl_gym::mean_sd(&replay.iter().map(|e| e.total).collect::<Vec<_>>()).0,
+        max
+    );
+}
+
+#[test]
+fn a_run_stops_only_when_the_confirmation_s_lower_bound_reaches_the_target() {
+    // Pendulum's returns are negative: a target of −1e9 every validation and every
+    // confirmation reaches, so the run stops after its first generation, confirmed on new seeds.
+    let mut config = small_config("Pendulum-v1", 20, 10);
+    config.run.stop_at = Some(-1e9);
+    config.run.validation_episodes = 3;
+    config.run.confirmation_episodes = 4;
+    let dir = tempfile::tempdir().unwrap();
+    let trained = train(&config, dir.path(), &quiet(false)).unwrap();
+    assert_eq!(trained.summary.solved_generation, Some(0));
+    assert_eq!(trained.summary.validation_episodes, 3 + 4);
+    let records = gnprl_gym::held_out_records(&dir.path().join("best.json")).unwrap();
+    let roles: Vec<(&str, u64, u32)> = records
+        .iter()
+        .map(|r| (r.role.as_str(), r.first_seed, r.episodes))
+        .collect();
+    assert_eq!(
+        roles,
+        [("validation", 2_000_000, 3), ("confirmation", 3_000_000, 4)]
+    );
+    let row = trained.history[0];
+    assert_eq!(row.confirmation, Some(records[1].mean));
+    assert_eq!(
+        row.confirmation_lower,
+        Some(gnprl_gym::lower_bound(&records[1]))
+    );
+    let csv = std::fs::read_to_string(dir.path().join("generations.csv")).unwrap();
+    assert!(
+        csv.starts_with(
+            "generation,best,mean,median,worst,validation,confirmation,confirmation_lower\n"
+        ),
+        "{csv}"
+    );
+
+    // The bound: mean − 1.645·sd·√(1/n + 1/100). A confirmation whose mean reaches the target
+    // but whose bound does not, does not stop the run.
+    let record = gnp::ValidationDocument {
+        role: "confirmation".into(),
+        first_seed: 3_000_000,
+        episodes: 200,
+        mode: "adapting".into(),
+        mean: 480.0,
+        sd: 40.0,
+        generation: 0,
+    };
+    let bound = gnprl_gym::lower_bound(&record);
+    assert!((bound - (480.0 - 1.644_853_6 * 40.0 * (0.005f64 + 0.01).sqrt())).abs() < 1e-4);
+    assert!(bound < 475.0);
 }
