@@ -55,17 +55,21 @@ def _is_gym_run(path: str) -> bool:
     return False
 
 
-def load(path, env=None):
+def load(path, env=None, mode="adapting"):
     """A trained program: a Gymnasium run's (its directory, or its ``best.json`` with the
-    run's ``config.toml`` beside it) as a :class:`GymProgram`, bound to ``env``'s spaces if
-    given; a wall follower's ``best.json`` as a :class:`Program` (its parameters and graph)."""
+    run's ``config.toml`` beside it) as a :class:`GymProgram` in test mode ``mode``
+    (``"adapting"``, ``"adapting-greedy"``, ``"frozen-greedy"`` or ``"frozen"``), bound to
+    ``env``'s spaces if given; a wall follower's ``best.json`` as a :class:`Program` (its
+    parameters and graph)."""
     if not isinstance(path, (str, _os.PathLike)):
         raise TypeError(f"path: {path!r} is not a path")
     path = _os.fspath(path)
     if _is_gym_run(path):
         from .gym import load as _load_gym
 
-        return _load_gym(path, env)
+        return _load_gym(path, env, mode)
+    if mode != "adapting":
+        raise ValueError(f"mode: {path} is a wall follower's program; test modes are for Gymnasium runs")
     if env is not None:
         raise ValueError(f"env: {path} is a wall follower's program, which takes no environment")
     return _load_wall(path)

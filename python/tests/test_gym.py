@@ -48,6 +48,14 @@ def test_native_environments_equal_gymnasium_s_over_many_seeds_and_random_action
     assert steps_compared >= 43
 
 
+#: The paper's selection (no re-scoring, the last generation's best, no confirmation): what the
+#: Python-stepped evolution does, so that a native run compares with it.
+PAPER_SELECTION = {
+    "gnp": {"episode": {"rescore_top": 0, "rescore_episodes": 0}},
+    "run": {"champion": "last-best", "confirmation_episodes": 0},
+}
+
+
 @pytest.fixture(scope="module")
 def cartpole(tmp_path_factory):
     """A small CartPole-v1 run: its directory and program."""
@@ -65,7 +73,9 @@ def cartpole(tmp_path_factory):
         checkpoint_dir=out,
     )
     assert [p["generation"] for p in seen] == list(range(8))
-    assert all(p["validation"] is None for p in seen)
+    # No target, but the champion is still chosen on the validation episodes (the default for
+    # Gymnasium tasks), so every generation reports its best's validation mean.
+    assert all(isinstance(p["validation"], float) for p in seen)
     return out, program
 
 
@@ -126,7 +136,8 @@ def test_evolve_is_reproducible_and_writes_the_command_line_s_files(cartpole, tm
     assert again.to_json() == program.to_json()
     summary = json.loads((out / "summary.json").read_text())
     assert summary["env"] == "CartPole-v1" and summary["generations"] == 8
-    assert summary["episodes"] == 480
+    # 60 individuals × 1 episode and the 5 fittest re-scored on 10 more, 8 generations.
+    assert summary["episodes"] == 8 * (60 + 5 * 10)
     assert repr(program).startswith("GymProgram(env='CartPole-v1', 8 judgment")
     program.save(tmp_path / "saved")
     loaded = gnprl.load(tmp_path / "saved" / "best.json")
@@ -260,7 +271,9 @@ class Reach(gym.Env):
 
 def test_evolve_on_an_environment_in_python_is_the_native_run_for_a_native_environment():
     kwargs = dict(population=24, generations=3, episodes=2, seed=5, stop_at=None)
-    native = gnprl.evolve("CartPole-v1", 2, **kwargs)
+    # The Python-stepped path neither re-scores nor keeps a validated champion yet: the native
+    # run equals it with that selection off.
+    native = gnprl.evolve("CartPole-v1", 2, config=PAPER_SELECTION, **kwargs)
     python = gnprl.evolve(lambda: gym.make("CartPole-v1"), 2, slots=5, **kwargs)
     assert python.to_json() == native.to_json()
     assert "external = true" in python.config
@@ -346,7 +359,13 @@ def test_validation_and_reward_scale_in_python_are_the_native_ones(tmp_path):
     # same environment made by a function.
     kwargs = dict(population=20, generations=3, episodes=1, seed=2, stop_at=1e9,
                   config={"gnp": {"episode": {"steps": 120}}, "task": {"reward_scale": 0.01}})
-    native = gnprl.evolve("CartPole-v1", 2, checkpoint_dir=tmp_path / "native", **kwargs)
+    native_config = {
+        "gnp": {"episode": {"steps": 120, **PAPER_SELECTION["gnp"]["episode"]}},
+        "task": {"reward_scale": 0.01},
+        "run": PAPER_SELECTION["run"],
+    }
+    native = gnprl.evolve("CartPole-v1", 2, checkpoint_dir=tmp_path / "native",
+                          **{**kwargs, "config": native_config})
     python = gnprl.evolve(lambda: gym.make("CartPole-v1"), 2, checkpoint_dir=tmp_path / "python", **kwargs)
     assert python.to_json() == native.to_json()
 
