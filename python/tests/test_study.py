@@ -189,7 +189,11 @@ def test_committed_study_tables_are_what_the_code_writes(tmp_path):
     assert len(records) == len(METHODS) * len(SIZES["full"].envs) * SIZES["full"].runs
     rows, chance = read_evaluation(str(COMMITTED))
     write_outputs(str(tmp_path), "full", records, rows, chance)
-    names = [n for n in os.listdir(COMMITTED) if n.endswith((".csv", ".md"))]
+    # diagnosis.csv and diagnosis.md are gnprl gym diagnose's (the Rust tests check them).
+    names = [
+        n for n in os.listdir(COMMITTED)
+        if n.endswith((".csv", ".md")) and not n.startswith("diagnosis.")
+    ]
     names += [os.path.join("figures", n) for n in os.listdir(COMMITTED / "figures")]
     assert "report.md" in names and len(names) > 10
     _, mismatch, errors = filecmp.cmpfiles(COMMITTED, tmp_path, names, shallow=False)
