@@ -92,6 +92,11 @@ struct Header {
 }
 
 impl ProgramDocument {
+    /// Pretty JSON, as a `best.json` holds it.
+    pub fn to_json_string(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a program always serialises")
+    }
+
     /// Checks format and version, then builds and validates the program against `library`.
     pub fn into_program(self, library: &Library) -> Result<Program, LoadError> {
         check_header(Some(&self.format), Some(self.version))?;
@@ -247,7 +252,7 @@ impl Program {
 
     /// Pretty JSON of [`Program::to_document`].
     pub fn to_json_string(&self) -> String {
-        serde_json::to_string_pretty(&self.to_document()).expect("a program always serialises")
+        self.to_document().to_json_string()
     }
 
     /// Loads a program from JSON, validated against `library`.

@@ -19,12 +19,11 @@
 
 use crate::config::GymConfig;
 use crate::error::Error;
-use crate::play::{TestMode, test_seeds};
+use crate::play::{TestMode, mean_sd, test_episode, test_seeds};
 use crate::task::GymTask;
 use crate::train::task_of;
 use gnp::evolution::Run;
-use gnp::seed::derive;
-use gnp::{EpisodeObserver, NodeRecord, Program, StepRecord, Subnodes, Task, run_episode};
+use gnp::{EpisodeObserver, NodeRecord, Program, StepRecord, Subnodes, Task};
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -306,16 +305,12 @@ fn test(
     let results: Vec<(f64, u64, u64)> = seeds
         .par_iter()
         .map(|&seed| {
-            let mut program = program.clone();
-            let mut task = task.clone();
-            task.reset(seed);
-            let mut rng = gnp::seed::rng(derive(seed, &[crate::purpose::TEST_CHOICES]));
             let mut switches = Switches {
                 first: vec![u32::MAX; program.node_count() as usize],
                 executions: 0,
                 switched: 0,
             };
-            run_episode(&mut program, &mut task, &params, &mut rng, &mut switches);
+            let task = test_episode(program, task, &params, seed, &mut switches);
             (
                 task.episode_return(),
                 switches.executions,
@@ -332,7 +327,7 @@ fn test(
 }
 
 fn mean(values: &[f64]) -> f64 {
-    values.iter().sum::<f64>() / values.len().max(1) as f64
+    mean_sd(values).0
 }
 
 /// One run: trains the cell's configuration and tests its champion.

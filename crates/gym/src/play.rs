@@ -104,13 +104,16 @@ impl TestMode {
         }
     }
 
+    /// The ε of the choices in this mode for a program trained with `trained`.
+    pub fn epsilon(self, trained: f64) -> f64 {
+        if self.greedy() { 0.0 } else { trained }
+    }
+
     /// The execution parameters of `config` in this mode.
     pub fn params(self, config: &GnpConfig) -> ExecParams {
         let mut params = ExecParams::from_config(config);
         params.learning.enabled = self.learning();
-        if self.greedy() {
-            params.learning.epsilon = 0.0;
-        }
+        params.learning.epsilon = self.epsilon(config.learning.epsilon);
         params
     }
 }
@@ -133,6 +136,24 @@ impl std::str::FromStr for TestMode {
                 )
             })
     }
+}
+
+/// One test episode of (a copy of) `program` on a copy of `task` reset with `seed`, the
+/// executor's stream the seed's own: the task as the episode left it (its return, steps,
+/// error). `observer` hears every step and node.
+pub(crate) fn test_episode<O: gnp::EpisodeObserver>(
+    program: &Program,
+    task: &GymTask,
+    params: &ExecParams,
+    seed: u64,
+    observer: &mut O,
+) -> GymTask {
+    let mut program = program.clone();
+    let mut task = task.clone();
+    task.reset(seed);
+    let mut rng = gnp::seed::rng(derive(seed, &[crate::purpose::TEST_CHOICES]));
+    run_episode(&mut program, &mut task, params, &mut rng, observer);
+    task
 }
 
 /// How the episodes are played.
@@ -187,11 +208,7 @@ pub fn play(
     seeds
         .par_iter()
         .map(|&seed| {
-            let mut program = program.clone();
-            let mut task = task.clone();
-            task.reset(seed);
-            let mut rng = gnp::seed::rng(derive(seed, &[crate::purpose::TEST_CHOICES]));
-            run_episode(&mut program, &mut task, &params, &mut rng, &mut ());
+            let task = test_episode(program, &task, &params, seed, &mut ());
             if let Some(message) = task.error() {
                 return Err(Error::Episode {
                     seed,

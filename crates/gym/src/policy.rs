@@ -195,11 +195,7 @@ impl Policy {
     /// Plays in `mode` from the next choice on: Sarsa on or off, ε as trained or 0.
     pub fn set_mode(&mut self, mode: TestMode) {
         self.set_learning(mode.learning());
-        let epsilon = if mode.greedy() {
-            0.0
-        } else {
-            self.trained_epsilon
-        };
+        let epsilon = mode.epsilon(self.trained_epsilon);
         self.greedy = mode.greedy();
         self.params.learning.epsilon = epsilon;
         self.stepper.set_epsilon(epsilon);

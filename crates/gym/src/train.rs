@@ -370,11 +370,6 @@ fn held_out(
     })
 }
 
-/// `best.json`'s text: the document, pretty, as [`Program::to_json_string`] writes it.
-fn document_json(doc: &ProgramDocument) -> String {
-    serde_json::to_string_pretty(doc).expect("a program always serialises")
-}
-
 fn write(path: PathBuf, text: &str) -> Result<(), Error> {
     gnprl_io::write_atomic(&path, text.as_bytes())?;
     Ok(())
@@ -561,7 +556,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
             message: format!("the champion: {e}"),
         })?;
     let summary = GymSummary::of(config, &history, steps, Some(&kept));
-    write(out.join("best.json"), &document_json(&kept))?;
+    write(out.join("best.json"), &kept.to_json_string())?;
     write(out.join("summary.json"), &json(&summary))?;
     Ok(Trained {
         summary,

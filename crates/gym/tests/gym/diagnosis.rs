@@ -1,18 +1,11 @@
 //! The diagnosis (`gnprl gym diagnose`): the same rows on 1 and 2 threads, a report that is a
 //! pure function of its CSV, and the committed report regenerated from the committed CSV.
 
+use super::on_threads;
 use gnprl_gym::{
     DiagnosisSize, diagnose, diagnosis_csv, diagnosis_from_csv, diagnosis_report, write_diagnosis,
 };
 use std::path::Path;
-
-fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(f)
-}
 
 #[test]
 fn a_tiny_diagnosis_gives_the_same_rows_on_one_and_two_threads_and_reads_back() {

@@ -37,6 +37,15 @@ pub fn constant_program(task: &GymTask, param: i32) -> Program {
     p
 }
 
+/// `f` on a pool of `threads` threads.
+pub fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
 /// A small, quick configuration for `id`: one episode per evaluation, no validation target,
 /// the paper's selection (no re-scoring, the last generation's best kept, no confirmation).
 pub fn small_config(id: &str, population: u32, generations: u32) -> GymConfig {

@@ -1,7 +1,7 @@
 //! Training: the same bytes on 1 and 2 threads, an interrupted run resumed to the same bytes,
 //! stopping at a validation target, the usage order, bad configurations.
 
-use super::small_config;
+use super::{on_threads, small_config};
 use gnprl_gym::{Error, GymConfig, PlayOptions, TrainOptions, play, test_seeds, train};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -28,14 +28,6 @@ fn quiet(resume: bool) -> TrainOptions<'static> {
         progress: &|_| {},
         stop: None,
     }
-}
-
-fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(f)
 }
 
 #[test]
