@@ -66,7 +66,7 @@ pub struct TrainArgs {
     /// Which program best.json keeps: "validated" (the generation's best with the highest mean over its held-out episodes, or the confirmed one) or "last-best" (the last generation's best) [default: validated]
     #[arg(long, value_name = "CHAMPION", value_parser = parse_champion)]
     champion: Option<gnprl_gym::Champion>,
-    /// Episodes of the confirmation: a program whose validation reaches --stop-at stops the run only if it also averages --stop-at over this many new episodes (seeds 3000000, ...; 0: no confirmation) [default: 200]
+    /// Episodes of the confirmation: a program whose validation reaches --stop-at stops the run only if the lower prediction bound from this many new episodes (seeds 3000000, ...) on a 100-episode test's mean reaches --stop-at too (a false pass in at most 1 % of runs; 0: no confirmation) [default: 500]
     #[arg(long, value_name = "N")]
     confirmation_episodes: Option<u32>,
     /// Re-score a generation's N fittest on --rescore-episodes more episodes before the elite and the tournaments are chosen (0: off, the paper's procedure) [default: 5]

@@ -68,8 +68,9 @@ pub struct RunOptions {
     /// Episodes of the confirmation (0: none): a program whose validation mean reaches
     /// `stop_at` is played on this many further episodes, seeds new for each confirmation
     /// and disjoint from training, validation and test ([`crate::confirmation_seeds`]), and the
-    /// run stops only if their one-sided 95 % lower prediction bound on a 100-episode test's
-    /// mean reaches `stop_at` too ([`crate::train::lower_bound`]; written only when set).
+    /// run stops only if their one-sided lower prediction bound on a 100-episode test's mean
+    /// (at levels that sum to 1 % over a run) reaches `stop_at` too
+    /// ([`crate::train::lower_bound`]; written only when set).
     #[serde(skip_serializing_if = "is_zero")]
     pub confirmation_episodes: u32,
 }
@@ -144,7 +145,7 @@ impl GymConfig {
     /// generation re-scored on 10 more episodes, episodes as long as the environment's time
     /// limit, at most 1000 generations, the champion chosen on 100 validation episodes and the
     /// run stopped once a generation's best reaches the environment's solved return there and
-    /// on a 200-episode confirmation's lower bound (where it has one). docs/MODEL.md
+    /// on a 500-episode confirmation's lower bound (where it has one). docs/MODEL.md
     /// ("Gymnasium environments") says why.
     pub fn new(env: &str, subnodes: Subnodes) -> Result<GymConfig, Error> {
         let max_steps = gnprl_envs::make(env)
@@ -168,7 +169,7 @@ impl GymConfig {
             run: RunOptions {
                 stop_at: crate::solved_return(env),
                 champion: Champion::Validated,
-                confirmation_episodes: 200,
+                confirmation_episodes: 500,
                 ..RunOptions::default()
             },
             gnp,

@@ -79,9 +79,9 @@ pub use space::{Actions, Feature, Layout, LayoutOptions, RangeSource, measure_ra
 pub use sweep::{GymRow, GymSweep, GymSweepError, GymTest, GymTestKind, GymTrained};
 pub use task::GymTask;
 pub use train::{
-    GenerationRow, GymSummary, PREDICTED_TEST_EPISODES, Progress, TrainOptions, Trained,
-    config_beside, held_out_records, layout_beside, load_program, lower_bound, resume_external,
-    save_external, task_of, train, write_graph,
+    GenerationRow, GymSummary, PREDICTED_TEST_EPISODES, Progress, RUN_FALSE_PASS, TrainOptions,
+    Trained, config_beside, confirmation_level, held_out_records, layout_beside, load_program,
+    lower_bound, resume_external, save_external, task_of, train, write_graph,
 };
 
 /// The environments a run can name, with the return at which Gymnasium counts each solved

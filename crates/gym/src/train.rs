@@ -44,27 +44,41 @@ pub struct GenerationRow {
     /// the run confirms (`run.confirmation_episodes`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub confirmation: Option<f64>,
-    /// The confirmation's one-sided 95 % lower prediction bound on a test's mean
-    /// ([`lower_bound`]): the run stops when it reaches `run.stop_at`.
+    /// The confirmation's one-sided lower prediction bound on a test's mean
+    /// ([`lower_bound`], at the level of the run's confirmation number): the run stops when it
+    /// reaches `run.stop_at`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub confirmation_lower: Option<f64>,
 }
 
-/// The normal quantile of a one-sided 95 % bound.
-const Z_95: f64 = 1.644_853_626_951_472_2;
+/// The false-pass rate of a whole run's confirmations: the chance that a run stops on a
+/// program whose 100-episode test mean falls below the target, at most.
+pub const RUN_FALSE_PASS: f64 = 0.01;
 
 /// The episodes of the test the confirmation predicts (`gnprl gym test`'s default).
 pub const PREDICTED_TEST_EPISODES: u32 = 100;
 
-/// The one-sided 95 % lower prediction bound, from a confirmation of `n` episodes, on the mean
-/// of a test of [`PREDICTED_TEST_EPISODES`] new episodes: `mean − z·sd·√(1/n + 1/100)` (normal
-/// approximation). A program whose bound reaches the target scores at least the target on
-/// such a test with probability about 95 % or more: the rule's false-pass rate is about 5 % per
-/// confirmation, whatever the program's true mean.
-pub fn lower_bound(record: &ValidationDocument) -> f64 {
+/// The level of a run's confirmation number `attempt` (0 for its first): `RUN_FALSE_PASS ·
+/// 6/(π²·(attempt+1)²)`. These sum to `RUN_FALSE_PASS` over any number of attempts, so by the
+/// union bound a run that confirms again and again (a program near the target retried on new
+/// seeds each generation) stops on a false pass with probability at most 1 % in all, not 1 %
+/// per try: 0.61 % for the first confirmation, 0.15 % for the second, 0.024 % for the fifth.
+/// (docs/MODEL.md, "Selection that generalises", says why 1 % and not 5 %.)
+pub fn confirmation_level(attempt: u32) -> f64 {
+    let k = f64::from(attempt) + 1.0;
+    RUN_FALSE_PASS * 6.0 / (std::f64::consts::PI * std::f64::consts::PI * k * k)
+}
+
+/// The one-sided lower prediction bound, from a confirmation of `n` episodes, on the mean of a
+/// test of [`PREDICTED_TEST_EPISODES`] new episodes: `mean − z·sd·√(1/n + 1/100)` (normal
+/// approximation) with `z` the upper quantile of [`confirmation_level`]`(attempt)`. A program
+/// whose bound reaches the target scores at least the target on such a test with probability
+/// `1 − level` or more, whatever its true mean.
+pub fn lower_bound(record: &ValidationDocument, attempt: u32) -> f64 {
     let n = f64::from(record.episodes.max(1));
     let test = f64::from(PREDICTED_TEST_EPISODES);
-    record.mean - Z_95 * record.sd * (1.0 / n + 1.0 / test).sqrt()
+    let z = gnprl_stats::normal_upper_quantile(confirmation_level(attempt));
+    record.mean - z * record.sd * (1.0 / n + 1.0 / test).sqrt()
 }
 
 /// The headline numbers of a finished run (`summary.json`).
@@ -497,7 +511,8 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
         }
         let validation = records.first().map(|v| v.mean);
         let confirmation = records.get(1).map(|v| v.mean);
-        let confirmation_lower = records.get(1).map(lower_bound);
+        let attempt = history.iter().filter(|r| r.confirmation.is_some()).count() as u32;
+        let confirmation_lower = records.get(1).map(|r| lower_bound(r, attempt));
         let s = report.stats;
         let row = GenerationRow {
             generation: report.generation,

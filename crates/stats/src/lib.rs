@@ -31,7 +31,7 @@
 //!   Mann-Whitney test at `n` runs per stratum, estimated by resampling the observed runs;
 //!   [`resampled_power_each`] of a decision over several tests ([`Combine`]: every one
 //!   significant, or any one after Bonferroni).
-//! - [`normal_sf`]: the standard normal survival function.
+//! - [`normal_sf`]: the standard normal survival function; [`normal_upper_quantile`] its inverse.
 //!
 //! # Invariants that hold throughout
 //! - No routine panics on any input: empty samples, NaN values and out-of-range arguments are a
@@ -72,6 +72,6 @@ pub use mann_whitney::{
     Alternative, EXACT_MAX_TOTAL, MannWhitney, Method, MethodChoice, mann_whitney,
     mann_whitney_with,
 };
-pub use normal::normal_sf;
+pub use normal::{normal_sf, normal_upper_quantile};
 pub use power::{Combine, PowerTest, resampled_power, resampled_power_each, runs_for_power};
 pub use summary::MeanSd;

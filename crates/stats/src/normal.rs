@@ -23,6 +23,31 @@
 //! of `z²` (a relative error of 1e-16 that `exp` turns into 1e-16·z²/2, i.e. 1e-13 at z = 38) does
 //! not reach the result.
 
+/// The upper quantile `z` with `Q(z) = p`, for `p` in (0, 1): the normal critical value of a
+/// one-sided test at level `p` (1.6449 for 0.05). NaN outside (0, 1) or for NaN.
+///
+/// Bisection on [`normal_sf`], which is monotone: 200 halvings of [−40, 40] reach adjacent
+/// doubles, so the result is `Q`'s inverse to within the rounding of `Q` itself.
+pub fn normal_upper_quantile(p: f64) -> f64 {
+    if !(p > 0.0 && p < 1.0) {
+        return f64::NAN;
+    }
+    let (mut lo, mut hi) = (-40.0f64, 40.0f64);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid == lo || mid == hi {
+            break;
+        }
+        // Q decreases: a Q above p means the quantile lies further right.
+        if normal_sf(mid) > p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 /// Below this |z| the series is used, above it the continued fraction.
 pub(crate) const SERIES_LIMIT: f64 = 1.5;
 
@@ -96,6 +121,22 @@ mod tests {
         let below = normal_sf(SERIES_LIMIT);
         let above = upper_tail(SERIES_LIMIT);
         assert!((below - above).abs() <= 1e-15 * below, "{below} vs {above}");
+    }
+
+    #[test]
+    fn the_quantile_inverts_the_survival_function() {
+        // Published critical values (Abramowitz & Stegun, table 26.5).
+        for (p, z) in [
+            (0.05, 1.644_853_626_951_472),
+            (0.01, 2.326_347_874_040_841),
+            (0.5, 0.0),
+        ] {
+            assert!((normal_upper_quantile(p) - z).abs() < 1e-12, "{p}");
+        }
+        assert!((normal_upper_quantile(0.975) + 1.959_963_984_540_054).abs() < 1e-12);
+        assert!(normal_upper_quantile(0.0).is_nan());
+        assert!(normal_upper_quantile(1.0).is_nan());
+        assert!(normal_upper_quantile(f64::NAN).is_nan());
     }
 
     #[test]

@@ -176,7 +176,14 @@ fn the_crate_graph_has_no_arrow_back_up() {
         // The third task joins the environments to the algorithm; no robot.
         (
             "crates/gym",
-            &["gnp", "gnp-graph", "gnprl-envs", "gnprl-io", "gnprl-sweep"],
+            &[
+                "gnp",
+                "gnp-graph",
+                "gnprl-envs",
+                "gnprl-io",
+                "gnprl-stats",
+                "gnprl-sweep",
+            ],
         ),
         (
             "crates/gnprl",

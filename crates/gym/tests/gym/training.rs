@@ -276,7 +276,7 @@ fn a_run_stops_only_when_the_confirmation_s_lower_bound_reaches_the_target() {
     assert_eq!(row.confirmation, Some(records[1].mean));
     assert_eq!(
         row.confirmation_lower,
-        Some(gnprl_gym::lower_bound(&records[1]))
+        Some(gnprl_gym::lower_bound(&records[1], 0))
     );
     let csv = std::fs::read_to_string(dir.path().join("generations.csv")).unwrap();
     assert!(
@@ -286,18 +286,36 @@ fn a_run_stops_only_when_the_confirmation_s_lower_bound_reaches_the_target() {
         "{csv}"
     );
 
-    // The bound: mean − 1.645·sd·√(1/n + 1/100). A confirmation whose mean reaches the target
-    // but whose bound does not, does not stop the run.
+    // The bound: mean − z·sd·√(1/n + 1/100), z the upper quantile of 1 %·6/(π²k²) at the
+    // run's k-th confirmation (levels that sum to 1 % over a run). A confirmation whose mean
+    // reaches the target but whose bound does not, does not stop the run.
     let record = gnp::ValidationDocument {
         role: "confirmation".into(),
         first_seed: 3_000_000,
         episodes: 200,
         mode: "adapting".into(),
-        mean: 480.0,
+        mean: 490.0,
         sd: 40.0,
         generation: 0,
     };
-    let bound = gnprl_gym::lower_bound(&record);
-    assert!((bound - (480.0 - 1.644_853_6 * 40.0 * (0.005f64 + 0.01).sqrt())).abs() < 1e-4);
-    assert!(bound < 475.0);
+    let spread = 40.0 * (0.005f64 + 0.01).sqrt();
+    let first = gnprl_gym::lower_bound(&record, 0);
+    // Q(2.5075) = 0.00608 = 0.01·6/π² (the normal table).
+    assert!(
+        (first - (490.0 - 2.507_51 * spread)).abs() < 1e-3,
+        "{first}"
+    );
+    assert!(first > 475.0);
+    // The fifth try of the same figures no longer passes: its level is 0.024 %.
+    let fifth = gnprl_gym::lower_bound(&record, 4);
+    assert!(
+        (fifth - (490.0 - 3.488_17 * spread)).abs() < 1e-3,
+        "{fifth}"
+    );
+    assert!(fifth < 475.0);
+    let total: f64 = (0..100_000).map(gnprl_gym::confirmation_level).sum();
+    assert!(
+        total < gnprl_gym::RUN_FALSE_PASS && total > 0.009_99,
+        "{total}"
+    );
 }
