@@ -24,8 +24,10 @@ A trained program then plays in a plain Gymnasium loop::
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
+import time
 from typing import Any, Callable, Optional, Union
 
 import gymnasium as gym
@@ -185,6 +187,7 @@ def evolve(
     config: Optional[dict] = None,
     slots: int = 8,
     vectorization: str = "sync",
+    seconds: Optional[float] = None,
 ) -> GymProgram:
     """Evolves a GNP-RL program for ``env`` and returns the last generation's best.
 
@@ -216,6 +219,9 @@ def evolve(
         vectorization: ``"sync"``, the copies stepped one after another in this process, or
             ``"async"``, a ``gymnasium.vector.AsyncVectorEnv`` stepping them in one process each
             (for an environment whose own step is slow); the same program either way.
+        seconds: a wall-clock budget: the first generation to end after this many seconds is
+            the run's last (``gnprl gym train --max-seconds``); how many generations that buys
+            depends on the machine. None (the default): no limit.
     """
     native = isinstance(env, str) and env in GYM_ENVIRONMENTS
     if isinstance(env, str):
@@ -253,6 +259,13 @@ def evolve(
         raise ValueError(f"vectorization: {vectorization!r} is not 'sync' or 'async'")
     if progress is not None and not callable(progress):
         raise TypeError(f"progress: {progress!r} is not callable")
+    if seconds is not None and (
+        isinstance(seconds, bool)
+        or not isinstance(seconds, (int, float, np.integer, np.floating))
+        or not math.isfinite(seconds)
+        or seconds <= 0
+    ):
+        raise ValueError(f"seconds: {seconds!r} is not a number of seconds > 0")
 
     if not native:
         factory = (lambda: gym.make(env)) if isinstance(env, str) else env
@@ -270,6 +283,7 @@ def evolve(
             keys=keys,
             slots=_count(slots, "slots"),
             vectorization=vectorization,
+            seconds=None if seconds is None else float(seconds),
         )
 
     def train(out: str) -> GymProgram:
@@ -285,6 +299,7 @@ def evolve(
             keys,
             bool(resume),
             progress,
+            None if seconds is None else float(seconds),
         )
         return load(out)
 
@@ -405,8 +420,9 @@ def _step(env, action, name: str, slot: int, seed: int, t: int):
 
 def _evolve_external(
     make_env, *, subnodes, population, generations, episodes, seed, stop_at, progress,
-    checkpoint_dir, resume, keys, slots, vectorization,
+    checkpoint_dir, resume, keys, slots, vectorization, seconds=None,
 ) -> GymProgram:
+    deadline = None if seconds is None else time.perf_counter() + seconds
     first = make_env()
     spec = getattr(first, "spec", None)
     name = spec.id if spec is not None and spec.id else type(first.unwrapped).__name__
@@ -474,7 +490,11 @@ def _evolve_external(
                     evolution, first, flatten, unflatten, name, validation_seeds, episode_steps
                 )
                 evolution.set_validation(validation)
-            done = evolution.generation >= total or (validation is not None and validation >= target)
+            done = (
+                evolution.generation >= total
+                or (validation is not None and validation >= target)
+                or (deadline is not None and time.perf_counter() >= deadline)
+            )
             if checkpoint_dir is not None:
                 evolution.save(checkpoint_dir, done)
             if progress is not None:

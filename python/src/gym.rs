@@ -120,8 +120,10 @@ fn merge(table: &mut toml::Table, overlay: toml::Table) {
 /// interpreter's signals are checked (Ctrl-C stops after the generation with a checkpoint,
 /// raising `KeyboardInterrupt`) and `progress`, if given, is called with a dict of the
 /// generation's numbers (an exception in it stops the run the same way and is raised).
+/// `seconds`, if given, is a wall-clock budget: the first generation to end after it is the
+/// run's last (`gnprl gym train --max-seconds`).
 #[pyfunction]
-#[pyo3(signature = (out, env, subnodes, population, generations, episodes, seed, stop_at, config, resume, progress))]
+#[pyo3(signature = (out, env, subnodes, population, generations, episodes, seed, stop_at, config, resume, progress, seconds=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn gym_train(
     py: Python<'_>,
@@ -136,8 +138,21 @@ pub fn gym_train(
     config: Option<&str>,
     resume: bool,
     progress: Option<Py<PyAny>>,
+    seconds: Option<f64>,
 ) -> PyResult<String> {
     let subnodes: gnp::Subnodes = subnodes.parse().map_err(|e| bad("subnodes", e))?;
+    let deadline = match seconds {
+        None => None,
+        Some(s) if s.is_finite() && s > 0.0 => {
+            Some(std::time::Instant::now() + std::time::Duration::from_secs_f64(s))
+        }
+        Some(s) => {
+            return Err(bad(
+                "seconds",
+                format!("{s} is not a number of seconds > 0"),
+            ));
+        }
+    };
     let config = EvolveArguments {
         population,
         generations,
@@ -166,6 +181,7 @@ pub fn gym_train(
                 resume,
                 progress: &report,
                 stop: Some(bridge.stop()),
+                deadline,
             },
         )
     });

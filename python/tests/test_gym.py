@@ -146,6 +146,20 @@ def test_evolve_is_reproducible_and_writes_the_command_line_s_files(cartpole, tm
     assert loaded.feature_names[2] == "pole angle"
 
 
+def test_a_wall_clock_budget_ends_a_run_as_finished_natively_and_in_python(tmp_path):
+    # 1 ms: the first generation already ends after it, natively and on the Python path.
+    for name, env in (("native", "CartPole-v1"), ("python", lambda: gym.make("CartPole-v1"))):
+        out = tmp_path / name
+        gnprl.evolve(env, 2, population=20, generations=30, episodes=1, stop_at=None,
+                     checkpoint_dir=out, seconds=0.001)
+        rows = (out / "generations.csv").read_text().splitlines()
+        assert len(rows) == 2, (name, rows)
+        assert (out / "best.json").is_file(), name
+    for bad in (0, -1.0, math.inf, "soon", True):
+        with pytest.raises(ValueError, match="seconds"):
+            gnprl.evolve("CartPole-v1", 2, generations=1, seconds=bad)
+
+
 def test_a_box_action_is_a_float32_array_of_the_grid_s_values(tmp_path):
     program = gnprl.evolve(
         "Pendulum-v1", 1, population=20, generations=2, episodes=1, seed=1, checkpoint_dir=tmp_path

@@ -5,16 +5,18 @@ same whatever the number of workers and when regenerated from the runs alone.
 The peers (python/requirements-study.txt) are needed; CI installs them.
 """
 
+import csv
 import filecmp
 import math
 import os
+import shutil
 
 import gymnasium as gym
 import numpy as np
 import pytest
 
 from gnprl import _gnprl
-from gnprl.study import METHODS, SIZES, read_runs
+from gnprl.study import METHODS, SIZES, TRACKS, read_all_runs, read_runs
 from gnprl.study.envs import NativeEnv
 from gnprl.study.evaluate import _schedule, share
 from gnprl.study.report import decide, main
@@ -109,13 +111,33 @@ def test_claims_are_decided_by_the_study_statistics():
 
 def test_tiny_study_is_complete_and_regenerable(tmp_path):
     first, second = tmp_path / "first", tmp_path / "second"
-    assert main(["run", "--out", str(first), "--size", "tiny", "--workers", "2"]) == 0
+    # Tuning first: every method gets the same trials, logged, and the runs train with the best.
+    assert main(["tune", "--out", str(first), "--size", "tiny", "--workers", "2"]) == 0
     plan = SIZES["tiny"]
-    records = read_runs(str(first))
-    assert len(records) == len(METHODS) * len(plan.envs) * plan.runs
+    from gnprl.study import tuned_settings
+    from gnprl.study.tune import log_path, read_log
+
+    for env in plan.envs:
+        for m in METHODS:
+            rows = read_log(str(first), env.env, m.key)
+            assert rows is not None and len(rows) == plan.tune_trials, (env.env, m.key)
+            # Tuning seeds and scoring seeds are never the study's.
+            assert all(int(r["seed"]) > plan.runs for r in rows)
+            assert os.path.exists(log_path(str(first), env.env, m.key))
+    tuned = tuned_settings(str(first))
+    assert tuned, "no (environment, method) found settings that fit the tiny budget"
+
+    assert main(["run", "--out", str(first), "--size", "tiny", "--workers", "2"]) == 0
+    records = read_all_runs(str(first))
+    assert len(records) == len(TRACKS) * len(METHODS) * len(plan.envs) * plan.runs
     budgets = {e.env: e.budget for e in plan.envs}
     for r in records:
-        assert 0 < r["episodes"] <= budgets[r["env"]], r["method"]
+        assert r.get("params", {}) == tuned.get((r["env"], r["method"]), {}), (r["env"], r["method"])
+        if r.get("track", "episodes") == "episodes":
+            assert 0 < r["episodes"] <= budgets[r["env"]], r["method"]
+        else:
+            assert r["track"] == "seconds" and r["seconds_budget"] == 0.5
+            assert 0 < r["episodes"] and r["seconds"] >= 0.5, (r["env"], r["method"], r["seconds"])
         assert r["curve"] and r["curve"][-1]["episodes"] == r["episodes"], r["method"]
         assert r["seconds"] > 0
     report = (first / "report.md").read_text()
@@ -124,18 +146,26 @@ def test_tiny_study_is_complete_and_regenerable(tmp_path):
     for env in budgets:
         assert (first / "figures" / f"curves-{env}.png").stat().st_size > 10_000
         assert (first / "figures" / f"faults-{env}.png").stat().st_size > 10_000
-    # Every champion was tested: the test, 2 modes per feature, the cumulative protocol and 2
-    # dynamics, and the GNP-RL champions once more with Sarsa frozen.
+    # Every champion of the episodes track was tested: the test, 2 modes per feature, the
+    # cumulative protocol and 2 dynamics, in each of its method's test modes (GNP-RL: adapting,
+    # adapting greedy, frozen greedy); every champion of the seconds track on the test alone.
     lines = (first / "evaluation.csv").read_text().splitlines()[1:]
     features = {"CartPole-v1": 4, "MountainCar-v0": 2, "Acrobot-v1": 6, "LunarLander-v3": 8}
-    tested = sum(1 + m.frozen_variant for m in METHODS) * plan.runs
-    assert len(lines) == tested * sum(1 + 2 * n + 1 + 2 for n in features.values())
+    tested = sum(len(m.modes) for m in METHODS) * plan.runs
+    assert len(lines) == tested * sum(1 + 2 * n + 1 + 2 for n in features.values()) + tested * len(features)
+    summary = list(csv.DictReader(open(first / "summary.csv")))
+    for column in ("budget_track", "validation_mean", "validation_solved", "mode"):
+        assert column in summary[0], column
+    assert {r["budget_track"] for r in summary} == set(TRACKS)
+    assert {r["mode"] for r in summary if r["method"].startswith("gnp-rl-2")} == {
+        "adapting", "adapting-greedy", "frozen-greedy"}
+    assert "## Tuning" in report and "### Equal seconds" in report and "frozen greedy" in report
 
     # The runs alone regenerate the same report, on one worker instead of two.
     os.makedirs(second)
-    os.rename(first / "runs", second / "runs")
+    for inputs in ("runs", "runs-seconds", "tuning"):
+        shutil.copytree(first / inputs, second / inputs)
     assert main(["report", "--out", str(second), "--size", "tiny", "--workers", "1"]) == 0
-    os.rename(second / "runs", first / "runs")
     names = ["report.md", "evaluation.csv", "runs.csv", "curves.csv", "summary.csv", "claims.csv",
              "chance.csv"] + [os.path.join("figures", n) for n in os.listdir(first / "figures")]
     _, mismatch, errors = filecmp.cmpfiles(first, second, names, shallow=False)
@@ -185,8 +215,8 @@ def test_committed_study_tables_are_what_the_code_writes(tmp_path):
     # fracnetics and CMA-ES"; the next test re-tests a sample).
     from gnprl.study.report import read_evaluation, write_outputs
 
-    records = read_runs(str(COMMITTED), "full")
-    assert len(records) == len(METHODS) * len(SIZES["full"].envs) * SIZES["full"].runs
+    assert len(read_runs(str(COMMITTED), "full")) == len(METHODS) * len(SIZES["full"].envs) * SIZES["full"].runs
+    records = read_all_runs(str(COMMITTED), "full")
     rows, chance = read_evaluation(str(COMMITTED))
     write_outputs(str(tmp_path), "full", records, rows, chance)
     # diagnosis.csv and diagnosis.md are gnprl gym diagnose's (the Rust tests check them).
@@ -201,21 +231,21 @@ def test_committed_study_tables_are_what_the_code_writes(tmp_path):
 
 
 def test_committed_champions_test_as_committed():
-    # One champion of every method (and GNP-RL's with Sarsa frozen) on two environments,
+    # One champion of every method (and GNP-RL's in its other test modes) on two environments,
     # tested again: the rows committed in evaluation.csv, exactly.
-    from gnprl.study import _evaluate_job
+    from gnprl.study import _evaluate_job, variant_label
     from gnprl.study.report import read_evaluation
 
     rows, chance = read_evaluation(str(COMMITTED))
     plans = {e.env: e for e in SIZES["full"].envs}
     for env in ("CartPole-v1", "MountainCar-v0"):
         for method in METHODS:
-            for learning in (True, False) if method.key == "gnp-rl-2" else (True,):
-                label = method.key if learning else f"{method.key}-frozen"
+            for mode in method.modes if method.key == "gnp-rl-2" else method.modes[:1]:
+                label = variant_label(method.key, mode)
                 seed = 3
-                committed = [r for r in rows if (r["env"], r["method"], r["seed"]) == (env, label, seed)]
+                committed = [r for r in rows if (r["track"], r["env"], r["method"], r["seed"]) == ("episodes", env, label, seed)]
                 assert committed, (env, label)
-                fresh = _evaluate_job(plans[env], method.key, seed, str(COMMITTED), learning, chance[env])
+                fresh = _evaluate_job(plans[env], method.key, seed, str(COMMITTED), mode, chance[env])
                 assert len(fresh) == len(committed)
                 for a, b in zip(fresh, committed):
                     assert {k: a[k] for k in b} == b, (env, label, a["condition"], a["feature"])

@@ -69,6 +69,9 @@ pub struct TrainArgs {
     /// Episodes of the confirmation: a program whose validation reaches --stop-at stops the run only if the lower prediction bound from this many new episodes (seeds 3000000, ...) on a 100-episode test's mean reaches --stop-at too (a false pass in at most 1 % of runs; 0: no confirmation) [default: 500]
     #[arg(long, value_name = "N")]
     confirmation_episodes: Option<u32>,
+    /// A wall-clock budget: the first generation that ends after this many seconds is the run's last (best.json and summary.json written as at the end of the generations); how many generations it buys depends on the machine [default: none]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true, value_parser = parse_seconds)]
+    max_seconds: Option<f64>,
     /// Re-score a generation's N fittest on --rescore-episodes more episodes before the elite and the tournaments are chosen (0: off, the paper's procedure) [default: 5]
     #[arg(long, value_name = "N")]
     rescore_top: Option<u32>,
@@ -152,6 +155,13 @@ fn parse_stop_at(text: &str) -> Result<StopAt, String> {
         .filter(|r| r.is_finite())
         .map(|r| StopAt(Some(r)))
         .ok_or_else(|| format!("{text:?}: expected a return (a number) or none"))
+}
+
+fn parse_seconds(text: &str) -> Result<f64, String> {
+    text.parse::<f64>()
+        .ok()
+        .filter(|s| s.is_finite() && *s > 0.0)
+        .ok_or_else(|| format!("{text:?}: expected a number of seconds > 0"))
 }
 
 pub fn command(cmd: GymCommand) -> anyhow::Result<()> {
@@ -326,6 +336,9 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
             resume: args.resume,
             progress: &progress,
             stop: Some(&STOP),
+            deadline: args
+                .max_seconds
+                .map(|s| std::time::Instant::now() + std::time::Duration::from_secs_f64(s)),
         },
     );
     let trained = finished_any(bar, result.map_err(anyhow::Error::from), || {

@@ -329,6 +329,7 @@ impl gnprl_sweep::Task for GymSweep {
                 resume: true,
                 progress: &progress,
                 stop: control.stop,
+                deadline: None,
             },
         )?;
         let task = task_of(config)?;

@@ -300,6 +300,11 @@ pub struct TrainOptions<'a> {
     pub progress: &'a (dyn Fn(&Progress) + Sync),
     /// Set when the run must stop: it saves a checkpoint and returns [`Error::Interrupted`].
     pub stop: Option<&'a AtomicBool>,
+    /// A wall-clock budget: the first generation that ends at or after this instant is the
+    /// run's last, finished as if the generations had run out (`best.json`, `summary.json`).
+    /// How many generations that buys depends on the machine, so such a run is reproducible
+    /// only from its files, not from its seed.
+    pub deadline: Option<std::time::Instant>,
 }
 
 /// A finished run.
@@ -546,9 +551,15 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
             mean: row.mean,
             validation,
         });
-        let done = run.is_finished() || now_solved;
+        let out_of_time = options
+            .deadline
+            .is_some_and(|d| std::time::Instant::now() >= d);
+        let done = run.is_finished() || now_solved || out_of_time;
         if done || run.generation() % config.run.checkpoint_every == 0 {
             save(&run, &history, steps, &last_best, &last_records, &champion)?;
+        }
+        if out_of_time {
+            break;
         }
     }
     let last = last_best.ok_or_else(|| Error::Checkpoint {

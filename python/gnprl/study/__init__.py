@@ -11,9 +11,13 @@ from the committed runs (champions, curves, times) without training.
 What lives where:
 
 * :data:`METHODS`, :data:`SIZES` — the methods and the size of each environment's study.
-* :func:`train_all` — the training runs, in worker processes, each written as soon as it ends
-  (``runs/ENV/METHOD/seed-N.json``: the champion, its training curve, episodes, seconds), so an
-  interrupted study resumes where it stopped.
+* :func:`train_all` — the training runs of both budget tracks, in worker processes, each
+  written as soon as it ends (``runs/ENV/METHOD/seed-N.json`` for equal episodes,
+  ``runs-seconds/...`` for equal wall-clock seconds: the champion, its training curve,
+  episodes, seconds, the settings), so an interrupted study resumes where it stopped.
+* :mod:`gnprl.study.tune` — ``python -m gnprl.study tune``: Optuna over each method's own
+  settings, the same trials for every method; its ``tuning/tuned.json`` gives the settings the
+  runs train with.
 * :func:`evaluate_all` — every champion's tests (:mod:`gnprl.study.evaluate`).
 * :mod:`gnprl.study.report` — the statistics, tables, figures and ``report.md``.
 * one module per method behind the interface of ``INTERFACE.md``: :mod:`.gnprl_method`,
@@ -48,15 +52,22 @@ class Method:
     label: str
     module: str
     options: tuple = ()
-    #: Also tested with Sarsa frozen (``learning=False``), as ``KEY-frozen``.
-    frozen_variant: bool = False
+    #: How its champions are tested: the first mode's rows carry the method's key, each other
+    #: mode's ``KEY-MODE`` (GNP-RL: *adapting*, *adapting greedy*, *frozen greedy*; a peer's
+    #: champion is a fixed policy).
+    modes: tuple = ("fixed",)
+
+
+#: GNP-RL's test modes (``gnprl gym test --mode``): Sarsa on with ε as trained, Sarsa on with
+#: ε 0, Sarsa off with ε 0.
+GNP_MODES = ("adapting", "adapting-greedy", "frozen-greedy")
 
 
 METHODS = (
-    Method("sgnp", "SGNP", "gnprl_method", (("subnodes", 1),)),
-    Method("gnp-rl-2", "GNP-RL (2 subnodes)", "gnprl_method", (("subnodes", 2),), True),
-    Method("gnp-rl-3", "GNP-RL (3 subnodes)", "gnprl_method", (("subnodes", 3),), True),
-    Method("gnp-rl-4", "GNP-RL (4 subnodes)", "gnprl_method", (("subnodes", 4),), True),
+    Method("sgnp", "SGNP", "gnprl_method", (("subnodes", 1),), ("adapting",)),
+    Method("gnp-rl-2", "GNP-RL (2 subnodes)", "gnprl_method", (("subnodes", 2),), GNP_MODES),
+    Method("gnp-rl-3", "GNP-RL (3 subnodes)", "gnprl_method", (("subnodes", 3),), GNP_MODES),
+    Method("gnp-rl-4", "GNP-RL (4 subnodes)", "gnprl_method", (("subnodes", 4),), GNP_MODES),
     Method("fracnetics", "fracnetics", "fracnetics_peer"),
     Method("neat", "NEAT (neat-python)", "neat_peer"),
     Method("cma-es", "CMA-ES (linear policy)", "cma_peer"),
@@ -65,6 +76,29 @@ METHOD_BY_KEY = {m.key: m for m in METHODS}
 #: The method the claims speak of as "GNP-RL": the library's default number of subnodes, fixed
 #: before the study ran.
 GNP_RL = "gnp-rl-2"
+
+#: The two budget tracks: equal training episodes, and equal wall-clock seconds on the same
+#: machine (one core per run, every method alike).
+TRACKS = ("episodes", "seconds")
+#: On the seconds track a run may use at most this many times the episodes track's budget (a
+#: cap a fast method on a fast environment would otherwise not have).
+SECONDS_TRACK_EPISODE_CAP = 100
+
+
+def variant(label: str) -> tuple:
+    """``(method key, test mode)`` of an evaluation row's method label (``gnp-rl-2``,
+    ``gnp-rl-2-frozen-greedy``, ``neat``); a ValueError for a label no method has."""
+    for m in METHODS:
+        if label == m.key:
+            return m.key, m.modes[0]
+        for mode in m.modes[1:]:
+            if label == f"{m.key}-{mode}":
+                return m.key, mode
+    raise ValueError(f"method: {label!r} is no method's test ({', '.join(METHOD_BY_KEY)})")
+
+
+def variant_label(key: str, mode: str) -> str:
+    return key if mode == METHOD_BY_KEY[key].modes[0] else f"{key}-{mode}"
 
 
 @dataclass(frozen=True)
@@ -77,6 +111,8 @@ class EnvPlan:
     test_episodes: int
     #: Seeds per fault and per dynamics condition.
     fault_episodes: int
+    #: The seconds track's wall-clock budget per run.
+    seconds: float = 10.0
 
     def __post_init__(self) -> None:
         from .envs import DYNAMICS
@@ -96,6 +132,10 @@ class EnvPlan:
 class Size:
     runs: int
     envs: tuple
+    #: ``python -m gnprl.study tune``: trials per method and environment, and the episodes
+    #: (seeds ``TUNING_TEST_SEED`` on) that score a trial's champion.
+    tune_trials: int = 12
+    tune_episodes: int = 30
 
 
 SIZES = {
@@ -103,25 +143,32 @@ SIZES = {
     # method, 10 runs) trains and tests in about an hour. LunarLander's is small because its
     # Box2D step costs about 115 µs in Python and it has no native copy: 4,000 episodes buy
     # NEAT's example 5 generations.
+    # Seconds: what the fastest peer (fracnetics) spends on about half the episodes track's
+    # budget, 5 s on the classic tasks and 20 s on LunarLander; tuning: 8 trials per method
+    # and environment (about 32 minutes on 2 cores).
     "full": Size(
         runs=10,
         envs=(
-            EnvPlan("CartPole-v1", 20_000, 475.0, 100, 30),
-            EnvPlan("MountainCar-v0", 20_000, -110.0, 100, 30),
-            EnvPlan("Acrobot-v1", 10_000, -100.0, 100, 30),
-            EnvPlan("LunarLander-v3", 4_000, 200.0, 100, 10),
+            EnvPlan("CartPole-v1", 20_000, 475.0, 100, 30, 5.0),
+            EnvPlan("MountainCar-v0", 20_000, -110.0, 100, 30, 5.0),
+            EnvPlan("Acrobot-v1", 10_000, -100.0, 100, 30, 5.0),
+            EnvPlan("LunarLander-v3", 4_000, 200.0, 100, 10, 20.0),
         ),
+        tune_trials=8,
+        tune_episodes=30,
     ),
     # What CI runs: every method, environment and test, a few episodes each; 800 episodes
     # buy NEAT's example one generation (150 genomes x 5 episodes).
     "tiny": Size(
         runs=2,
         envs=(
-            EnvPlan("CartPole-v1", 800, 475.0, 3, 2),
-            EnvPlan("MountainCar-v0", 800, -110.0, 3, 2),
-            EnvPlan("Acrobot-v1", 800, -100.0, 3, 2),
-            EnvPlan("LunarLander-v3", 800, 200.0, 3, 2),
+            EnvPlan("CartPole-v1", 800, 475.0, 3, 2, 0.5),
+            EnvPlan("MountainCar-v0", 800, -110.0, 3, 2, 0.5),
+            EnvPlan("Acrobot-v1", 800, -100.0, 3, 2, 0.5),
+            EnvPlan("LunarLander-v3", 800, 200.0, 3, 2, 0.5),
         ),
+        tune_trials=2,
+        tune_episodes=2,
     ),
 }
 
@@ -147,8 +194,28 @@ def method_module(method: Method):
         ) from e
 
 
-def run_path(out: str, env: str, method: str, seed: int) -> str:
-    return os.path.join(out, "runs", env, method, f"seed-{seed}.json")
+def runs_dir(out: str, track: str = "episodes") -> str:
+    if track not in TRACKS:
+        raise ValueError(f"track: {track!r} is not one of {', '.join(TRACKS)}")
+    return os.path.join(out, "runs" if track == "episodes" else f"runs-{track}")
+
+
+def run_path(out: str, env: str, method: str, seed: int, track: str = "episodes") -> str:
+    return os.path.join(runs_dir(out, track), env, method, f"seed-{seed}.json")
+
+
+def tuned_settings(out: str) -> dict:
+    """``{(env, method): params}`` from ``out/tuning/tuned.json`` (``python -m gnprl.study
+    tune``); empty without it: every method then runs its own documented settings."""
+    path = os.path.join(out, "tuning", "tuned.json")
+    if not os.path.exists(path):
+        return {}
+    try:
+        with open(path, encoding="utf-8") as f:
+            table = json.load(f)
+    except (OSError, ValueError) as e:
+        raise StudyError(f"{path}: not a tuning result ({e})") from e
+    return {(env, key): dict(entry["params"]) for env, methods in table.items() for key, entry in methods.items()}
 
 
 def write_atomic(path: str, text: str) -> None:
@@ -165,8 +232,23 @@ def write_atomic(path: str, text: str) -> None:
         raise
 
 
-def _train_job(env: EnvPlan, method_key: str, seed: int, out: str) -> dict:
+def _train_job(env: EnvPlan, method_key: str, seed: int, out: str, track: str = "episodes",
+               params: Optional[dict] = None) -> dict:
+    record = train_one(env, method_key, seed, track, params or {})
+    write_atomic(run_path(out, env.env, method_key, seed, track), json.dumps(record, separators=(",", ":")) + "\n")
+    return {k: record[k] for k in ("env", "method", "seed", "episodes", "seconds", "solved_at")} | {
+        "best": record["curve"][-1]["best"] if record["curve"] else None
+    }
+
+
+def train_one(env: EnvPlan, method_key: str, seed: int, track: str = "episodes",
+              params: Optional[dict] = None) -> dict:
+    """One run's record (what ``runs/ENV/METHOD/seed-N.json`` holds): ``method_key`` on
+    ``env`` with ``params`` (its tuned settings; empty: its own) on the budget of ``track``."""
     method = METHOD_BY_KEY[method_key]
+    params = dict(params or {})
+    budget = env.budget if track == "episodes" else env.budget * SECONDS_TRACK_EPISODE_CAP
+    seconds_budget = env.seconds if track == "seconds" else None
     module = method_module(method)
     resets: list = []
 
@@ -185,7 +267,12 @@ def _train_job(env: EnvPlan, method_key: str, seed: int, out: str) -> dict:
         return made
 
     started = time.perf_counter()
-    result = module.train(env.env, make_env, env.budget, seed, env.solved, **dict(method.options))
+    extra = {}
+    if params:
+        extra["params"] = params
+    if seconds_budget is not None:
+        extra["seconds"] = seconds_budget
+    result = module.train(env.env, make_env, budget, seed, env.solved, **dict(method.options), **extra)
     ended = time.perf_counter()
     seconds = ended - started
     if resets:
@@ -203,9 +290,9 @@ def _train_job(env: EnvPlan, method_key: str, seed: int, out: str) -> dict:
     seconds_to_solve = next(
         (p.get("seconds") for p in result["curve"] if p["episodes"] == result["solved_at"]), None
     )
-    if result["episodes"] > env.budget:
+    if result["episodes"] > budget:
         raise RuntimeError(
-            f"{method_key} on {env.env}: {result['episodes']} episodes exceed the budget {env.budget}"
+            f"{method_key} on {env.env}: {result['episodes']} episodes exceed the budget {budget}"
         )
     record = {
         "env": env.env,
@@ -221,10 +308,16 @@ def _train_job(env: EnvPlan, method_key: str, seed: int, out: str) -> dict:
         "curve": result["curve"],
         "champion": result["champion"],
     }
-    write_atomic(run_path(out, env.env, method_key, seed), json.dumps(record, separators=(",", ":")) + "\n")
-    return {k: record[k] for k in ("env", "method", "seed", "episodes", "seconds", "solved_at")} | {
-        "best": result["curve"][-1]["best"] if result["curve"] else None
-    }
+    # Written only where they say something, so that the runs trained before the keys existed
+    # (the episodes track, each method's own settings) read as they were written.
+    if track != "episodes":
+        record["track"] = track
+        record["seconds_budget"] = seconds_budget
+    if params:
+        record["params"] = params
+    if result.get("validation") is not None:
+        record["validation"] = result["validation"]
+    return record
 
 
 def _pool(workers: int) -> ProcessPoolExecutor:
@@ -241,46 +334,65 @@ def _cost(env: str) -> int:
 
 
 def train_all(out: str, size: str = "full", workers: int = 2, methods: Optional[list] = None,
-              log: Callable[[str], Any] = print) -> None:
-    """Trains every run of ``size`` that ``out/runs`` does not already hold."""
+              log: Callable[[str], Any] = print, tracks: tuple = TRACKS) -> None:
+    """Trains every run of ``size`` on ``tracks`` that ``out`` does not already hold, each with
+    its tuned settings (:func:`tuned_settings`; a method without any runs its own). Refuses to
+    add runs beside stored ones of the same method and environment trained with other settings."""
     plan = SIZES[size]
     keys = methods or [m.key for m in METHODS]
-    read_runs(out, size)  # refuses stored runs of another plan before training more
-    jobs = [
-        (env, key, seed)
-        for env in sorted(plan.envs, key=lambda e: _cost(e.env))
-        for key in keys
-        for seed in range(1, plan.runs + 1)
-        if not os.path.exists(run_path(out, env.env, key, seed))
-    ]
+    tuned = tuned_settings(out)
+    jobs = []
+    for track in tracks:
+        stored = read_runs(out, size, track)  # refuses stored runs of another plan
+        for r in stored:
+            want = tuned.get((r["env"], r["method"]), {})
+            if r.get("params", {}) != want and r["method"] in keys:
+                raise StudyError(
+                    f"{run_path(out, r['env'], r['method'], r['seed'], track)}: trained with the "
+                    f"settings {r.get('params', {})}, and {out}/tuning/tuned.json now gives {want}: "
+                    "the runs of one method must share their settings; move the old runs away "
+                    "(or use another --out) and train them again"
+                )
+        jobs += [
+            (env, key, seed, track)
+            for env in sorted(plan.envs, key=lambda e: _cost(e.env))
+            for key in keys
+            for seed in range(1, plan.runs + 1)
+            if not os.path.exists(run_path(out, env.env, key, seed, track))
+        ]
     if not jobs:
         log("training: every run is done already")
         return
     log(f"training: {len(jobs)} runs on {workers} workers")
     started = time.perf_counter()
     with _pool(workers) as pool:
-        futures = {pool.submit(_train_job, env, key, seed, out): (env.env, key, seed) for env, key, seed in jobs}
+        futures = {
+            pool.submit(_train_job, env, key, seed, out, track, tuned.get((env.env, key), {})):
+            (env.env, key, seed, track)
+            for env, key, seed, track in jobs
+        }
         for done, future in enumerate(as_completed(futures), 1):
-            env, key, seed = futures[future]
+            env, key, seed, track = futures[future]
             try:
                 r = future.result()
             except Exception as e:
                 # Name the run, now rather than after the queue; the runs finished so far are on
                 # disk and are not trained again.
                 pool.shutdown(wait=False, cancel_futures=True)
-                raise StudyError(f"{env} {key} seed {seed}: {type(e).__name__}: {e}") from e
+                raise StudyError(f"{env} {key} seed {seed} ({track} track): {type(e).__name__}: {e}") from e
             solved = "" if r["solved_at"] is None else f", solved at {r['solved_at']:,} episodes"
             log(
-                f"[{done}/{len(jobs)}, {time.perf_counter() - started:.0f} s] {env} {key} seed {seed}: "
-                f"{r['seconds']:.1f} s, {r['episodes']:,} episodes, last best {r['best']}{solved}"
+                f"[{done}/{len(jobs)}, {time.perf_counter() - started:.0f} s] {env} {key} seed {seed} "
+                f"({track}): {r['seconds']:.1f} s, {r['episodes']:,} episodes, last best {r['best']}{solved}"
             )
 
 
-def read_runs(out: str, size: Optional[str] = None) -> list:
-    """Every run record under ``out/runs``, in a fixed order; with ``size``, each checked
-    against that plan (its environment, method, seed and budget), a mismatch a ``StudyError``."""
+def read_runs(out: str, size: Optional[str] = None, track: str = "episodes") -> list:
+    """Every run record of ``track`` under ``out``, in a fixed order; with ``size``, each
+    checked against that plan (its environment, method, seed and budget), a mismatch a
+    ``StudyError``."""
     records = []
-    root = os.path.join(out, "runs")
+    root = runs_dir(out, track)
     plan = None if size is None else {e.env: e for e in SIZES[size].envs}
     runs = None if size is None else SIZES[size].runs
     for env in sorted(os.listdir(root)) if os.path.isdir(root) else []:
@@ -304,14 +416,20 @@ def read_runs(out: str, size: Optional[str] = None) -> list:
                     raise StudyError(f"{path}: holds the run {where[0]} {where[1]} {where[2]}, not its path's")
                 if method not in METHOD_BY_KEY:
                     raise StudyError(f"{path}: {method!r} is not a method of the study ({', '.join(METHOD_BY_KEY)})")
+                if record.get("track", "episodes") != track:
+                    raise StudyError(f"{path}: a run of the {record.get('track')} track under the {track} track's runs")
                 if plan is not None:
                     if env not in plan:
                         raise StudyError(f"{path}: {env} is not an environment of the {size} study")
-                    if record.get("budget") != plan[env].budget or not 1 <= record["seed"] <= runs:
+                    same = record.get("budget") == plan[env].budget and (
+                        track == "episodes" or record.get("seconds_budget") == plan[env].seconds
+                    )
+                    if not same or not 1 <= record["seed"] <= runs:
                         raise StudyError(
-                            f"{path}: a run of another plan (budget {record.get('budget')}, seed "
-                            f"{record['seed']}); the {size} study has {plan[env].budget} episodes "
-                            f"and seeds 1 to {runs}: use another --out"
+                            f"{path}: a run of another plan (budget {record.get('budget')}, seconds "
+                            f"{record.get('seconds_budget')}, seed {record['seed']}); the {size} study "
+                            f"has {plan[env].budget} episodes, {plan[env].seconds} s on the seconds "
+                            f"track and seeds 1 to {runs}: use another --out"
                         )
                 records.append(record)
     return records
@@ -323,14 +441,15 @@ def _chance_job(env: str, seeds: list) -> list:
     return random_returns(env, seeds)
 
 
-def _evaluate_job(env: EnvPlan, method_key: str, seed: int, out: str, learning: bool, chance: list) -> list:
+def _evaluate_job(env: EnvPlan, method_key: str, seed: int, out: str, mode: str, chance: list,
+                  track: str = "episodes") -> list:
     from .evaluate import evaluate
 
-    with open(run_path(out, env.env, method_key, seed), encoding="utf-8") as f:
+    with open(run_path(out, env.env, method_key, seed, track), encoding="utf-8") as f:
         record = json.load(f)
     module = method_module(METHOD_BY_KEY[method_key])
     if METHOD_BY_KEY[method_key].module == "gnprl_method":
-        make = lambda: module.player(record["champion"], env.env, learning=learning)  # noqa: E731
+        make = lambda: module.player(record["champion"], env.env, mode=mode)  # noqa: E731
     else:
         make = lambda: module.player(record["champion"], env.env)  # noqa: E731
     rows = evaluate(
@@ -340,20 +459,23 @@ def _evaluate_job(env: EnvPlan, method_key: str, seed: int, out: str, learning: 
         fault_episodes=env.fault_episodes,
         solved=env.solved,
         chance=chance,
+        # The seconds track asks only how well each method learns the task in that time; the
+        # claims about faults are the episodes track's.
+        faults=track == "episodes",
     )
-    label = method_key if learning else f"{method_key}-frozen"
-    return [{"env": env.env, "method": label, "seed": seed} | row for row in rows]
+    label = variant_label(method_key, mode)
+    return [{"track": track, "env": env.env, "method": label, "seed": seed} | row for row in rows]
 
 
 def evaluate_all(out: str, size: str = "full", workers: int = 2, records: Optional[list] = None,
                  log: Callable[[str], Any] = print) -> tuple:
-    """Every champion's test rows and each environment's chance returns, in a fixed order
-    (``records``: the runs, if the caller has read them already)."""
+    """Every champion's test rows (both tracks) and each environment's chance returns, in a
+    fixed order (``records``: the runs of every track, if the caller has read them already)."""
     from .evaluate import TEST_SEED
 
     plan = SIZES[size]
     if records is None:
-        records = read_runs(out, size)
+        records = read_all_runs(out, size)
     envs = {e.env: e for e in plan.envs}
     started = time.perf_counter()
     with _pool(workers) as pool:
@@ -363,23 +485,30 @@ def evaluate_all(out: str, size: str = "full", workers: int = 2, records: Option
         }
         chance = {env: f.result() for env, f in chance_futures.items()}
         jobs = []
-        for r in sorted(records, key=lambda r: (_cost(r["env"]), r["env"], r["method"], r["seed"])):
+        order = {t: i for i, t in enumerate(TRACKS)}
+        for r in sorted(records, key=lambda r: (order[r.get("track", "episodes")], _cost(r["env"]), r["env"],
+                                                r["method"], r["seed"])):
             if r["env"] not in envs:
                 continue
-            method = METHOD_BY_KEY[r["method"]]
-            for learning in (True, False) if method.frozen_variant else (True,):
-                jobs.append((envs[r["env"]], r["method"], r["seed"], learning))
-        futures = [pool.submit(_evaluate_job, e, k, s, out, lr, chance[e.env]) for e, k, s, lr in jobs]
+            for mode in METHOD_BY_KEY[r["method"]].modes:
+                jobs.append((envs[r["env"]], r["method"], r["seed"], mode, r.get("track", "episodes")))
+        futures = [pool.submit(_evaluate_job, e, k, s, out, m, chance[e.env], t) for e, k, s, m, t in jobs]
         results = []
         for i, future in enumerate(futures, 1):
             try:
                 results.append(future.result())
             except Exception as e:
                 pool.shutdown(wait=False, cancel_futures=True)
-                env, key, seed, learning = jobs[i - 1]
-                frozen = "" if learning else " (Sarsa frozen)"
-                raise StudyError(f"testing {env.env} {key} seed {seed}{frozen}: {type(e).__name__}: {e}") from e
+                env, key, seed, mode, track = jobs[i - 1]
+                raise StudyError(
+                    f"testing {env.env} {key} seed {seed} ({track} track, mode {mode}): {type(e).__name__}: {e}"
+                ) from e
             if i % 10 == 0 or i == len(futures):
                 log(f"testing: {i}/{len(futures)} champions, {time.perf_counter() - started:.0f} s")
     rows = [row for block in results for row in block]
     return rows, chance
+
+
+def read_all_runs(out: str, size: Optional[str] = None) -> list:
+    """The runs of every track, the episodes track's first."""
+    return [r for track in TRACKS for r in read_runs(out, size, track)]

@@ -23,6 +23,7 @@ Invariants:
 """
 
 import math
+import time
 
 import cma
 import numpy as np
@@ -105,9 +106,30 @@ def _check(budget, seed, solved):
         raise ValueError(f"solved: {solved!r} is not a finite return or None")
 
 
-def train(env_id, make_env, budget, seed, solved, stop_at_solved=False):
-    """IPOP-CMA-ES until the budget (or, ``stop_at_solved``, ftarget = -solved is reached)."""
+def space(trial, env_id):
+    """One trial's settings (Optuna's define-by-run API): σ0, the first population as a
+    multiple of cma's default, episodes per candidate. The policy stays linear (an argmax or a
+    clipped box over ``W @ obs + b``)."""
+    return {
+        "sigma0": trial.suggest_float("sigma0", 0.05, 2.0, log=True),
+        "popsize_factor": trial.suggest_categorical("popsize_factor", [1, 2, 4]),
+        "episodes": trial.suggest_categorical("episodes", [1, 3, 5]),
+    }
+
+
+def train(env_id, make_env, budget, seed, solved, stop_at_solved=False, params=None, seconds=None):
+    """IPOP-CMA-ES until the budget (or, ``stop_at_solved``, ftarget = -solved is reached; or,
+    with ``seconds``, the first generation to end after that many seconds)."""
     _check(budget, seed, solved)
+    params = dict(params or {})
+    unknown = sorted(set(params) - {"sigma0", "popsize_factor", "episodes"})
+    if unknown:
+        raise ValueError(f"params: {', '.join(unknown)} not CMA-ES settings (sigma0, popsize_factor, episodes)")
+    sigma0 = float(params.get("sigma0", SIGMA0))
+    episodes_per = int(params.get("episodes", EPISODES))
+    factor = int(params.get("popsize_factor", 1))
+    deadline = None if seconds is None else time.perf_counter() + seconds
+    out_of_time = False
     env = make_env()
     n_features, spec = _spaces(env)
     dimension = _outputs(spec) * (n_features + 1)
@@ -120,33 +142,40 @@ def train(env_id, make_env, budget, seed, solved, stop_at_solved=False):
     curve, used, solved_at, runs, best = [], 0, None, [], None
     outer = np.random.get_state()
     try:
-        popsize = None  # cma's default, 4 + 3 ln N, for the first run
+        # cma's default, 4 + 3 ln N, for the first run (times the tuned factor)
+        popsize = None if factor == 1 else factor * (4 + int(3 * math.log(dimension)))
+        if popsize is not None:
+            options["popsize"] = popsize
+            first_options = dict(options)
         for restart in range(1 + RESTARTS):
-            if popsize is not None:
+            if popsize is not None and restart > 0:
                 options.update(popsize=popsize, seed=options["seed"] + 1)  # as cma.fmin restarts
-            es = cma.CMAEvolutionStrategy(np.zeros(dimension), SIGMA0, options)
-            if es.popsize * EPISODES > budget - used:
+            es = cma.CMAEvolutionStrategy(np.zeros(dimension), sigma0, options)
+            if es.popsize * episodes_per > budget - used:
                 if restart == 0:
-                    raise ValueError(f"budget: {budget} is less than one generation ({es.popsize * EPISODES} episodes)")
+                    raise ValueError(f"budget: {budget} is less than one generation ({es.popsize * episodes_per} episodes)")
                 break
-            while used + es.popsize * EPISODES <= budget and not es.stop():
+            while used + es.popsize * episodes_per <= budget and not es.stop():
+                if deadline is not None and curve and time.perf_counter() >= deadline:
+                    out_of_time = True
+                    break
                 candidates = es.ask()
-                seeds = rng.integers(0, 1_000_000, size=(len(candidates), EPISODES))
+                seeds = rng.integers(0, 1_000_000, size=(len(candidates), episodes_per))
                 inner = np.random.get_state()
-                returns = [sum(_Policy(*_split(x, n_features, spec), spec).play(env, s) for s in row) / EPISODES
+                returns = [sum(_Policy(*_split(x, n_features, spec), spec).play(env, s) for s in row) / episodes_per
                            for x, row in zip(candidates, seeds)]
                 np.random.set_state(inner)
                 es.tell(candidates, [-r for r in returns])
-                used += len(candidates) * EPISODES
+                used += len(candidates) * episodes_per
                 curve.append({"generation": len(curve), "episodes": used,
                               "best": max(returns), "mean": sum(returns) / len(returns)})
                 if solved is not None and solved_at is None and max(returns) >= solved:
                     solved_at = used
-            stop = sorted(es.stop()) or ["budget"]
+            stop = ["seconds"] if out_of_time else (sorted(es.stop()) or ["budget"])
             runs.append({"popsize": int(es.popsize), "episodes": used, "stop": stop})
             if best is None or es.result.fbest < best.fbest:
                 best = es.result
-            if "ftarget" in stop or stop == ["budget"]:
+            if "ftarget" in stop or stop in (["budget"], ["seconds"]):
                 break
             popsize = 2 * int(es.popsize)
     finally:
@@ -164,12 +193,16 @@ def train(env_id, make_env, budget, seed, solved, stop_at_solved=False):
         # The best-evaluated candidate itself, kept for comparison only.
         "xbest": {"weights": best_weights.tolist(), "bias": best_bias.tolist()},
     }
-    settings = {"x0": "zeros", "sigma0": SIGMA0, "popsize": runs[0]["popsize"], "episodes": EPISODES,
+    settings = {"x0": "zeros", "sigma0": sigma0, "popsize": runs[0]["popsize"], "episodes": episodes_per,
                 "restarts": RESTARTS, "incpopsize": 2, "runs": runs,
                 "dimension": dimension, "policy": "linear, W @ obs + b", "observations": "raw",
                 "cma_options": first_options, "seed": int(seed),
                 "budget": int(budget), "solved": None if solved is None else float(solved),
                 "stop_at_solved": bool(stop_at_solved), "env_id": env_id, "source": SETTINGS_SOURCE}
+    if params:
+        settings["tuned"] = dict(sorted(params.items()))
+    if seconds is not None:
+        settings["seconds"] = seconds
     return {"champion": champion, "curve": curve, "episodes": used, "solved_at": solved_at,
             "settings": settings, "stop": runs[-1]["stop"]}
 

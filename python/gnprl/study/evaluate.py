@@ -108,10 +108,12 @@ def evaluate(
     fault_episodes: int,
     solved: Optional[float],
     chance: list,
+    faults: bool = True,
 ) -> list:
     """The rows of one champion: ``dict(condition, feature, mode, n, mean, sd, share)``.
 
-    ``chance`` holds the random policy's returns on the first ``fault_episodes`` test seeds.
+    ``chance`` holds the random policy's returns on the first ``fault_episodes`` test seeds;
+    ``faults=False`` gives the fault-free test's row alone.
     """
     player = make_player()
     seeds = [TEST_SEED + i for i in range(test_episodes)]
@@ -126,6 +128,8 @@ def evaluate(
     r_clean = float(np.mean(clean_f))
     r_chance = float(np.mean(chance[:fault_episodes]))
     rows = [_row("test", None, None, clean, None)]
+    if not faults:
+        return rows
 
     # One environment for every fault episode: each starts with a seeded reset, which sets
     # all of its state, so a fresh copy per episode would only pay the construction again.

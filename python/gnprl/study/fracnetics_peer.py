@@ -39,6 +39,7 @@ Invariants:
 from __future__ import annotations
 
 import math
+import time
 from importlib.metadata import version as _package_version
 from typing import Any, Callable, Optional
 
@@ -404,14 +405,53 @@ def _draw_seeds(rng: np.random.Generator, n: int) -> list[int]:
     return [int(s) for s in rng.integers(0, _SEED_END, size=n)]
 
 
+#: The settings ``python -m gnprl.study tune`` searches (:func:`space`).
+PARAMS = ("ni", "crossover_probability", "edge_probInnerNodes", "edge_probStartNode")
+
+
+def space(trial: Any, env_id: str) -> dict:
+    """One trial's settings (Optuna's define-by-run API): the population size and the
+    probabilities of its two operators every example uses (crossover, edge mutation)."""
+    return {
+        "ni": trial.suggest_int("ni", 50, 1000, log=True),
+        "crossover_probability": trial.suggest_float("crossover_probability", 0.01, 0.3),
+        "edge_probInnerNodes": trial.suggest_float("edge_probInnerNodes", 0.01, 0.2),
+        "edge_probStartNode": trial.suggest_float("edge_probStartNode", 0.01, 0.2),
+    }
+
+
+def _with_params(recipe: dict, params: dict) -> dict:
+    unknown = sorted(set(params) - set(PARAMS))
+    if unknown:
+        raise ValueError(f"params: {', '.join(unknown)} not fracnetics settings ({', '.join(PARAMS)})")
+    if "ni" in params:
+        recipe["population"] = {**recipe["population"], "ni": int(params["ni"])}
+    ops = []
+    for name, kwargs in recipe["ops"]:
+        kwargs = dict(kwargs)
+        if name == "crossover" and "crossover_probability" in params:
+            kwargs["probability"] = float(params["crossover_probability"])
+        if name == "callEdgeMutation":
+            for key in ("probInnerNodes", "probStartNode"):
+                if f"edge_{key}" in params:
+                    kwargs[key] = float(params[f"edge_{key}"])
+        ops.append((name, kwargs))
+    recipe["ops"] = ops
+    return recipe
+
+
 def train(env_id: str, make_env: Callable[[], Any], budget: int, seed: int,
-          solved: Optional[float]) -> dict:
+          solved: Optional[float], params: Optional[dict] = None,
+          seconds: Optional[float] = None) -> dict:
     """Evolves a fracnetics population on ``make_env()`` with the example's settings for
-    ``env_id`` until the next generation no longer fits in ``budget`` episodes."""
+    ``env_id`` (``params`` overriding them) until the next generation no longer fits in
+    ``budget`` episodes or, with ``seconds``, the first generation that ends after them."""
     _check_train_args(env_id, make_env, budget, seed, solved)
     budget, seed = int(budget), int(seed)
+    params = dict(params or {})
+    deadline = None if seconds is None else time.perf_counter() + seconds
     env = make_env()
-    recipe = _recipe(env_id, env)
+    recipe = _with_params(_recipe(env_id, env), params)
     pop_args, episode = recipe["population"], recipe["episode"]
     per_individual_first = recipe["anchor_seeds"] + (
         recipe["fresh_seeds"] if recipe["first_generation_fresh"] else 0)
@@ -463,6 +503,8 @@ def train(env_id: str, make_env: Callable[[], Any], budget: int, seed: int,
             solved_at = episodes
         if last or budget - episodes < len(anchors) + recipe["fresh_seeds"]:
             break
+        if deadline is not None and time.perf_counter() >= deadline:
+            break
         pop.tournamentSelection(**recipe["selection"])
         elites = [int(i) for i in pop.indicesElite]
         pop.callAddDelNodes(min_f, max_f, recipe["addDel"]["junk"], recipe["addDel"]["noElite"])
@@ -503,6 +545,10 @@ def train(env_id: str, make_env: Callable[[], Any], budget: int, seed: int,
         "champion": "best training fitness of the last evaluated generation (first maximum), "
                     "taken before variation",
     }
+    if params:
+        settings["tuned"] = dict(sorted(params.items()))
+    if seconds is not None:
+        settings["seconds"] = seconds
     return {"champion": champion, "curve": curve, "episodes": episodes,
             "solved_at": solved_at, "settings": settings}
 

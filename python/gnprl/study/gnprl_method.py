@@ -13,11 +13,15 @@ Invariants:
   ``gnprl gym test`` could read once written back to a directory.
 - ``play`` starts every episode from the champion's stored Q values (a fresh load), as
   ``gnprl gym test`` does: an episode's learning never leaks into the next.
+- ``params`` (``python -m gnprl.study tune``'s settings) override the study's settings key by
+  key; without them a run is what the committed runs were. Every episode a run plays counts in
+  its budget: its evaluations, re-scorings and validations.
 """
 
 from __future__ import annotations
 
 import csv
+import json
 import os
 import tempfile
 import time
@@ -40,14 +44,77 @@ SETTINGS_SOURCE = (
 
 _FILES = ("best.json", "config.toml", "layout.json")
 
-#: The study's selection: the last generation's best, no re-scoring, no validation (it spends
-#: its whole budget on training). The library's defaults for Gymnasium tasks re-score the
-#: fittest and keep a validated champion (README, "Selection that generalises"); the study keeps
-#: the settings its committed runs were trained with until it is rerun with tuned ones.
+#: The study's selection and exploration: the last generation's best, no re-scoring, no
+#: validation, ε = 0.1 (the paper's), as the committed runs were trained. The library's
+#: defaults for Gymnasium tasks differ (ε 0, re-scoring, a validated champion: README,
+#: "Selection that generalises"); ``python -m gnprl.study tune`` searches them.
 SELECTION = {
-    "gnp": {"episode": {"rescore_top": 0, "rescore_episodes": 0}},
+    "gnp": {"episode": {"rescore_top": 0, "rescore_episodes": 0}, "learning": {"epsilon": 0.1}},
     "run": {"champion": "last-best", "confirmation_episodes": 0},
 }
+
+#: The settings ``python -m gnprl.study tune`` searches (:func:`space`), each a key of
+#: :func:`train`'s ``params``. Absent keys keep the study's settings above and gnprl's defaults.
+PARAMS = (
+    "population", "episodes", "shared_seeds", "epsilon", "alpha", "gamma", "thresholds",
+    "mutation_rate", "rescore_top", "validation_episodes",
+)
+RESCORE_EPISODES = 10
+
+
+def space(trial: Any, env_id: str) -> dict:
+    """One trial's settings (Optuna's define-by-run API). The selection keys (re-scoring, a
+    validated champion) only where the environment is native: the Python-stepped path has no
+    selection yet (README, "Selection that generalises")."""
+    params = {
+        "population": trial.suggest_int("population", 20, 300, log=True),
+        "episodes": trial.suggest_categorical("episodes", [1, 3, 5]),
+        "shared_seeds": trial.suggest_categorical("shared_seeds", [True, False]),
+        "epsilon": trial.suggest_categorical("epsilon", [0.0, 0.01, 0.05, 0.1]),
+        # Around the paper's α = 0.9, γ = 0.3, and the usual RL values (α 0.1, γ 0.99).
+        "alpha": trial.suggest_float("alpha", 0.05, 0.95, log=True),
+        "gamma": trial.suggest_float("gamma", 0.1, 0.99),
+        "thresholds": trial.suggest_categorical("thresholds", [16, 64, 256, 1024]),
+        "mutation_rate": trial.suggest_float("mutation_rate", 0.002, 0.05, log=True),
+    }
+    if env_id in GYM_ENVIRONMENTS:
+        params["rescore_top"] = trial.suggest_categorical("rescore_top", [0, 5])
+        params["validation_episodes"] = trial.suggest_categorical("validation_episodes", [0, 10, 30])
+    return params
+
+
+def _config(params: dict) -> tuple:
+    """The ``evolve`` overlay, population and episodes of ``params`` (module docs)."""
+    unknown = sorted(set(params) - set(PARAMS))
+    if unknown:
+        raise ValueError(f"params: {', '.join(unknown)} not GNP-RL settings ({', '.join(PARAMS)})")
+    config = {
+        "gnp": {
+            "episode": dict(SELECTION["gnp"]["episode"]),
+            "learning": dict(SELECTION["gnp"]["learning"]),
+            "evolution": {},
+        },
+        "run": dict(SELECTION["run"]),
+        "task": {},
+    }
+    if "shared_seeds" in params:
+        config["gnp"]["episode"]["shared_seeds"] = bool(params["shared_seeds"])
+    for key in ("epsilon", "alpha", "gamma"):
+        if key in params:
+            config["gnp"]["learning"][key] = float(params[key])
+    if "mutation_rate" in params:
+        config["gnp"]["evolution"]["mutation_rate"] = float(params["mutation_rate"])
+    if "thresholds" in params:
+        config["task"]["thresholds"] = int(params["thresholds"])
+    if params.get("rescore_top"):
+        config["gnp"]["episode"]["rescore_top"] = int(params["rescore_top"])
+        config["gnp"]["episode"]["rescore_episodes"] = RESCORE_EPISODES
+    if params.get("validation_episodes"):
+        config["run"]["champion"] = "validated"
+        config["run"]["validation_episodes"] = int(params["validation_episodes"])
+    config = {k: v for k, v in config.items() if v}
+    config["gnp"] = {k: v for k, v in config["gnp"].items() if v}
+    return config, int(params.get("population", POPULATION)), int(params.get("episodes", EPISODES))
 
 
 def train(
@@ -57,17 +124,26 @@ def train(
     seed: int,
     solved: Optional[float],
     subnodes: int = 2,
+    params: Optional[dict] = None,
+    seconds: Optional[float] = None,
 ) -> dict:
-    """One run of ``subnodes``-subnode GNP-RL on ``env_id`` with at most ``budget`` episodes."""
-    per_generation = POPULATION * EPISODES
+    """One run of ``subnodes``-subnode GNP-RL on ``env_id`` with at most ``budget`` episodes
+    (validation and re-scoring included) and, if given, ``seconds`` of wall-clock time."""
+    params = dict(params or {})
+    config, population, episodes = _config(params)
+    native = env_id in GYM_ENVIRONMENTS
+    if not native and (params.get("rescore_top") or params.get("validation_episodes")):
+        raise ValueError(f"params: {env_id} steps in Python, which has no re-scoring or validation yet")
+    rescored = min(int(params.get("rescore_top", 0)), population) * RESCORE_EPISODES
+    validated = int(params.get("validation_episodes", 0))
+    per_generation = population * episodes + rescored + validated
     generations = budget // per_generation
     if generations < 1:
         raise ValueError(
-            f"budget: {budget} episodes buy no generation of {POPULATION} x {EPISODES} episodes"
+            f"budget: {budget} episodes buy no generation of {population} x {episodes} episodes"
         )
     with tempfile.TemporaryDirectory(prefix="gnprl-study-") as root:
         out = os.path.join(root, "run")
-        native = env_id in GYM_ENVIRONMENTS
         # The seconds at the end of each generation, for the curve (the progress callback runs
         # after each one).
         started = time.perf_counter()
@@ -75,14 +151,15 @@ def train(
         evolve(
             env_id if native else make_env,
             subnodes,
-            population=POPULATION,
+            population=population,
             generations=generations,
-            episodes=EPISODES,
+            episodes=episodes,
             seed=seed,
             stop_at=None,
             checkpoint_dir=out,
-            config=SELECTION,
+            config=config,
             progress=lambda _: stamps.append(time.perf_counter() - started),
+            seconds=seconds,
         )
         curve = []
         with open(os.path.join(out, "generations.csv"), newline="") as f:
@@ -101,30 +178,46 @@ def train(
         for name in _FILES:
             with open(os.path.join(out, name), encoding="utf-8") as f:
                 champion[name] = f.read()
+        held_out = None
+        summary_path = os.path.join(out, "summary.json")
+        if native and os.path.exists(summary_path):
+            with open(summary_path, encoding="utf-8") as f:
+                summary = json.load(f)
+            spent = summary["episodes"] + summary["validation_episodes"]
+            if curve and spent != curve[-1]["episodes"]:
+                raise RuntimeError(f"{env_id}: the run spent {spent} episodes, its curve counts {curve[-1]['episodes']}")
+            held_out = summary.get("champion_held_out")
     solved_at = None
     if solved is not None:
         solved_at = next((c["episodes"] for c in curve if c["best"] >= solved), None)
+    settings = {
+        "subnodes": subnodes,
+        "population": population,
+        "episodes_per_evaluation": episodes,
+        "generations": generations,
+        "shared_seeds": bool(params.get("shared_seeds", True)),
+        "stop_at": None,
+        "everything_else": "gnprl defaults (config.toml in the champion)",
+    }
+    if params:
+        settings["tuned"] = dict(sorted(params.items()))
+    if seconds is not None:
+        settings["seconds"] = seconds
     return {
         "champion": champion,
         "curve": curve,
         "episodes": curve[-1]["episodes"] if curve else 0,
         "solved_at": solved_at,
-        "settings": {
-            "subnodes": subnodes,
-            "population": POPULATION,
-            "episodes_per_evaluation": EPISODES,
-            "generations": generations,
-            "shared_episode_seeds": True,
-            "stop_at": None,
-            "everything_else": "gnprl defaults (config.toml in the champion)",
-        },
+        "settings": settings,
+        # The champion's own held-out mean (validation episodes), when it was validated.
+        "validation": held_out,
     }
 
 
 class Player:
-    """The champion as a policy; ``learning`` says whether Sarsa runs during its episodes."""
+    """The champion as a policy, tested in ``mode`` (``gnprl gym test --mode``)."""
 
-    def __init__(self, champion: dict, env_id: str, learning: bool = True) -> None:
+    def __init__(self, champion: dict, env_id: str, mode: str = "adapting") -> None:
         missing = [name for name in _FILES if name not in champion]
         if missing:
             raise ValueError(f"champion: no {', '.join(missing)} in a GNP-RL champion")
@@ -135,12 +228,12 @@ class Player:
             with open(os.path.join(self._dir, name), "w", encoding="utf-8") as f:
                 f.write(champion[name])
         self._best = os.path.join(self._dir, "best.json")
-        self.learning = learning
+        self.mode = mode
         self.env_id = env_id
 
     def play(self, env: Any, seed: int) -> float:
         program = GymProgram(_gnprl.GymPolicy.load(self._best), env)
-        program.learning = self.learning
+        program.mode = self.mode
         program.reset(seed)
         obs, _ = env.reset(seed=seed)
         total = 0.0
@@ -152,5 +245,5 @@ class Player:
                 return total
 
 
-def player(champion: dict, env_id: str, learning: bool = True) -> Player:
-    return Player(champion, env_id, learning)
+def player(champion: dict, env_id: str, mode: str = "adapting") -> Player:
+    return Player(champion, env_id, mode)

@@ -21,7 +21,9 @@ import configparser
 import math
 import os
 import random
+import re
 import tempfile
+import time
 
 import neat
 import numpy as np
@@ -182,16 +184,51 @@ def _serialise(genome, config, spec):
     }
 
 
-def train(env_id, make_env, budget, seed, solved, stop_at_solved=False):
-    """NEAT until the budget (or, ``stop_at_solved``, a generation's best >= ``solved``)."""
+#: The configuration keys ``python -m gnprl.study tune`` searches (:func:`space`), with
+#: ``runs_per_net``; any other key of the configuration file may be given in ``params`` too.
+TUNED_KEYS = ("pop_size", "compatibility_threshold", "conn_add_prob", "node_add_prob",
+              "weight_mutate_rate", "weight_mutate_power")
+
+
+def space(trial, env_id):
+    """One trial's settings (Optuna's define-by-run API): population, speciation, mutation."""
+    return {
+        "pop_size": trial.suggest_int("pop_size", 50, 300, log=True),
+        "compatibility_threshold": trial.suggest_float("compatibility_threshold", 2.0, 4.0),
+        "conn_add_prob": trial.suggest_float("conn_add_prob", 0.05, 0.5),
+        "node_add_prob": trial.suggest_float("node_add_prob", 0.05, 0.5),
+        "weight_mutate_rate": trial.suggest_float("weight_mutate_rate", 0.4, 0.95),
+        "weight_mutate_power": trial.suggest_float("weight_mutate_power", 0.1, 1.0),
+        "runs_per_net": trial.suggest_categorical("runs_per_net", [1, 3, 5]),
+    }
+
+
+def _with_params(text, params):
+    """The configuration text with each ``key = value`` of ``params`` replaced."""
+    for key, value in params.items():
+        if key == "runs_per_net":
+            continue
+        pattern = re.compile(rf"^{re.escape(key)} = .*$", re.MULTILINE)
+        if not pattern.search(text):
+            raise ValueError(f"params: {key!r} is not a key of the NEAT configuration")
+        text = pattern.sub(f"{key} = {value}", text)
+    return text
+
+
+def train(env_id, make_env, budget, seed, solved, stop_at_solved=False, params=None, seconds=None):
+    """NEAT until the budget (or, ``stop_at_solved``, a generation's best >= ``solved``; or,
+    with ``seconds``, the first generation to end after that many seconds)."""
     _check(budget, seed, solved)
+    params = dict(params or {})
+    runs_per_net = int(params.get("runs_per_net", RUNS_PER_NET))
+    deadline = None if seconds is None else time.perf_counter() + seconds
     env = make_env()
     n_inputs, spec = _spaces(env)
     n_outputs = spec["n"] if spec["type"] == "discrete" else len(spec["low"])
     stop = solved is not None and stop_at_solved
-    text = _CONFIG.format(fitness_threshold=float(solved) if stop else "inf",
-                          no_fitness_termination=not stop,
-                          num_inputs=n_inputs, num_outputs=n_outputs)
+    text = _with_params(_CONFIG.format(fitness_threshold=float(solved) if stop else "inf",
+                                       no_fitness_termination=not stop,
+                                       num_inputs=n_inputs, num_outputs=n_outputs), params)
     config = _config(text)
     rng = np.random.default_rng(seed)
     curve, used, solved_at, reason = [], 0, None, "budget"
@@ -201,21 +238,24 @@ def train(env_id, make_env, budget, seed, solved, stop_at_solved=False):
 
         def evaluate(genomes, _config):
             nonlocal used
-            seeds = rng.integers(0, 1_000_000, size=(len(genomes), RUNS_PER_NET))
+            seeds = rng.integers(0, 1_000_000, size=(len(genomes), runs_per_net))
             inner = random.getstate()
             for (_, genome), row in zip(genomes, seeds):
                 net = neat.nn.FeedForwardNetwork.create(genome, config)
-                genome.fitness = sum(_episode(env, s, net.activate, spec) for s in row) / RUNS_PER_NET
+                genome.fitness = sum(_episode(env, s, net.activate, spec) for s in row) / runs_per_net
             random.setstate(inner)
-            used += len(genomes) * RUNS_PER_NET
+            used += len(genomes) * runs_per_net
             fitness = [g.fitness for _, g in genomes]
             curve.append({"generation": population.generation, "episodes": used,
                           "best": max(fitness), "mean": sum(fitness) / len(fitness)})
 
-        first = len(population.population) * RUNS_PER_NET
+        first = len(population.population) * runs_per_net
         if first > budget:
             raise ValueError(f"budget: {budget} is less than one generation ({first} episodes)")
-        while used + len(population.population) * RUNS_PER_NET <= budget:
+        while used + len(population.population) * runs_per_net <= budget:
+            if deadline is not None and curve and time.perf_counter() >= deadline:
+                reason = "seconds"
+                break
             try:
                 population.run(evaluate, 1)
             except neat.CompleteExtinctionException:
@@ -234,10 +274,14 @@ def train(env_id, make_env, budget, seed, solved, stop_at_solved=False):
     parsed = configparser.ConfigParser()
     parsed.read_string(text)
     settings = {section: dict(parsed[section]) for section in parsed.sections()}
-    settings.update(runs_per_net=RUNS_PER_NET, seed=int(seed), budget=int(budget),
+    settings.update(runs_per_net=runs_per_net, seed=int(seed), budget=int(budget),
                     stop_at_solved=bool(stop_at_solved), env_id=env_id,
                     solved=None if solved is None else float(solved),
                     observations="raw", source=SETTINGS_SOURCE)
+    if params:
+        settings["tuned"] = dict(sorted(params.items()))
+    if seconds is not None:
+        settings["seconds"] = seconds
     return {"champion": champion, "curve": curve, "episodes": used, "solved_at": solved_at,
             "settings": settings, "stop": reason}
 

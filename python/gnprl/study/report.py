@@ -37,10 +37,13 @@ from . import (
     METHOD_BY_KEY,
     METHODS,
     SIZES,
+    TRACKS,
     StudyError,
     evaluate_all,
-    read_runs,
+    read_all_runs,
     train_all,
+    variant,
+    variant_label,
     write_atomic,
 )
 
@@ -49,7 +52,8 @@ A12_RESAMPLES = 10_000
 #: The opponents of GNP-RL in the claims.
 OPPONENTS = ("sgnp", "fracnetics", "neat", "cma-es")
 MEASURES = (("faults", "fault_share"), ("dynamics", "dynamics_share"))
-PEERS = ("gnprl", "gymnasium", "numpy", "fracnetics", "neat-python", "cma", "box2d", "matplotlib")
+PEERS = ("gnprl", "gymnasium", "numpy", "fracnetics", "neat-python", "cma", "box2d", "matplotlib", "optuna")
+MODE_WORDS = {"adapting": "adapting", "adapting-greedy": "adapting greedy", "frozen-greedy": "frozen greedy"}
 
 LUNAR_FEATURES = [
     "x", "y", "x velocity", "y velocity", "angle", "angular velocity", "left leg contact",
@@ -64,9 +68,10 @@ def feature_names(env: str) -> list:
 
 
 def label(method: str) -> str:
-    if method.endswith("-frozen"):
-        return METHOD_BY_KEY[method[: -len("-frozen")]].label + ", Sarsa frozen"
-    return METHOD_BY_KEY[method].label
+    key, mode = variant(method)
+    if key == method:
+        return METHOD_BY_KEY[key].label
+    return f"{METHOD_BY_KEY[key].label}, {MODE_WORDS.get(mode, mode)}"
 
 
 def _csv(rows: list, fields: list, exact: bool = False) -> str:
@@ -90,7 +95,7 @@ def _fmt(value: Any, exact: bool = False) -> Any:
     return value
 
 
-EVALUATION_FIELDS = ["env", "method", "seed", "condition", "feature", "mode", "n", "mean", "sd", "share"]
+EVALUATION_FIELDS = ["track", "env", "method", "seed", "condition", "feature", "mode", "n", "mean", "sd", "share"]
 
 
 def read_evaluation(out: str) -> tuple:
@@ -99,6 +104,7 @@ def read_evaluation(out: str) -> tuple:
     with open(os.path.join(out, "evaluation.csv"), newline="", encoding="utf-8") as f:
         for row in csv.DictReader(f):
             row["seed"], row["n"] = int(row["seed"]), int(row["n"])
+            row.setdefault("track", "episodes")
             row["mean"], row["sd"] = float(row["mean"]), float(row["sd"])
             row["share"] = "" if row["share"] == "" else float(row["share"])
             if row["condition"] == "fault":
@@ -116,10 +122,12 @@ def _mean(values: list) -> float:
     return float(np.mean(values)) if values else math.nan
 
 
-def champion_measures(rows: list) -> dict:
-    """Per (env, method, seed): the test mean and the shares kept the claims compare."""
+def champion_measures(rows: list, track: str = "episodes") -> dict:
+    """Per (env, method, seed) of ``track``: the test mean and the shares kept the claims compare."""
     out: dict = {}
     for row in rows:
+        if row.get("track", "episodes") != track:
+            continue
         key = (row["env"], row["method"], row["seed"])
         m = out.setdefault(key, {"faults": [], "zero": [], "freeze": [], "dynamics": [], "fault_returns": []})
         share = row["share"] if row["share"] != "" else None
@@ -157,24 +165,21 @@ def _defined_mean(values: list) -> float:
     return float(np.mean(values))
 
 
-def summarise(records: list, measures: dict, plans: dict) -> list:
-    """One row per environment and method (frozen variants included)."""
+def summarise(records: list, measures: dict, plans: dict, track: str = "episodes") -> list:
+    """One row per environment, method and test mode of ``track``'s runs."""
     runs = {}
     for r in records:
-        runs.setdefault((r["env"], r["method"]), []).append(r)
+        if r.get("track", "episodes") == track:
+            runs.setdefault((r["env"], r["method"]), []).append(r)
     rows = []
     for env in [e.env for e in plans.values()]:
         reference = runs.get((env, GNP_RL), [])
         ref_seconds = float(np.median([r["seconds"] for r in reference])) if reference else math.nan
-        keys = []
-        for m in METHODS:
-            keys.append(m.key)
-            if m.frozen_variant:
-                keys.append(f"{m.key}-frozen")
+        keys = [variant_label(m.key, mode) for m in METHODS for mode in m.modes]
         for key in keys:
-            # A frozen variant is a test of the same runs: the training columns are its base's.
-            frozen = key.endswith("-frozen")
-            base = key[: -len("-frozen")] if frozen else key
+            # Another test mode is a test of the same runs: the training columns are its base's.
+            base, mode = variant(key)
+            frozen = base != key
             rs = runs.get((env, base), [])
             champions = [measures[(env, key, r["seed"])] for r in rs if (env, key, r["seed"]) in measures]
             if not champions:
@@ -184,15 +189,25 @@ def summarise(records: list, measures: dict, plans: dict) -> list:
             reached = [r["solved_at"] for r in rs if r["solved_at"] is not None]
             seconds = float(np.median([r["seconds"] for r in rs]))
             defined = [c for c in champions if not math.isnan(c["fault_share"])]
+            validations = [r.get("validation") for r in rs]
+            validated = [v for v in validations if v is not None]
             rows.append(
                 {
+                    "budget_track": track,
                     "env": env,
                     "method": key,
+                    "mode": mode,
                     "runs": len(champions),
                     "test_mean": float(np.mean(tests)),
                     "test_sd": float(np.std(tests, ddof=1)) if len(tests) > 1 else 0.0,
                     "test_best": float(np.max(tests)),
                     "test_solved": sum(t >= solved for t in tests) if solved is not None else "",
+                    # The champion's own held-out mean where its method chose it on one (GNP-RL
+                    # with a validated champion), and how many of those reach the solved return.
+                    "validation_mean": _mean(validated) if validated else math.nan,
+                    "validation_solved": (
+                        sum(v >= solved for v in validated) if validated and solved is not None else ""
+                    ),
                     "fault_return": _mean([c["fault_return"] for c in champions]),
                     "fault_share": _mean([c["fault_share"] for c in champions]),
                     "zero_share": _mean([c["zero_share"] for c in champions]),
@@ -204,6 +219,7 @@ def summarise(records: list, measures: dict, plans: dict) -> list:
                     "episodes_to_solve": math.nan if frozen or not reached else float(np.median(reached)),
                     "seconds_to_solve": math.nan if frozen else _median([r.get("seconds_to_solve") for r in rs]),
                     "seconds": math.nan if frozen else seconds,
+                    "episodes_median": math.nan if frozen else float(np.median([r["episodes"] for r in rs])),
                     "time_ratio": math.nan if frozen or not ref_seconds else seconds / ref_seconds,
                 }
             )
@@ -274,7 +290,7 @@ def fault_shares(rows: list) -> dict:
     return {
         (r["env"], r["method"], r["seed"], r["feature"], r["mode"]): (None if r["share"] == "" else r["share"])
         for r in rows
-        if r["condition"] == "fault"
+        if r["condition"] == "fault" and r.get("track", "episodes") == "episodes"
     }
 
 
@@ -292,7 +308,8 @@ def figures(out: str, records: list, measures: dict, plans: dict, shares: dict) 
         fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
         grid = np.linspace(0, plan.budget, 201)
         for m in METHODS:
-            curves = [r["curve"] for r in records if r["env"] == env and r["method"] == m.key and r["curve"]]
+            curves = [r["curve"] for r in records if r["env"] == env and r["method"] == m.key and r["curve"]
+                      and r.get("track", "episodes") == "episodes"]
             if not curves:
                 continue
             for ax, field in zip(axes, ("best", "mean")):
@@ -319,7 +336,8 @@ def figures(out: str, records: list, measures: dict, plans: dict, shares: dict) 
 
         names = feature_names(env)
         fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), sharey=True)
-        shown = [m.key for m in METHODS] + [f"{GNP_RL}-frozen"]
+        frozen_key = variant_label(GNP_RL, "frozen-greedy")
+        shown = [m.key for m in METHODS] + [frozen_key]
         width = 0.8 / len(shown)
         for ax, mode in zip(axes, ("zero", "freeze")):
             for j, key in enumerate(shown):
@@ -334,8 +352,8 @@ def figures(out: str, records: list, measures: dict, plans: dict, shares: dict) 
                 xs = np.arange(len(names)) + (j - len(shown) / 2 + 0.5) * width
                 color = colors.get(key, "black")
                 ax.bar(xs, means, width, color=color, label=label(key),
-                       hatch="//" if key.endswith("-frozen") else None,
-                       edgecolor="white" if not key.endswith("-frozen") else colors[GNP_RL])
+                       hatch="//" if key == frozen_key else None,
+                       edgecolor="white" if key != frozen_key else colors[GNP_RL])
             ax.set_xticks(np.arange(len(names)), names, rotation=30, ha="right", fontsize=8)
             ax.axhline(1.0, color="grey", ls=":", lw=1)
             ax.axhline(0.0, color="black", lw=0.6)
@@ -375,8 +393,7 @@ def versions() -> dict:
 
 
 def write_report(out: str, size: str, workers: int) -> None:
-    plans = {e.env: e for e in SIZES[size].envs}
-    records = read_runs(out, size)
+    records = read_all_runs(out, size)
     if not records:
         raise StudyError(f"--out: {out}/runs holds no runs of the {size} study; `python -m gnprl.study run` trains them")
     rows, chance = evaluate_all(out, size, workers, records)
@@ -386,16 +403,22 @@ def write_report(out: str, size: str, workers: int) -> None:
 def write_outputs(out: str, size: str, records: list, rows: list, chance: dict) -> None:
     """Every CSV, figure and ``report.md`` from the runs and the champions' test rows."""
     plans = {e.env: e for e in SIZES[size].envs}
-    measures = champion_measures(rows)
-    summary = summarise(records, measures, plans)
+    by_track = {t: champion_measures(rows, t) for t in TRACKS}
+    measures = by_track["episodes"]
+    summary = [row for t in TRACKS for row in summarise(records, by_track[t], plans, t)]
     claims = decide(measures, list(plans))
+    tuned = read_tuning(out, size)
+
+    def track(r: dict) -> dict:
+        return {"track": r.get("track", "episodes")}
 
     write_atomic(os.path.join(out, "runs.csv"), _csv(
-        [r | {"final_best": r["curve"][-1]["best"] if r["curve"] else None} for r in records],
-        ["env", "method", "seed", "budget", "episodes", "seconds", "solved_at", "seconds_to_solve", "final_best"]))
+        [r | track(r) | {"final_best": r["curve"][-1]["best"] if r["curve"] else None} for r in records],
+        ["track", "env", "method", "seed", "budget", "episodes", "seconds", "solved_at", "seconds_to_solve",
+         "final_best", "validation"]))
     write_atomic(os.path.join(out, "curves.csv"), _csv(
-        [{"env": r["env"], "method": r["method"], "seed": r["seed"]} | c for r in records for c in r["curve"]],
-        ["env", "method", "seed", "generation", "episodes", "seconds", "best", "mean"]))
+        [track(r) | {"env": r["env"], "method": r["method"], "seed": r["seed"]} | c for r in records for c in r["curve"]],
+        ["track", "env", "method", "seed", "generation", "episodes", "seconds", "best", "mean"]))
     write_atomic(os.path.join(out, "evaluation.csv"), _csv(rows, EVALUATION_FIELDS, exact=True))
     write_atomic(os.path.join(out, "chance.csv"), _csv(
         [{"env": env, "mean": float(np.mean(v))} for env, v in chance.items()], ["env", "mean"], exact=True))
@@ -405,7 +428,8 @@ def write_outputs(out: str, size: str, records: list, rows: list, chance: dict) 
         "env", "claim", "measure", "n_gnp_rl", "n_other", "median_gnp_rl", "median_other",
         "a12", "a12_low", "a12_high", "p", "p_holm", "verdict"]))
     figure_paths = figures(out, records, measures, plans, fault_shares(rows))
-    write_atomic(os.path.join(out, "report.md"), markdown(size, plans, records, summary, claims, chance, figure_paths))
+    write_atomic(os.path.join(out, "report.md"),
+                 markdown(size, plans, records, summary, claims, chance, figure_paths, tuned))
 
 
 def _n(value: Any, digits: int = 1) -> str:
@@ -416,13 +440,65 @@ def _n(value: Any, digits: int = 1) -> str:
     return str(value)
 
 
+def read_tuning(out: str, size: str) -> dict:
+    """``{(env, method): (trial rows, best)}`` of ``out/tuning`` (empty if never tuned)."""
+    from .tune import best_of, read_log
+
+    found = {}
+    for env in SIZES[size].envs:
+        for m in METHODS:
+            rows = read_log(out, env.env, m.key)
+            best = best_of(rows) if rows else None
+            if best is not None:
+                found[(env.env, m.key)] = (rows, best)
+    return found
+
+
+def _summary_table(summary: list, track: str) -> list:
+    # Each method's first test mode (GNP-RL: adapting); the others have a table of their own.
+    rows = [s for s in summary if s["budget_track"] == track and variant(s["method"])[0] == s["method"]]
+    if track == "episodes":
+        lines = [
+            "| env | method | test | test ≥ solved | validation (≥ solved) | faults | kept (faults) | kept (dynamics) | a training evaluation ≥ solved | episodes to it | seconds to it | seconds per run | × GNP-RL |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        for s in rows:
+            lines.append(
+                f"| {s['env']} | {label(s['method'])} | {_n(s['test_mean'])} ± {_n(s['test_sd'])} | "
+                f"{s['test_solved']}/{s['runs']} | {_validation(s)} | "
+                f"{_n(s['fault_return'])} | {_n(s['fault_share'], 2)} | {_n(s['dynamics_share'], 2)} | "
+                f"{s['reached_solved']}/{s['runs']} | {_n(s['episodes_to_solve'], 0)} | {_n(s['seconds_to_solve'], 2)} | {_n(s['seconds'], 2)} | "
+                f"{_n(s['time_ratio'], 2)} |"
+            )
+        return lines
+    lines = [
+        "| env | method | test | test ≥ solved | validation (≥ solved) | episodes per run (median) | seconds per run |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for s in rows:
+        lines.append(
+            f"| {s['env']} | {label(s['method'])} | {_n(s['test_mean'])} ± {_n(s['test_sd'])} | "
+            f"{s['test_solved']}/{s['runs']} | {_validation(s)} | {_n(s['episodes_median'], 0)} | {_n(s['seconds'], 2)} |"
+        )
+    return lines
+
+
+def _validation(s: dict) -> str:
+    if isinstance(s["validation_mean"], float) and math.isnan(s["validation_mean"]):
+        return "–"
+    return f"{_n(s['validation_mean'])} ({s['validation_solved']})"
+
+
 def markdown(size: str, plans: dict, records: list, summary: list, claims: list, chance: dict,
-             figure_paths: list) -> str:
+             figure_paths: list, tuned: Optional[dict] = None) -> str:
     plan = SIZES[size]
+    tuned = tuned or {}
     v = versions()
     settings = {}
     for r in records:
-        settings.setdefault((r["method"], r["env"]), (r["settings"], r["settings_source"]))
+        if r.get("track", "episodes") == "episodes":
+            settings.setdefault((r["method"], r["env"]), (r["settings"], r["settings_source"]))
+    seconds_runs = sum(1 for r in records if r.get("track", "episodes") == "seconds")
     tested = sum(1 for c in claims if "p" in c)
     lines = [
         "# GNP-RL on standard benchmarks, beside NEAT, fracnetics and CMA-ES, under sensor faults",
@@ -441,25 +517,34 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
         "of each champion's mean (± the sd across runs). Faults: the mean return with one feature "
         "failed from mid-episode (every feature, zero and frozen). Kept: the share of its advantage "
         "over random actions the champion keeps under those faults (dynamics: under the changed "
-        "physics). Test ≥ solved: the champions whose test mean reaches the solved return. A "
+        "physics). Test ≥ solved: the champions whose test mean reaches the solved return. "
+        "Validation: the champion's own held-out mean where its method chose it on one (GNP-RL "
+        "with a validated champion; the peers keep their best training score), and how many "
+        "reach the solved return. A "
         "training evaluation ≥ solved: the runs in which a generation's best training return "
         "reached it (one evaluation: see 'What is not equal'), and the median episodes and "
         "seconds to the end of that generation; the median seconds of a whole run, and its ratio "
         "to GNP-RL's (2 subnodes).",
         "",
-        "| env | method | test | test ≥ solved | faults | kept (faults) | kept (dynamics) | a training evaluation ≥ solved | episodes to it | seconds to it | seconds per run | × GNP-RL |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for s in summary:
-        if s["method"].endswith("-frozen"):
-            continue
-        lines.append(
-            f"| {s['env']} | {label(s['method'])} | {_n(s['test_mean'])} ± {_n(s['test_sd'])} | "
-            f"{s['test_solved']}/{s['runs']} | "
-            f"{_n(s['fault_return'])} | {_n(s['fault_share'], 2)} | {_n(s['dynamics_share'], 2)} | "
-            f"{s['reached_solved']}/{s['runs']} | {_n(s['episodes_to_solve'], 0)} | {_n(s['seconds_to_solve'], 2)} | {_n(s['seconds'], 2)} | "
-            f"{_n(s['time_ratio'], 2)} |"
-        )
+    lines += ["### Equal episodes", ""] + _summary_table(summary, "episodes")
+    budgets = ", ".join(f"{env} {p.seconds:g} s" for env, p in plans.items())
+    lines += [
+        "",
+        "### Equal seconds",
+        "",
+        f"The same methods given the same wall-clock seconds per run on this machine ({budgets}; "
+        "one core per run, two runs at a time, every method alike) instead of the same episodes: "
+        "each trains until the first generation that ends after its seconds, and its champion "
+        "takes the fault-free test (the claims are the episodes track's). Validation: the "
+        "champion's own held-out mean, where its method chose it on one (GNP-RL with a validated "
+        "champion), and how many of those reach the solved return.",
+        "",
+    ]
+    if seconds_runs:
+        lines += _summary_table(summary, "seconds")
+    else:
+        lines += [f"No runs on this track yet (`python -m gnprl.study run --size {size}` trains them)."]
     lines += [
         "",
         "## Verdicts",
@@ -481,21 +566,26 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
         )
     lines += [
         "",
-        "## Sarsa on and frozen",
+        "## GNP-RL's test modes",
         "",
-        "The GNP-RL champions tested again with their Q values frozen (`learning = False`): the "
-        "same programs, without learning during the test. Exploration stays on (ε-greedy, as in "
-        "training): frozen means no learning, not greedy play.",
+        "The GNP-RL champions of the episodes track tested in three modes (`gnprl gym test --mode`): "
+        "*adapting* (Sarsa on, ε as trained: what the claims and the tables above use), *adapting "
+        "greedy* (Sarsa on, ε = 0) and *frozen greedy* (Sarsa off, ε = 0: a fixed policy). With "
+        "ε = 0 in training the first two are the same program.",
         "",
-        "| env | method | test | kept (faults) | kept (cumulative) | kept (dynamics) |",
-        "|---|---|---|---|---|---|",
+        "| env | method | test, adapting | adapting greedy | frozen greedy | kept (faults): adapting | adapting greedy | frozen greedy |",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    for s in summary:
-        if METHOD_BY_KEY[s["method"].replace("-frozen", "")].frozen_variant:
-            lines.append(
-                f"| {s['env']} | {label(s['method'])} | {_n(s['test_mean'])} ± {_n(s['test_sd'])} | "
-                f"{_n(s['fault_share'], 2)} | {_n(s['cumulative_share'], 2)} | {_n(s['dynamics_share'], 2)} |"
-            )
+    by_key = {(s["env"], s["method"]): s for s in summary if s["budget_track"] == "episodes"}
+    for env in plans:
+        for m in METHODS:
+            if len(m.modes) < 2 or (env, m.key) not in by_key:
+                continue
+            cells = [by_key.get((env, variant_label(m.key, mode))) for mode in m.modes]
+            tests = " | ".join(
+                "–" if c is None else f"{_n(c['test_mean'])} ± {_n(c['test_sd'])} ({c['test_solved']})" for c in cells)
+            kept = " | ".join("–" if c is None else _n(c["fault_share"], 2) for c in cells)
+            lines.append(f"| {env} | {m.label} | {tests} | {kept} |")
     lines += [
         "",
         "## Every method, every test",
@@ -504,11 +594,45 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for s in summary:
+        if s["budget_track"] != "episodes":
+            continue
         lines.append(
             f"| {s['env']} | {label(s['method'])} | {s['runs']} | {_n(s['test_best'])} | {s['test_solved']} | "
             f"{_n(s['zero_share'], 2)} | {_n(s['freeze_share'], 2)} | {_n(s['cumulative_share'], 2)} | "
             f"{_n(s['dynamics_share'], 2)} | {s['shares_defined']} |"
         )
+    lines += ["", "## Tuning", ""]
+    if tuned:
+        from .tune import SAMPLER_SEED, TUNING_SEED, TUNING_TEST_SEED
+
+        counts = sorted({best["trials"] for _, best in tuned.values()})
+        lines += [
+            f"`python -m gnprl.study tune --size {size}`: Optuna's TPE (sampler seed {SAMPLER_SEED}), "
+            f"{' or '.join(map(str, counts))} trials per method and environment, each one run at "
+            f"the study's budget on its own seed ({TUNING_SEED} on, never a study seed), scored by "
+            f"its champion's mean over {plan.tune_episodes} episodes on seeds {TUNING_TEST_SEED:,} "
+            "on (never a test seed). `python -m gnprl.study run` trains with the best trial's "
+            "settings (and refuses to mix them with runs of other settings); the trials are in "
+            "`tuning/ENV/METHOD.csv`.",
+            "",
+            "| env | method | trials | best score (trial) | median score | runs trained with it | the best trial's settings |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for (env, key), (rows, best) in tuned.items():
+            scores = [float(r["score"]) for r in rows if r["score"] != ""]
+            shown = ", ".join(f"{k} = {_setting(val)}" for k, val in sorted(best["params"].items()))
+            runs = [r for r in records if (r["env"], r["method"]) == (env, key)]
+            with_it = sum(1 for r in runs if r.get("params", {}) == best["params"])
+            lines.append(
+                f"| {env} | {label(key)} | {best['trials']} | {_n(best['score'])} ({best['trial']}) | "
+                f"{_n(float(np.median(scores)))} | {with_it}/{len(runs)} | {shown} |"
+            )
+    else:
+        lines += [
+            "Not tuned: every method runs its own documented settings (below). "
+            f"`python -m gnprl.study tune --size {size}` tunes them with Optuna, the same trials "
+            "for each, and the runs then train with the best."
+        ]
     lines += ["", "## The protocol", ""]
     for env, p in plans.items():
         dyn = ", ".join(d[0] for d in _dynamics(env))
@@ -534,7 +658,11 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
         "",
         "## What is not equal between the methods",
         "",
-        "- **Settings.** GNP-RL's population (50 × 1 episode) was chosen for this budget in a pilot "
+        "- **Settings.** " + (
+            "Every method's settings were tuned the same way (section Tuning); where the text "
+            "below names a method's own settings, they are its defaults, which a tuned key "
+            "replaces. " if tuned else "") +
+        "GNP-RL's population (50 × 1 episode) was chosen for this budget in a pilot "
         "on CartPole (seeds 1 and 2, which are also study seeds); the peers run their examples' "
         "settings, sized for other budgets: fracnetics' CartPole and MountainCar examples evolve "
         "1,000 individuals for 75–100 generations (20 here), its LunarLander example 50 for 2,000 "
@@ -552,8 +680,9 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
         "(the space's bounds, or what 100 random-action episodes reach, not counted in the "
         "budget); fracnetics splits its examples' hand-set ranges; NEAT and CMA-ES read raw "
         "values (MountainCar's velocity spans ±0.07).",
-        "- **Learning in the test.** GNP-RL keeps learning (Sarsa) and exploring (ε = 0.1) in its "
-        "test episodes, as in training; the other methods are fixed policies.",
+        "- **Learning in the test.** GNP-RL keeps learning (Sarsa) and exploring (ε as trained: "
+        "0.1 untuned) in its *adapting* test episodes, as in training; the other methods are "
+        "fixed policies (GNP-RL's *frozen greedy* mode is one too).",
         "- **Budget spent.** GNP-RL's budgets are whole generations; NEAT and CMA-ES stop before a "
         "generation that does not fit (CMA-ES restarts with a doubled population when its own "
         "criteria stop it, at most 9 times); `runs.csv` gives each run's episodes.",
@@ -577,6 +706,10 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
     return "\n".join(lines) + "\n"
 
 
+def _setting(value: Any) -> str:
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
+
+
 def _dynamics(env: str) -> list:
     from .envs import DYNAMICS
 
@@ -591,31 +724,58 @@ def main(argv: list) -> int:
     )
     sub = parser.add_subparsers(dest="command", required=True)
     for name, text in (
-        ("run", "train the runs OUT/runs does not hold yet, then test and report"),
+        ("run", "train the runs OUT/runs does not hold yet (both budget tracks), then test and report"),
         ("report", "test the committed champions again and rewrite the report, CSVs and figures"),
+        ("tune", "tune every method's settings with Optuna (OUT/tuning), the same trials for each"),
     ):
         p = sub.add_parser(name, help=text, description=text)
         p.add_argument("--out", default="docs/results/gym", help="the study's directory (default: %(default)s)")
         p.add_argument("--size", default="full", choices=sorted(SIZES), help="the study's size (default: %(default)s)")
         p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                        help="worker processes (default: the cores, %(default)s); the numbers do not depend on it")
-        if name == "run":
+        if name in ("run", "tune"):
             p.add_argument("--methods", default=None,
                            help="comma-separated method keys to train (default: all: "
                            + ", ".join(m.key for m in METHODS) + ")")
+        if name == "run":
+            p.add_argument("--tracks", default=",".join(TRACKS),
+                           help="comma-separated budget tracks to train (default: %(default)s)")
+        if name == "tune":
+            p.add_argument("--envs", default=None,
+                           help="comma-separated environments to tune (default: all of the size's)")
     args = parser.parse_args(argv)
     if args.workers < 1:
         parser.error(f"--workers: {args.workers} is not a number of processes >= 1")
     methods = None
-    if args.command == "run":
+    if args.command in ("run", "tune"):
         if args.methods:
             methods = [k.strip() for k in args.methods.split(",") if k.strip()]
             unknown = [k for k in methods if k not in METHOD_BY_KEY]
             if unknown:
                 parser.error(f"--methods: unknown {', '.join(unknown)} (known: {', '.join(METHOD_BY_KEY)})")
+    tracks = TRACKS
+    if args.command == "run":
+        tracks = tuple(t.strip() for t in args.tracks.split(",") if t.strip())
+        unknown = [t for t in tracks if t not in TRACKS]
+        if unknown or not tracks:
+            parser.error(f"--tracks: unknown {', '.join(unknown) or 'none given'} (known: {', '.join(TRACKS)})")
+    envs = None
+    if args.command == "tune" and args.envs:
+        envs = [e.strip() for e in args.envs.split(",") if e.strip()]
+        known = [e.env for e in SIZES[args.size].envs]
+        unknown = [e for e in envs if e not in known]
+        if unknown:
+            parser.error(f"--envs: unknown {', '.join(unknown)} (the {args.size} study's: {', '.join(known)})")
+    log = lambda s: print(s, flush=True)  # noqa: E731
     try:
+        if args.command == "tune":
+            from .tune import tune_all
+
+            tune_all(args.out, args.size, args.workers, methods, envs, log=log)
+            print(f"wrote {os.path.join(args.out, 'tuning', 'tuned.json')}", flush=True)
+            return 0
         if args.command == "run":
-            train_all(args.out, args.size, args.workers, methods, log=lambda s: print(s, flush=True))
+            train_all(args.out, args.size, args.workers, methods, log=log, tracks=tracks)
         write_report(args.out, args.size, args.workers)
     except StudyError as e:
         print(f"python -m gnprl.study: {e}", file=sys.stderr)

@@ -147,6 +147,25 @@ fn an_existing_run_is_refused_without_resume_and_resumed_with_it() {
 }
 
 #[test]
+fn max_seconds_ends_a_run_as_finished_and_bad_seconds_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("timed");
+    // 1 ms: the first generation already ends after it.
+    let (code, _, err) = train_tiny(&out, &["--max-seconds", "0.001"]);
+    assert_eq!(code, 0, "{err}");
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(summary.contains("\"generations\": 1,"), "{summary}");
+    assert!(out.join("best.json").exists());
+    for bad in ["0", "-1", "inf", "soon"] {
+        let again = dir.path().join("bad");
+        let (code, _, err) = train_tiny(&again, &["--max-seconds", bad]);
+        assert_eq!(code, 2, "{bad}: {err}");
+        assert!(err.contains("--max-seconds") && err.contains(bad), "{err}");
+        assert!(!again.exists(), "{bad}");
+    }
+}
+
+#[test]
 fn bad_gym_input_exits_with_code_2_naming_it() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("x");

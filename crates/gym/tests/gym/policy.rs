@@ -16,6 +16,7 @@ fn a_policy_driven_over_the_environment_plays_the_episode_play_plays() {
                 resume: false,
                 progress: &|_| {},
                 stop: None,
+                deadline: None,
             },
         )
         .unwrap();

@@ -27,6 +27,7 @@ fn quiet(resume: bool) -> TrainOptions<'static> {
         resume,
         progress: &|_| {},
         stop: None,
+        deadline: None,
     }
 }
 
@@ -72,6 +73,7 @@ fn an_interrupted_run_resumes_to_the_bytes_of_one_never_stopped() {
             resume: false,
             progress: &progress,
             stop: Some(&stop),
+            deadline: None,
         },
     );
     assert!(matches!(interrupted, Err(Error::Interrupted)));
@@ -318,4 +320,33 @@ fn a_run_stops_only_when_the_confirmation_s_lower_bound_reaches_the_target() {
         total < gnprl_gym::RUN_FALSE_PASS && total > 0.009_99,
         "{total}"
     );
+}
+
+#[test]
+fn a_deadline_ends_the_run_after_the_generation_it_falls_in_as_a_finished_run() {
+    // A deadline already past: the first generation is the last, and the run's files are those
+    // of a finished run (best.json, summary.json), not of an interrupted one.
+    let config = small_config("CartPole-v1", 20, 50);
+    let dir = tempfile::tempdir().unwrap();
+    let options = TrainOptions {
+        deadline: Some(std::time::Instant::now()),
+        ..quiet(false)
+    };
+    let trained = train(&config, dir.path(), &options).unwrap();
+    assert_eq!(trained.summary.generations, 1);
+    assert_eq!(trained.history.len(), 1);
+    let summary = std::fs::read_to_string(dir.path().join("summary.json")).unwrap();
+    assert!(summary.contains("\"generations\": 1"), "{summary}");
+    assert!(dir.path().join("best.json").exists());
+    // A deadline far off changes nothing: the same bytes as a run without one.
+    let far = tempfile::tempdir().unwrap();
+    let plain = tempfile::tempdir().unwrap();
+    let options = TrainOptions {
+        deadline: Some(std::time::Instant::now() + std::time::Duration::from_secs(3600)),
+        ..quiet(false)
+    };
+    let short = small_config("CartPole-v1", 20, 3);
+    train(&short, far.path(), &options).unwrap();
+    train(&short, plain.path(), &quiet(false)).unwrap();
+    assert_eq!(files(far.path()), files(plain.path()));
 }

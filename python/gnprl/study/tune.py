@@ -1,0 +1,184 @@
+"""``python -m gnprl.study tune``: every method's own settings tuned with Optuna, the same way.
+
+For each environment and method of the study: an Optuna study (TPE, sampler seed
+:data:`SAMPLER_SEED`, :data:`Size.tune_trials` trials, the first third drawn at random) over
+the method's ``space(trial, env_id)`` (its own settings: GNP-RL's population, episodes per
+evaluation, seeds, ε, α, γ, thresholds, mutation rate and selection; NEAT's population,
+speciation and mutation; CMA-ES' σ0, population and episodes; fracnetics' population and
+operators). Each trial is one training run at the study's budget (the episodes track) on the
+tuning seed ``TUNING_SEED + trial``, never a study seed, and its score is the champion's mean
+return over ``tune_episodes`` episodes on seeds ``TUNING_TEST_SEED + i``, through Gymnasium's
+own environment: disjoint from the seeds of training (below 1,000,000), of the study's test
+(1,000,000 on), of validation (2,000,000 on) and of confirmation (3,000,000 on). Nothing is
+tuned on a test seed.
+
+What it writes, under ``OUT/tuning/``: ``ENV/METHOD.csv``, one row per trial (its seed, score,
+seconds and settings), written when the method's study ends; ``tuned.json``, the best trial's
+settings of every (environment, method) done so far, which :func:`gnprl.study.train_all`
+trains with. An interrupted tuning starts again at the first (environment, method) without a
+log; a finished one is never run again.
+
+Invariant: every number is deterministic for the plan (TPE is seeded and its trials run one
+after another; each trial's run depends only on its settings and seed), whatever the number of
+workers; the seconds are measured and are not.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import time
+from typing import Any, Callable, Optional
+
+from . import (
+    METHOD_BY_KEY,
+    METHODS,
+    SIZES,
+    StudyError,
+    _cost,
+    _pool,
+    method_module,
+    train_one,
+    write_atomic,
+)
+
+SAMPLER_SEED = 2026
+#: Trial ``t``'s training seed; the study's seeds are 1 to its runs.
+TUNING_SEED = 1001
+#: The first seed of the episodes that score a trial's champion.
+TUNING_TEST_SEED = 5_000_000
+CSV_FIELDS = ["trial", "seed", "score", "seconds", "params"]
+
+
+def tuning_dir(out: str) -> str:
+    return os.path.join(out, "tuning")
+
+
+def log_path(out: str, env: str, method: str) -> str:
+    return os.path.join(tuning_dir(out), env, f"{method}.csv")
+
+
+def score(record: dict, env_id: str, episodes: int) -> float:
+    """The mean return of a run's champion over the tuning episodes (adapting, for GNP-RL)."""
+    from .envs import test_env
+
+    module = method_module(METHOD_BY_KEY[record["method"]])
+    player = module.player(record["champion"], env_id)
+    env = test_env(env_id)
+    try:
+        returns = [player.play(env, TUNING_TEST_SEED + i) for i in range(episodes)]
+    finally:
+        env.close()
+    return float(sum(returns) / len(returns))
+
+
+def _tune_job(size: str, env_id: str, method_key: str, out: str) -> dict:
+    """One (environment, method)'s Optuna study; writes its log and returns its best trial."""
+    import optuna
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    plan = SIZES[size]
+    env = next(e for e in plan.envs if e.env == env_id)
+    module = method_module(METHOD_BY_KEY[method_key])
+    sampler = optuna.samplers.TPESampler(seed=SAMPLER_SEED, n_startup_trials=max(1, plan.tune_trials // 3))
+    study = optuna.create_study(direction="maximize", sampler=sampler)
+    rows = []
+
+    def objective(trial: Any) -> float:
+        params = module.space(trial, env_id)
+        seed = TUNING_SEED + trial.number
+        started = time.perf_counter()
+        try:
+            record = train_one(env, method_key, seed, "episodes", params)
+        except ValueError as e:
+            if not str(e).startswith("budget:"):
+                raise
+            # Settings whose first generation does not fit in the budget: a trial that counts
+            # (every method gets the same number) and scores nothing.
+            rows.append({"trial": trial.number, "seed": seed, "score": "",
+                         "seconds": round(time.perf_counter() - started, 3),
+                         "params": json.dumps(params, sort_keys=True)})
+            raise optuna.TrialPruned(str(e)) from e
+        value = score(record, env_id, plan.tune_episodes)
+        rows.append({"trial": trial.number, "seed": seed, "score": value,
+                     "seconds": round(time.perf_counter() - started, 3),
+                     "params": json.dumps(params, sort_keys=True)})
+        return value
+
+    study.optimize(objective, n_trials=plan.tune_trials)
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=CSV_FIELDS, lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: repr(v) if isinstance(v, float) else v for k, v in row.items()})
+    write_atomic(log_path(out, env_id, method_key), buf.getvalue())
+    return best_of(rows)
+
+
+def best_of(rows: list) -> Optional[dict]:
+    """The best trial of a log (the first of equal scores, as Optuna's ``best_trial``); None
+    when no trial's settings fit the budget."""
+    scored = [r for r in rows if r["score"] not in ("", None)]
+    if not scored:
+        return None
+    best = max(scored, key=lambda r: (float(r["score"]), -int(r["trial"])))
+    return {"params": json.loads(best["params"]), "score": float(best["score"]),
+            "trial": int(best["trial"]), "trials": len(rows)}
+
+
+def read_log(out: str, env: str, method: str) -> Optional[list]:
+    path = log_path(out, env, method)
+    if not os.path.exists(path):
+        return None
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def write_tuned(out: str, size: str) -> dict:
+    """``tuned.json`` from the logs: the best trial of every (environment, method) tuned."""
+    table: dict = {}
+    for env in SIZES[size].envs:
+        for m in METHODS:
+            rows = read_log(out, env.env, m.key)
+            best = best_of(rows) if rows else None
+            if best is not None:
+                table.setdefault(env.env, {})[m.key] = best
+    write_atomic(os.path.join(tuning_dir(out), "tuned.json"), json.dumps(table, indent=1, sort_keys=True) + "\n")
+    return table
+
+
+def tune_all(out: str, size: str = "full", workers: int = 2, methods: Optional[list] = None,
+             envs: Optional[list] = None, log: Callable[[str], Any] = print) -> dict:
+    """Tunes every (environment, method) of ``size`` without a log under ``out/tuning``."""
+    plan = SIZES[size]
+    keys = methods or [m.key for m in METHODS]
+    chosen = [e for e in plan.envs if envs is None or e.env in envs]
+    jobs = [
+        (e.env, key)
+        for e in sorted(chosen, key=lambda e: _cost(e.env))
+        for key in keys
+        if read_log(out, e.env, key) is None
+    ]
+    if not jobs:
+        log("tuning: every method is tuned already")
+        return write_tuned(out, size)
+    log(f"tuning: {len(jobs)} (environment, method) studies of {plan.tune_trials} trials on {workers} workers")
+    started = time.perf_counter()
+    from concurrent.futures import as_completed
+
+    with _pool(workers) as pool:
+        futures = {pool.submit(_tune_job, size, env, key, out): (env, key) for env, key in jobs}
+        for done, future in enumerate(as_completed(futures), 1):
+            env, key = futures[future]
+            try:
+                best = future.result()
+            except Exception as e:
+                pool.shutdown(wait=False, cancel_futures=True)
+                raise StudyError(f"tuning {env} {key}: {type(e).__name__}: {e}") from e
+            write_tuned(out, size)
+            found = "no trial fitted the budget" if best is None else (
+                f"best score {best['score']:.2f} (trial {best['trial']}) with {best['params']}")
+            log(f"[{done}/{len(jobs)}, {time.perf_counter() - started:.0f} s] {env} {key}: {found}")
+    return write_tuned(out, size)
