@@ -623,8 +623,10 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
             shown = ", ".join(f"{k} = {_setting(val)}" for k, val in sorted(best["params"].items()))
             runs = [r for r in records if (r["env"], r["method"]) == (env, key)]
             with_it = sum(1 for r in runs if r.get("params", {}) == best["params"])
+            failed = sum(1 for r in rows if r["score"] == "")
+            trials = f"{best['trials']} ({failed} could not run)" if failed else str(best["trials"])
             lines.append(
-                f"| {env} | {label(key)} | {best['trials']} | {_n(best['score'])} ({best['trial']}) | "
+                f"| {env} | {label(key)} | {trials} | {_n(best['score'])} ({best['trial']}) | "
                 f"{_n(float(np.median(scores)))} | {with_it}/{len(runs)} | {shown} |"
             )
     else:

@@ -13,7 +13,8 @@ own environment: disjoint from the seeds of training (below 1,000,000), of the s
 tuned on a test seed.
 
 What it writes, under ``OUT/tuning/``: ``ENV/METHOD.csv``, one row per trial (its seed, score,
-seconds and settings), written when the method's study ends; ``tuned.json``, the best trial's
+seconds, settings, and the error of a trial that could not run), written when the method's
+study ends; ``tuned.json``, the best trial's
 settings of every (environment, method) done so far, which :func:`gnprl.study.train_all`
 trains with. An interrupted tuning starts again at the first (environment, method) without a
 log; a finished one is never run again.
@@ -49,7 +50,7 @@ SAMPLER_SEED = 2026
 TUNING_SEED = 1001
 #: The first seed of the episodes that score a trial's champion.
 TUNING_TEST_SEED = 5_000_000
-CSV_FIELDS = ["trial", "seed", "score", "seconds", "params"]
+CSV_FIELDS = ["trial", "seed", "score", "seconds", "params", "error"]
 
 
 def tuning_dir(out: str) -> str:
@@ -92,19 +93,23 @@ def _tune_job(size: str, env_id: str, method_key: str, out: str) -> dict:
         started = time.perf_counter()
         try:
             record = train_one(env, method_key, seed, "episodes", params)
-        except ValueError as e:
-            if not str(e).startswith("budget:"):
+        except (ValueError, RuntimeError) as e:
+            # Settings whose first generation does not fit in the budget (ValueError "budget:
+            # ..."), or that the method's own library cannot run (neat-python 2.0.0 raises
+            # "Internal error adjusting spawn counts" for some populations and species sizes):
+            # a trial that counts (every method gets the same number), scores nothing, and
+            # keeps its error in the log.
+            if isinstance(e, ValueError) and not str(e).startswith("budget:"):
                 raise
-            # Settings whose first generation does not fit in the budget: a trial that counts
-            # (every method gets the same number) and scores nothing.
             rows.append({"trial": trial.number, "seed": seed, "score": "",
                          "seconds": round(time.perf_counter() - started, 3),
-                         "params": json.dumps(params, sort_keys=True)})
+                         "params": json.dumps(params, sort_keys=True),
+                         "error": f"{type(e).__name__}: {e}"})
             raise optuna.TrialPruned(str(e)) from e
         value = score(record, env_id, plan.tune_episodes)
         rows.append({"trial": trial.number, "seed": seed, "score": value,
                      "seconds": round(time.perf_counter() - started, 3),
-                     "params": json.dumps(params, sort_keys=True)})
+                     "params": json.dumps(params, sort_keys=True), "error": ""})
         return value
 
     study.optimize(objective, n_trials=plan.tune_trials)
