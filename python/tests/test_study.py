@@ -218,6 +218,9 @@ def test_committed_study_tables_are_what_the_code_writes(tmp_path):
     assert len(read_runs(str(COMMITTED), "full")) == len(METHODS) * len(SIZES["full"].envs) * SIZES["full"].runs
     records = read_all_runs(str(COMMITTED), "full")
     rows, chance = read_evaluation(str(COMMITTED))
+    # The tuning logs are inputs too (the report's Tuning section).
+    if (COMMITTED / "tuning").is_dir():
+        shutil.copytree(COMMITTED / "tuning", tmp_path / "tuning")
     write_outputs(str(tmp_path), "full", records, rows, chance)
     # diagnosis.csv and diagnosis.md are gnprl gym diagnose's (the Rust tests check them).
     names = [
