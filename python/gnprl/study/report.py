@@ -429,7 +429,7 @@ def write_outputs(out: str, size: str, records: list, rows: list, chance: dict) 
         "a12", "a12_low", "a12_high", "p", "p_holm", "verdict"]))
     figure_paths = figures(out, records, measures, plans, fault_shares(rows))
     write_atomic(os.path.join(out, "report.md"),
-                 markdown(size, plans, records, summary, claims, chance, figure_paths, tuned))
+                 markdown(size, plans, records, summary, claims, chance, figure_paths, tuned, by_track))
 
 
 def _n(value: Any, digits: int = 1) -> str:
@@ -489,8 +489,90 @@ def _validation(s: dict) -> str:
     return f"{_n(s['validation_mean'])} ({s['validation_solved']})"
 
 
+#: The goals the study is measured against (GNP-RL: the best of 2-4 subnodes, *adapting*, the
+#: episodes track unless said).
+GOALS_TEXT = (
+    "GNP-RL is its best subnode count of 2-4 (by champions solved, then mean), *adapting*, the "
+    "episodes track unless said. Where a goal is missed, `diagnosis.md` (written by `gnprl gym "
+    "diagnose`) gives the cause it found for subnodes > 1: ε-greedy exploration in training, "
+    "which the runs of {explore} of the {cells} (environment, GNP-RL or SGNP) cells still use "
+    "(ε {eps}); and the validated champions' validation ran on {validation} episodes, what the "
+    "tuned settings chose within the budget."
+)
+
+
+def _goals(summary: list, records: list, by_track: dict, plans: dict) -> list:
+    cells = {(s["budget_track"], s["env"], s["method"]): s for s in summary}
+    gnp = ("gnp-rl-2", "gnp-rl-3", "gnp-rl-4")
+    peers = ("sgnp", "fracnetics", "neat", "cma-es")
+
+    def best(track: str, env: str) -> Optional[dict]:
+        found = [cells[(track, env, k)] for k in gnp if (track, env, k) in cells]
+        return max(found, key=lambda c: (c["test_solved"] or 0, c["test_mean"])) if found else None
+
+    def solved_share(c: Optional[dict]) -> str:
+        return "–" if c is None else f"{c['test_solved']}/{c['runs']} ({label(c['method'])}, mean {_n(c['test_mean'])})"
+
+    rows = []
+    if "CartPole-v1" in plans:
+        c = best("episodes", "CartPole-v1")
+        rows.append(("CartPole-v1: GNP-RL 10/10 test ≥ 475", solved_share(c),
+                     c is not None and c["test_solved"] == c["runs"] == 10))
+        for k in ("gnp-rl-3", "gnp-rl-4"):
+            c = cells.get(("episodes", "CartPole-v1", k))
+            rows.append((f"CartPole-v1: {label(k)} ≥ 8/10", solved_share(c), c is not None and c["test_solved"] >= 8))
+    if "Acrobot-v1" in plans:
+        c = best("episodes", "Acrobot-v1")
+        rows.append(("Acrobot-v1: GNP-RL mean ≥ −90 and ≥ 8/10 at ≥ −100", solved_share(c),
+                     c is not None and c["test_mean"] >= -90 and c["test_solved"] >= 8))
+    if "MountainCar-v0" in plans:
+        c = best("episodes", "MountainCar-v0")
+        rows.append(("MountainCar-v0: GNP-RL ≥ 5/10 at ≥ −110", solved_share(c), c is not None and c["test_solved"] >= 5))
+    if "LunarLander-v3" in plans:
+        c = best("episodes", "LunarLander-v3")
+        cma = cells.get(("episodes", "LunarLander-v3", "cma-es"))
+        ok = c is not None and cma is not None and c["test_best"] >= 200 and c["test_mean"] > cma["test_mean"]
+        shown = "–" if c is None else (f"best run {_n(c['test_best'])}, mean {_n(c['test_mean'])} "
+                                       f"(CMA-ES {_n(cma['test_mean']) if cma else '–'})")
+        rows.append(("LunarLander-v3: GNP-RL best run ≥ 200, mean above CMA-ES's", shown, ok))
+    passed = held = 0
+    for r in records:
+        track = r.get("track", "episodes")
+        v, solved = r.get("validation"), plans[r["env"]].solved if r["env"] in plans else None
+        m = by_track.get(track, {}).get((r["env"], r["method"], r["seed"]))
+        if v is None or solved is None or m is None or v < solved:
+            continue
+        passed += 1
+        held += m["test_mean"] >= solved
+    rows.append(("Validation agrees with test: ≥ 9 of 10 champions that pass validation pass the test",
+                 f"{held} of {passed} (both tracks)", passed > 0 and held >= 0.9 * passed))
+    for env in ("CartPole-v1", "Acrobot-v1"):
+        if env not in plans:
+            continue
+        c = best("seconds", env)
+        others = [cells[("seconds", env, k)] for k in peers if ("seconds", env, k) in cells]
+        ok = c is not None and bool(others) and all(c["test_mean"] > o["test_mean"] for o in others)
+        lead = max(others, key=lambda o: o["test_mean"]) if others else None
+        shown = "–" if c is None or lead is None else (
+            f"{label(c['method'])} {_n(c['test_mean'])}, best other {label(lead['method'])} {_n(lead['test_mean'])}")
+        rows.append((f"Equal seconds, {env}: GNP-RL ahead of every other method", shown, ok))
+    settings = {}
+    for r in records:
+        if METHOD_BY_KEY[r["method"]].module == "gnprl_method" and r.get("track", "episodes") == "episodes":
+            settings[(r["env"], r["method"])] = r.get("params", {})
+    epsilons = sorted({p.get("epsilon", 0.1) for p in settings.values() if p.get("epsilon", 0.1) > 0})
+    sizes = sorted({p["validation_episodes"] for p in settings.values() if p.get("validation_episodes")})
+    text = GOALS_TEXT.format(
+        explore=sum(1 for p in settings.values() if p.get("epsilon", 0.1) > 0), cells=len(settings),
+        eps=", ".join(f"{e:g}" for e in epsilons) or "–",
+        validation=" or ".join(map(str, sizes)) or "no")
+    lines = [text, "", "| goal | measured | met |", "|---|---|---|"]
+    lines += [f"| {goal} | {shown} | {'yes' if ok else 'no'} |" for goal, shown, ok in rows]
+    return lines
+
+
 def markdown(size: str, plans: dict, records: list, summary: list, claims: list, chance: dict,
-             figure_paths: list, tuned: Optional[dict] = None) -> str:
+             figure_paths: list, tuned: Optional[dict] = None, measures_by_track: Optional[dict] = None) -> str:
     plan = SIZES[size]
     tuned = tuned or {}
     v = versions()
@@ -601,6 +683,7 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
             f"{_n(s['zero_share'], 2)} | {_n(s['freeze_share'], 2)} | {_n(s['cumulative_share'], 2)} | "
             f"{_n(s['dynamics_share'], 2)} | {s['shares_defined']} |"
         )
+    lines += ["", "## Goals", ""] + _goals(summary, records, measures_by_track or {}, plans)
     lines += ["", "## Tuning", ""]
     if tuned:
         from .tune import SAMPLER_SEED, TUNING_SEED, TUNING_TEST_SEED
