@@ -350,9 +350,9 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     })?;
     let s = &trained.summary;
     println!(
-        "{}: trained {} generations ({} episodes, {} steps) in {:.1} s: final best {:.2}, mean {:.2}{}; best program in {}",
+        "{}: trained {} ({} episodes, {} steps) in {:.1} s: final best {:.2}, mean {:.2}{}; best program in {}",
         s.env,
-        s.generations,
+        crate::progress::count(s.generations, "generation"),
         s.episodes,
         s.steps,
         started.elapsed().as_secs_f64(),

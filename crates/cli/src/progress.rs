@@ -1,5 +1,5 @@
 //! Progress on long runs: a bar on a terminal, plain log lines otherwise (a Slurm log, a pipe),
-//! and the message that says how to continue after an interrupt.
+//! the message that says how to continue after an interrupt, and counted nouns ("1 generation").
 
 use gnprl::{Error, SweepProgress as Progress};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -88,5 +88,15 @@ pub fn finished_any<T>(
             Err(e)
         }
         other => other,
+    }
+}
+
+/// `n` and its noun, singular for one: "1 generation", "3 generations".
+pub fn count(n: impl Into<u64>, noun: &str) -> String {
+    let n = n.into();
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
     }
 }

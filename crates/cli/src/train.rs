@@ -77,8 +77,8 @@ pub fn command(args: TrainArgs) -> anyhow::Result<()> {
         )
     })?;
     println!(
-        "trained {} generations in {:.1} s: final best fitness {:.4}, mean {:.4}; best individual in {}",
-        generations,
+        "trained {} in {:.1} s: final best fitness {:.4}, mean {:.4}; best individual in {}",
+        crate::progress::count(generations, "generation"),
         started.elapsed().as_secs_f64(),
         outcome.summary.final_best,
         outcome.summary.final_mean,

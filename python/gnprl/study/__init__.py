@@ -2,7 +2,8 @@
 
 SGNP and GNP-RL with 2, 3 and 4 subnodes (this library) against fracnetics, NEAT
 (neat-python) and CMA-ES on a linear policy (cma), on CartPole-v1, MountainCar-v0, Acrobot-v1
-and LunarLander-v3, with the same budget of training episodes per run, then each run's
+and LunarLander-v3, with the same budget of training episodes per run (and, on a second
+track, of wall-clock seconds), every method tuned the same way, then each run's
 champion tested on unseen seeds through Gymnasium's own environments, under observation faults
 and under changed dynamics. ``python -m gnprl.study run`` trains and tests everything and
 writes the report; ``python -m gnprl.study report`` regenerates every table, figure and CSV
@@ -121,6 +122,8 @@ class EnvPlan:
             raise ValueError(f"env: {self.env!r} has no dynamics conditions (gnprl.study.envs.DYNAMICS)")
         if self.budget < 1:
             raise ValueError(f"budget: {self.budget} is not a number of episodes >= 1")
+        if not self.seconds > 0:
+            raise ValueError(f"seconds: {self.seconds} is not a number of seconds > 0")
         if not 1 <= self.fault_episodes <= self.test_episodes:
             raise ValueError(
                 f"fault_episodes: {self.fault_episodes} is not between 1 and test_episodes "
@@ -145,7 +148,7 @@ SIZES = {
     # NEAT's example 5 generations.
     # Seconds: what the fastest peer (fracnetics) spends on about half the episodes track's
     # budget, 5 s on the classic tasks and 20 s on LunarLander; tuning: 8 trials per method
-    # and environment (about 32 minutes on 2 cores).
+    # and environment (about 30 minutes on 2 cores).
     "full": Size(
         runs=10,
         envs=(

@@ -151,8 +151,10 @@ fn max_seconds_ends_a_run_as_finished_and_bad_seconds_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("timed");
     // 1 ms: the first generation already ends after it.
-    let (code, _, err) = train_tiny(&out, &["--max-seconds", "0.001"]);
+    let (code, said, err) = train_tiny(&out, &["--max-seconds", "0.001"]);
     assert_eq!(code, 0, "{err}");
+    // One generation, in the singular.
+    assert!(said.contains("trained 1 generation ("), "{said}");
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
     assert!(summary.contains("\"generations\": 1,"), "{summary}");
     assert!(out.join("best.json").exists());
