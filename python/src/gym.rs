@@ -10,7 +10,7 @@ use gnprl_gym::{
     ActionSpace, Error, Evolution, GymConfig, Layout, ObservationSpace, Policy, PolicyAction,
     SlotStatus, TrainOptions,
 };
-use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::{Path, PathBuf};
@@ -21,6 +21,10 @@ fn from_gym(argument: &str, error: Error) -> PyErr {
         Error::Interrupted => PyKeyboardInterrupt::new_err(format!(
             "{argument}: interrupted; a checkpoint was saved (resume=True continues)"
         )),
+        // An error that already starts with the argument ("observation: ...") keeps one prefix.
+        e if e.is_bad_input() && e.to_string().starts_with(&format!("{argument}: ")) => {
+            PyValueError::new_err(e.to_string())
+        }
         e if e.is_bad_input() => bad(argument, e),
         Error::Io(_) => PyOSError::new_err(format!("{argument}: {error}")),
         _ => PyRuntimeError::new_err(format!("{argument}: {error}")),

@@ -160,6 +160,47 @@ def test_a_wall_clock_budget_ends_a_run_as_finished_natively_and_in_python(tmp_p
             gnprl.evolve("CartPole-v1", 2, generations=1, seconds=bad)
 
 
+class _TwoFeatures(gym.Env):
+    """An environment of the user's own: two unnamed features, episodes of one step."""
+
+    observation_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float64)
+    action_space = gym.spaces.Discrete(2)
+
+    def __init__(self, bad_step=None):
+        self.bad_step, self.t = bad_step, 0
+
+    def reset(self, seed=None, options=None):
+        super().reset(seed=seed)
+        self.t = 0
+        return np.zeros(2), {}
+
+    def step(self, action):
+        self.t += 1
+        obs = np.zeros(2)
+        if self.bad_step is not None and self.t >= self.bad_step:
+            obs[0] = np.nan
+        return obs, 1.0, self.t >= 3, False, {}
+
+
+def test_a_bad_observation_is_named_once():
+    # One prefix, and an unnamed feature named once: not "observation: observation:
+    # observation[0] (observation[0])".
+    program = gnprl.evolve(lambda: _TwoFeatures(), 2, population=10, generations=1, episodes=1, stop_at=None)
+    program.reset(0)
+    with pytest.raises(ValueError) as e:
+        program.act(np.array([np.nan, 0.0]))
+    assert str(e.value) == "observation: observation[0] is NaN at step 0"
+    with pytest.raises(ValueError) as e:
+        program.act(np.array([0.0]))
+    assert str(e.value).startswith("observation: 1 values, but ") and "observation: observation" not in str(e.value)
+    # The same on the Python-stepped evolution, which names the environment too.
+    with pytest.raises(ValueError) as e:
+        gnprl.evolve(lambda: _TwoFeatures(bad_step=1), 2, population=10, generations=1, episodes=1, stop_at=None)
+    message = str(e.value)
+    assert message.count("observation:") == 1, message
+    assert "observation[0] is NaN at step 1" in message and "(observation[0])" not in message, message
+
+
 def test_a_box_action_is_a_float32_array_of_the_grid_s_values(tmp_path):
     program = gnprl.evolve(
         "Pendulum-v1", 1, population=20, generations=2, episodes=1, seed=1, checkpoint_dir=tmp_path
@@ -354,7 +395,7 @@ def test_an_environment_that_fails_is_an_error_naming_it_and_the_checkpoint_stay
     assert {p.name: p.read_bytes() for p in run.iterdir()} == before
     with pytest.raises(ValueError, match="already holds a run"):
         gnprl.evolve(Reach, 2, **args)
-    with pytest.raises(ValueError, match=r"observation\[0\] \(observation\[0\]\) is NaN at step 2"):
+    with pytest.raises(ValueError, match=r"observation\[0\] is NaN at step 2"):
         gnprl.evolve(lambda: Reach(nan_at=2), 2, population=10, generations=1, episodes=1, seed=1, stop_at=None)
     with pytest.raises(ValueError, match=r"env: Blackjack-v1: the observation space Tuple"):
         gnprl.evolve("Blackjack-v1", population=10, generations=1)

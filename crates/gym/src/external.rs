@@ -401,8 +401,11 @@ impl Evolution {
             return Err(Error::Parse {
                 origin: "observation".into(),
                 message: format!(
-                    "{layout_env}: observation[{k}] ({}) is {} at step {} of individual {}",
-                    s.observed.layout.features[k].name, observation[k], s.steps, s.individual
+                    "{layout_env}: {} is {} at step {} of individual {}",
+                    s.observed.layout.features[k].label(k),
+                    observation[k],
+                    s.steps,
+                    s.individual
                 ),
             });
         }

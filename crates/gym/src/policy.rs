@@ -159,8 +159,8 @@ impl Policy {
             return Err(Error::Parse {
                 origin: "observation".into(),
                 message: format!(
-                    "observation[{k}] ({}) is {} at step {}",
-                    features[k].name,
+                    "{} is {} at step {}",
+                    features[k].label(k),
                     observation[k],
                     self.stepper.step()
                 ),

@@ -46,6 +46,17 @@ impl Feature {
         let last = f64::from(self.levels - 1);
         self.low + (self.high - self.low) * (f64::from(a) / last)
     }
+
+    /// How a message names feature `k`: `observation[k] (pole angle)`, or `observation[k]`
+    /// alone where that is already its name (an environment's own, unnamed features).
+    pub fn label(&self, k: usize) -> String {
+        let index = format!("observation[{k}]");
+        if self.name == index {
+            index
+        } else {
+            format!("{index} ({})", self.name)
+        }
+    }
 }
 
 /// What processing functions do: set the action (or one of its dimensions) to a value.
