@@ -412,10 +412,16 @@ def _step(env, action, name: str, slot: int, seed: int, t: int):
     try:
         return env.step(action)
     except Exception as e:  # the environment's own error, named
+        # One number for the event: the steps the episode had taken when this one raised (an
+        # environment that counts from 1 calls it step t + 1; "step t" beside it read as two).
         raise RuntimeError(
-            f"env {name}: step {t} of the episode with seed {seed} (slot {slot}) raised "
-            f"{type(e).__name__}: {e}; the checkpoint is intact"
+            f"env {name}: step() raised after {_steps(t)} of the episode with seed {seed} "
+            f"(slot {slot}): {type(e).__name__}: {e}; the checkpoint is intact"
         ) from e
+
+
+def _steps(n: int) -> str:
+    return "1 step" if n == 1 else f"{n} steps"
 
 
 def _evolve_external(
@@ -572,7 +578,9 @@ def _evaluate_async(evolution, venv, flatten, unflatten, name):
         try:
             obs, rewards, terminated, truncated, _ = venv.step(np.stack([np.asarray(a) for a in actions]))
         except Exception as e:
-            where = ", ".join(f"slot {s} at step {steps[s]} of the episode with seed {seeds[s]}" for s in range(n) if busy[s])
+            where = ", ".join(
+                f"slot {s} after {_steps(steps[s])} of the episode with seed {seeds[s]}" for s in range(n) if busy[s]
+            )
             raise RuntimeError(
                 f"env {name}: a step in a worker process raised {type(e).__name__}: {e} ({where}); "
                 "the checkpoint is intact"

@@ -201,6 +201,26 @@ def test_a_bad_observation_is_named_once():
     assert "observation[0] is NaN at step 1" in message and "(observation[0])" not in message, message
 
 
+class _CountsFromOne(_TwoFeatures):
+    """Raises in its own 3rd step, saying so the way environments count: from 1."""
+
+    def step(self, action):
+        if self.t + 1 == 3:
+            raise OSError("sensor lost at step 3")
+        self.t += 1
+        return np.zeros(2), 1.0, False, False, {}
+
+
+def test_a_failing_step_is_one_event_with_one_step_number():
+    # Not "step 2 of the episode ... raised OSError: sensor lost at step 3": the count of steps
+    # taken, which no environment's own numbering contradicts.
+    with pytest.raises(RuntimeError) as e:
+        gnprl.evolve(lambda: _CountsFromOne(), 2, population=10, generations=1, episodes=1, stop_at=None)
+    message = str(e.value)
+    assert "step() raised after 2 steps of the episode with seed" in message, message
+    assert "OSError: sensor lost at step 3" in message and "step 2 of" not in message, message
+
+
 def test_a_box_action_is_a_float32_array_of_the_grid_s_values(tmp_path):
     program = gnprl.evolve(
         "Pendulum-v1", 1, population=20, generations=2, episodes=1, seed=1, checkpoint_dir=tmp_path
@@ -390,7 +410,7 @@ def test_an_environment_that_fails_is_an_error_naming_it_and_the_checkpoint_stay
         gnprl.evolve(Reach, 2, progress=stop_after_two, **args)
     assert json.loads((run / "checkpoint.json").read_text())["generation"] == 2
     before = {p.name: p.read_bytes() for p in run.iterdir()}
-    with pytest.raises(RuntimeError, match=r"env Reach: step 3 of the episode with seed \d+ .*OSError: the robot's cable came loose"):
+    with pytest.raises(RuntimeError, match=r"env Reach: step\(\) raised after 3 steps of the episode with seed \d+ \(slot \d+\): OSError: the robot's cable came loose"):
         gnprl.evolve(lambda: Reach(fail_at=3), 2, resume=True, **args)
     assert {p.name: p.read_bytes() for p in run.iterdir()} == before
     with pytest.raises(ValueError, match="already holds a run"):
@@ -403,7 +423,7 @@ def test_an_environment_that_fails_is_an_error_naming_it_and_the_checkpoint_stay
         gnprl.evolve(Reach(), population=10, generations=1)
     with pytest.raises(ValueError, match="vectorization: 'threads'"):
         gnprl.evolve(Reach, population=10, generations=1, vectorization="threads")
-    with pytest.raises(RuntimeError, match=r"env Reach: a step in a worker process raised .*cable came loose .*slot \d+ at step 3"):
+    with pytest.raises(RuntimeError, match=r"env Reach: a step in a worker process raised .*cable came loose .*slot \d+ after 3 steps"):
         gnprl.evolve(lambda: Reach(fail_at=3, fail_from=1000), 2, population=10, generations=1, episodes=1,
                      seed=1, stop_at=None, slots=2, vectorization="async")
 
