@@ -817,10 +817,11 @@ def main(argv: list) -> int:
         p.add_argument("--out", default="docs/results/gym", help="the study's directory (default: %(default)s)")
         p.add_argument("--size", default="full", choices=sorted(SIZES), help="the study's size (default: %(default)s)")
         p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
-                       help="worker processes (default: the cores, %(default)s); the numbers do not depend on it")
+                       help="worker processes (default: the cores, %(default)s); no number but the seconds "
+                       "(and what the seconds track trains in them) depends on it")
         if name in ("run", "tune"):
             p.add_argument("--methods", default=None,
-                           help="comma-separated method keys to train (default: all: "
+                           help=f"comma-separated method keys to {name.replace('run', 'train')} (default: all: "
                            + ", ".join(m.key for m in METHODS) + ")")
         if name == "run":
             p.add_argument("--tracks", default=",".join(TRACKS),
