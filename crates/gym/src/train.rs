@@ -487,6 +487,9 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
             .iter()
             .map(|o| u64::from(o.steps))
             .sum::<u64>();
+        // This generation's confirmation, if it has one, is the run's number `attempt`: it
+        // picks the confirmation's seeds and the level of its bound.
+        let attempt = history.iter().filter(|r| r.confirmation.is_some()).count() as u32;
         let mut records = Vec::new();
         if config.run.validates() {
             let seeds = validation_seeds(config.run.validation_episodes);
@@ -502,8 +505,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
                 && confirms
                 && records[0].mean >= target
             {
-                let c = history.iter().filter(|r| r.confirmation.is_some()).count() as u32;
-                let seeds = confirmation_seeds(c, config.run.confirmation_episodes);
+                let seeds = confirmation_seeds(attempt, config.run.confirmation_episodes);
                 records.push(held_out(
                     &report.best,
                     &template,
@@ -516,7 +518,6 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
         }
         let validation = records.first().map(|v| v.mean);
         let confirmation = records.get(1).map(|v| v.mean);
-        let attempt = history.iter().filter(|r| r.confirmation.is_some()).count() as u32;
         let confirmation_lower = records.get(1).map(|r| lower_bound(r, attempt));
         let s = report.stats;
         let row = GenerationRow {

@@ -179,7 +179,7 @@ def summarise(records: list, measures: dict, plans: dict, track: str = "episodes
         for key in keys:
             # Another test mode is a test of the same runs: the training columns are its base's.
             base, mode = variant(key)
-            frozen = base != key
+            retest = base != key
             rs = runs.get((env, base), [])
             champions = [measures[(env, key, r["seed"])] for r in rs if (env, key, r["seed"]) in measures]
             if not champions:
@@ -215,12 +215,12 @@ def summarise(records: list, measures: dict, plans: dict, track: str = "episodes
                     "cumulative_share": _mean([c["cumulative_share"] for c in champions]),
                     "dynamics_share": _mean([c["dynamics_share"] for c in champions]),
                     "shares_defined": len(defined),
-                    "reached_solved": "" if frozen else len(reached),
-                    "episodes_to_solve": math.nan if frozen or not reached else float(np.median(reached)),
-                    "seconds_to_solve": math.nan if frozen else _median([r.get("seconds_to_solve") for r in rs]),
-                    "seconds": math.nan if frozen else seconds,
-                    "episodes_median": math.nan if frozen else float(np.median([r["episodes"] for r in rs])),
-                    "time_ratio": math.nan if frozen or not ref_seconds else seconds / ref_seconds,
+                    "reached_solved": "" if retest else len(reached),
+                    "episodes_to_solve": math.nan if retest or not reached else float(np.median(reached)),
+                    "seconds_to_solve": math.nan if retest else _median([r.get("seconds_to_solve") for r in rs]),
+                    "seconds": math.nan if retest else seconds,
+                    "episodes_median": math.nan if retest else float(np.median([r["episodes"] for r in rs])),
+                    "time_ratio": math.nan if retest or not ref_seconds else seconds / ref_seconds,
                 }
             )
     return rows

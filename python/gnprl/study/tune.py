@@ -91,6 +91,7 @@ def _tune_job(size: str, env_id: str, method_key: str, out: str) -> dict:
         params = module.space(trial, env_id)
         seed = TUNING_SEED + trial.number
         started = time.perf_counter()
+        record, error = None, ""
         try:
             record = train_one(env, method_key, seed, "episodes", params)
         except (ValueError, RuntimeError) as e:
@@ -101,15 +102,13 @@ def _tune_job(size: str, env_id: str, method_key: str, out: str) -> dict:
             # keeps its error in the log.
             if isinstance(e, ValueError) and not str(e).startswith("budget:"):
                 raise
-            rows.append({"trial": trial.number, "seed": seed, "score": "",
-                         "seconds": round(time.perf_counter() - started, 3),
-                         "params": json.dumps(params, sort_keys=True),
-                         "error": f"{type(e).__name__}: {e}"})
-            raise optuna.TrialPruned(str(e)) from e
-        value = score(record, env_id, plan.tune_episodes)
+            error = f"{type(e).__name__}: {e}"
+        value = "" if record is None else score(record, env_id, plan.tune_episodes)
         rows.append({"trial": trial.number, "seed": seed, "score": value,
                      "seconds": round(time.perf_counter() - started, 3),
-                     "params": json.dumps(params, sort_keys=True), "error": ""})
+                     "params": json.dumps(params, sort_keys=True), "error": error})
+        if error:
+            raise optuna.TrialPruned(error)
         return value
 
     study.optimize(objective, n_trials=plan.tune_trials)
