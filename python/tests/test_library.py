@@ -6,6 +6,7 @@ import json
 import shutil
 import subprocess
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -111,23 +112,30 @@ def test_train_runs_and_returns_its_summary(tmp_path):
 
 
 def test_train_releases_the_gil(tmp_path):
-    """Another Python thread runs while training."""
+    """Another Python thread runs while training: it ticks all through the run, not only
+    around it (a run that held the GIL would let no tick in between its start and end)."""
     ticks = []
     stop = threading.Event()
 
     def tick():
         while not stop.is_set():
-            ticks.append(1)
+            ticks.append(time.perf_counter())
             stop.wait(0.001)
 
     thread = threading.Thread(target=tick)
     thread.start()
     try:
-        gnprl.train({"evolution.generations": 4, "population": 30}, out=tmp_path / "r", preset="tiny")
+        started = time.perf_counter()
+        # About 0.3 s here: long enough that even a much faster machine spends many ticks in it.
+        gnprl.train({"evolution.generations": 100, "population": 100}, out=tmp_path / "r", preset="tiny")
+        ended = time.perf_counter()
     finally:
         stop.set()
         thread.join()
-    assert len(ticks) > 5
+    # The middle half of the run, so that ticks just before the call or just after it do not count.
+    quarter = (ended - started) / 4
+    inside = [t for t in ticks if started + quarter < t < ended - quarter]
+    assert len(inside) >= 5, (len(inside), ended - started)
 
 
 def test_an_exception_in_progress_stops_training_with_a_checkpoint(tmp_path):

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from gnprl import _gnprl
-from gnprl.study import METHODS, SIZES, TRACKS, read_all_runs, read_runs
+from gnprl.study import METHODS, SECONDS_TRACK_EPISODE_CAP, SIZES, TRACKS, read_all_runs, read_runs
 from gnprl.study.envs import NativeEnv
 from gnprl.study.evaluate import _schedule, share
 from gnprl.study.report import decide, main
@@ -137,7 +137,15 @@ def test_tiny_study_is_complete_and_regenerable(tmp_path):
             assert 0 < r["episodes"] <= budgets[r["env"]], r["method"]
         else:
             assert r["track"] == "seconds" and r["seconds_budget"] == 0.5
-            assert 0 < r["episodes"] and r["seconds"] >= 0.5, (r["env"], r["method"], r["seconds"])
+            # A run ends at the first generation that ends after its seconds, or earlier at the
+            # episode cap, when one more generation would not fit under it.
+            cap = budgets[r["env"]] * SECONDS_TRACK_EPISODE_CAP
+            curve = r["curve"]
+            generation = curve[-1]["episodes"] - (curve[-2]["episodes"] if len(curve) > 1 else 0)
+            assert 0 < r["episodes"] <= cap, (r["env"], r["method"])
+            assert r["seconds"] >= 0.5 or r["episodes"] + generation > cap, (
+                r["env"], r["method"], r["seconds"], r["episodes"], cap
+            )
         assert r["curve"] and r["curve"][-1]["episodes"] == r["episodes"], r["method"]
         assert r["seconds"] > 0
     report = (first / "report.md").read_text()
