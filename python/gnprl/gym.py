@@ -338,12 +338,15 @@ def _observation_spec(space: Any, name: str):
     """The observation as the task judges it: ``("box", names, low, high, measured)`` (the
     measured flags filled later) or ``("discrete", n)``, and a function flattening an
     observation into a list of floats."""
+    # Every size is checked before anything is made from the space (_gnprl.gym_check_space).
     if isinstance(space, gym.spaces.Box):
+        _gnprl.gym_check_space(name, False, "box", int(np.prod(space.shape, dtype=np.uint64)))
         low = space.low.astype(np.float64).reshape(-1)
         high = space.high.astype(np.float64).reshape(-1)
         names = [f"observation[{i}]" for i in range(low.size)]
         return ["box", names, low, high], lambda obs: np.asarray(obs, dtype=np.float64).reshape(-1).tolist()
     if isinstance(space, gym.spaces.Discrete):
+        _gnprl.gym_check_space(name, False, "discrete", int(space.n))
         start = int(space.start)
         return ["discrete", int(space.n)], lambda obs: [float(int(obs) - start)]
     raise ValueError(
@@ -356,12 +359,17 @@ def _observation_spec(space: Any, name: str):
 def _action_spec(space: Any, name: str):
     """The action as processings set it, and a function from gnprl's action to the space's."""
     if isinstance(space, gym.spaces.Discrete):
+        _gnprl.gym_check_space(name, True, "discrete", int(space.n))
         start = int(space.start)
         return ("discrete", int(space.n)), lambda a: int(a) + start
     if isinstance(space, gym.spaces.MultiDiscrete) and space.nvec.ndim == 1:
+        nvec = space.nvec
+        smallest, largest = (int(nvec.min()), int(nvec.max())) if nvec.size else (0, 0)
+        _gnprl.gym_check_space(name, True, "multi_discrete", int(nvec.size), smallest, largest)
         start = np.asarray(space.start, dtype=np.int64)
         return ("multi_discrete", [int(n) for n in space.nvec]), lambda a: np.asarray(a, dtype=np.int64) + start
     if isinstance(space, gym.spaces.Box):
+        _gnprl.gym_check_space(name, True, "box", int(np.prod(space.shape, dtype=np.uint64)))
         shape, dtype = space.shape, space.dtype
         low = space.low.astype(np.float64).reshape(-1)
         high = space.high.astype(np.float64).reshape(-1)

@@ -7,8 +7,8 @@
 use crate::errors::bad;
 use crate::progress::Bridge;
 use gnprl_gym::{
-    ActionSpace, Error, Evolution, GymConfig, Layout, ObservationSpace, Policy, PolicyAction,
-    SlotStatus, TrainOptions,
+    ActionSpace, Declared, Error, Evolution, GymConfig, Layout, ObservationSpace, Policy,
+    PolicyAction, SlotStatus, TrainOptions,
 };
 use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -451,6 +451,33 @@ pub fn gym_native_layout(env: &str, config_toml: &str) -> PyResult<String> {
     config.task = given.task;
     let task = gnprl_gym::task_of(&config).map_err(|e| from_gym("env", e))?;
     Ok(serde_json::to_string(task.layout()).expect("a layout serialises"))
+}
+
+/// Whether gnprl can hold a space that declares these sizes, before anything is made from it
+/// (`gnprl_gym::check_declared`): `kind` is "box" (`size` values in all), "discrete"
+/// (`Discrete(size)`) or "multi_discrete" (`size` entries from `smallest` to `largest`
+/// values); a ValueError naming the space and the limit otherwise.
+#[pyfunction]
+#[pyo3(signature = (env, action, kind, size, smallest = 0, largest = 0))]
+pub fn gym_check_space(
+    env: &str,
+    action: bool,
+    kind: &str,
+    size: u64,
+    smallest: u64,
+    largest: u64,
+) -> PyResult<()> {
+    let declared = match kind {
+        "box" => Declared::Box { dimensions: size },
+        "discrete" => Declared::Discrete { n: size },
+        "multi_discrete" => Declared::MultiDiscrete {
+            dimensions: size,
+            smallest,
+            largest,
+        },
+        other => return Err(bad("env", format!("space kind {other:?}"))),
+    };
+    gnprl_gym::check_declared(env, action, declared).map_err(|e| from_gym("env", e))
 }
 
 /// The layout of an environment outside gnprl from its spaces, as JSON: the observation is

@@ -76,6 +76,7 @@ fn _gnprl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(stats::a12_interval, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_native_layout, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_external_layout, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::gym_check_space, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_external_config, m)?)?;
     Ok(())
 }

@@ -530,3 +530,48 @@ def test_dynamics_changes_the_physics_the_classic_environments_derive():
         Dynamics(gym.make("CartPole-v1"), pole_length=-1)
     with pytest.raises(ValueError, match="CartPoleEnv has no numeric attribute 'friction'"):
         Dynamics(gym.make("CartPole-v1"), attributes={"friction": 2.0})
+
+
+class _Declares(_TwoFeatures):
+    """An environment of the user's own whose spaces are whatever the test declares."""
+
+    def __init__(self, observation_space=None, action_space=None):
+        super().__init__()
+        if observation_space is not None:
+            self.observation_space = observation_space
+        if action_space is not None:
+            self.action_space = action_space
+
+    def reset(self, seed=None, options=None):
+        super().reset(seed=seed)
+        return self.observation_space.sample() * 0, {}
+
+    def step(self, action):
+        assert self.action_space.contains(action), action
+        self.t += 1
+        return self.observation_space.sample() * 0, 1.0, self.t >= 3, False, {}
+
+
+def test_a_huge_discrete_space_trains_in_bounded_memory_or_is_refused_by_name(tmp_path):
+    # Discrete(10**9): an action is a number, not a table (this once aborted the interpreter
+    # allocating 24 GB); the run's files stay small.
+    program = gnprl.evolve(
+        lambda: _Declares(action_space=gym.spaces.Discrete(10**9)), 2, population=10, generations=1,
+        episodes=1, stop_at=None, checkpoint_dir=tmp_path / "big",
+    )
+    program.reset(0)
+    assert 0 <= program.act(np.zeros(2)) < 10**9
+    assert max(f.stat().st_size for f in (tmp_path / "big").iterdir()) < 100_000
+    # Past the limit, a ValueError naming the space, its size and the limit, before anything
+    # is made from it.
+    for space, role, text in [
+        (gym.spaces.Discrete(2**63 - 1), "action", "Discrete(9223372036854775807) has 9223372036854775807 values"),
+        (gym.spaces.MultiDiscrete([2] * 2000), "action", "MultiDiscrete of 2000 entries has 2000 dimensions"),
+        (gym.spaces.Box(0.0, 1.0, (3000,)), "action", "Box of 3000 values has 3000 dimensions"),
+    ]:
+        with pytest.raises(ValueError) as e:
+            gnprl.evolve(lambda: _Declares(action_space=space), 2, population=10, generations=1, stop_at=None)
+        assert f"the {role} space {text}; gnprl takes at most" in str(e.value), str(e.value)
+    with pytest.raises(ValueError) as e:
+        gnprl.evolve(lambda: _Declares(observation_space=gym.spaces.Discrete(2**40)), 2, generations=1)
+    assert "the observation space Discrete(1099511627776) has 1099511627776 values; gnprl takes at most 2147483647" in str(e.value)

@@ -42,6 +42,16 @@ pub enum Error {
         "{env}: action dimension {dimension} is unbounded, so no grid of values can be laid over it"
     )]
     UnboundedAction { env: String, dimension: usize },
+    /// A space declares more than a layout can hold (checked before anything is made from it).
+    #[error("env {env}: the {role} space {space} {size}; gnprl takes at most {limit} ({why})")]
+    SpaceTooLarge {
+        env: String,
+        role: &'static str,
+        space: String,
+        size: String,
+        limit: u64,
+        why: &'static str,
+    },
     #[error("a layout made for {layout} cannot drive {env}")]
     LayoutMismatch { env: String, layout: String },
     #[error("{path}: {source}")]
@@ -84,6 +94,7 @@ impl Error {
                 | Error::Schedule { .. }
                 | Error::Order { .. }
                 | Error::UnboundedAction { .. }
+                | Error::SpaceTooLarge { .. }
                 | Error::LayoutMismatch { .. }
                 | Error::Program { .. }
                 | Error::OtherRun { .. }

@@ -27,6 +27,131 @@ use gnp::evolution::{
 use gnp::seed::{GnpRng, derive};
 use gnp::{EpisodeEnd, ExecParams, GnpConfig, Library, Program, Stepper, Task};
 
+/// The most observation features a layout holds: each is a judgment function.
+pub const MAX_OBSERVATION_FEATURES: u64 = 1024;
+/// The most action dimensions a layout holds: each is a processing function.
+pub const MAX_ACTION_DIMENSIONS: u64 = 1024;
+/// The most values of a discrete observation or action dimension: a value is a node's
+/// parameter, an `i32`.
+pub const MAX_DISCRETE_VALUES: u64 = i32::MAX as u64;
+
+/// The sizes a space declares, all that [`check_declared`] needs: the caller reads them from
+/// the space (a shape, `n`, `nvec`'s length and extremes) without making anything of that size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Declared {
+    /// A `Box` of `dimensions` values in all.
+    Box { dimensions: u64 },
+    /// `Discrete(n)`.
+    Discrete { n: u64 },
+    /// A one-dimensional `MultiDiscrete` of `dimensions` entries, from `smallest` to `largest`.
+    MultiDiscrete {
+        dimensions: u64,
+        smallest: u64,
+        largest: u64,
+    },
+}
+
+/// Whether a layout can hold a space that declares `declared` as environment `env`'s
+/// observation (`action` false) or action space. Called before anything is made from the
+/// space, so that memory never grows with what a space declares: a size past a limit is an
+/// [`Error::SpaceTooLarge`] naming the space, its size and the limit; an empty space an
+/// [`Error::Parse`].
+pub fn check_declared(env: &str, action: bool, declared: Declared) -> Result<(), Error> {
+    let role = if action { "action" } else { "observation" };
+    let too_large = |space: String, size: String, limit: u64, why: &'static str| {
+        Err(Error::SpaceTooLarge {
+            env: env.to_string(),
+            role,
+            space,
+            size,
+            limit,
+            why,
+        })
+    };
+    let empty = |space: String| {
+        Err(Error::Parse {
+            origin: format!("env {env}"),
+            message: format!("the {role} space {space} is empty"),
+        })
+    };
+    let per_dimension = if action {
+        (
+            MAX_ACTION_DIMENSIONS,
+            "each action dimension is a processing function",
+        )
+    } else {
+        (
+            MAX_OBSERVATION_FEATURES,
+            "each feature is a judgment function",
+        )
+    };
+    match declared {
+        Declared::Box { dimensions } => {
+            let space = format!("Box of {dimensions} values");
+            if dimensions == 0 {
+                return empty(space);
+            }
+            if dimensions > per_dimension.0 {
+                return too_large(
+                    space,
+                    format!("has {dimensions} dimensions"),
+                    per_dimension.0,
+                    per_dimension.1,
+                );
+            }
+        }
+        Declared::Discrete { n } => {
+            let space = format!("Discrete({n})");
+            if n == 0 {
+                return empty(space);
+            }
+            if n > MAX_DISCRETE_VALUES {
+                return too_large(
+                    space,
+                    format!("has {n} values"),
+                    MAX_DISCRETE_VALUES,
+                    "a value is a node's parameter, an i32",
+                );
+            }
+        }
+        Declared::MultiDiscrete {
+            dimensions,
+            smallest,
+            largest,
+        } => {
+            let space = format!("MultiDiscrete of {dimensions} entries");
+            if !action {
+                return Err(Error::Parse {
+                    origin: format!("env {env}"),
+                    message: format!(
+                        "the observation space {space} is not supported: gnprl judges a flat Box or a Discrete observation"
+                    ),
+                });
+            }
+            if dimensions == 0 || smallest == 0 {
+                return empty(space);
+            }
+            if dimensions > per_dimension.0 {
+                return too_large(
+                    space,
+                    format!("has {dimensions} dimensions"),
+                    per_dimension.0,
+                    per_dimension.1,
+                );
+            }
+            if largest > MAX_DISCRETE_VALUES {
+                return too_large(
+                    space,
+                    format!("has an entry of {largest} values"),
+                    MAX_DISCRETE_VALUES,
+                    "a value is a node's parameter, an i32",
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 /// An observation space as the caller describes it.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ObservationSpace {
@@ -50,6 +175,39 @@ pub enum ActionSpace {
     Box { low: Vec<f64>, high: Vec<f64> },
 }
 
+/// The most values a layout lays over a feature (`thresholds`) or a `Box` action dimension
+/// (`action_grid`).
+pub const MAX_GRID: u32 = 1 << 20;
+
+impl ObservationSpace {
+    /// The sizes the space declares.
+    pub fn declared(&self) -> Declared {
+        match self {
+            ObservationSpace::Box { low, .. } => Declared::Box {
+                dimensions: low.len() as u64,
+            },
+            ObservationSpace::Discrete { n } => Declared::Discrete { n: *n },
+        }
+    }
+}
+
+impl ActionSpace {
+    /// The sizes the space declares.
+    pub fn declared(&self) -> Declared {
+        match self {
+            ActionSpace::Discrete { n } => Declared::Discrete { n: *n },
+            ActionSpace::MultiDiscrete { nvec } => Declared::MultiDiscrete {
+                dimensions: nvec.len() as u64,
+                smallest: nvec.iter().copied().min().unwrap_or(0),
+                largest: nvec.iter().copied().max().unwrap_or(0),
+            },
+            ActionSpace::Box { low, .. } => Declared::Box {
+                dimensions: low.len() as u64,
+            },
+        }
+    }
+}
+
 impl Layout {
     /// The layout of an environment outside this crate, named `env`, with `thresholds` values
     /// per bounded feature and `action_grid` values per `Box` action dimension.
@@ -64,16 +222,15 @@ impl Layout {
             origin: format!("env {env}"),
             message,
         };
-        if thresholds < 2 {
-            return Err(space(format!(
-                "thresholds = {thresholds}: expected at least 2"
-            )));
+        // Each is a count of values made per feature or per action dimension.
+        for (key, value) in [("thresholds", thresholds), ("action_grid", action_grid)] {
+            if !(2..=MAX_GRID).contains(&value) {
+                return Err(space(format!("{key} = {value}: expected 2 to {MAX_GRID}")));
+            }
         }
-        if action_grid < 2 {
-            return Err(space(format!(
-                "action_grid = {action_grid}: expected at least 2"
-            )));
-        }
+        // Every size is checked before anything is made from it.
+        check_declared(env, false, observation.declared())?;
+        check_declared(env, true, action.declared())?;
         let features = match observation {
             ObservationSpace::Box {
                 names,
@@ -89,13 +246,6 @@ impl Layout {
                     return Err(space(format!(
                         "an observation of {} features needs as many names, lows, highs and flags",
                         low.len()
-                    )));
-                }
-                if low.len() > crate::MAX_FEATURES * 16 {
-                    return Err(space(format!(
-                        "{} observation features: at most {}",
-                        low.len(),
-                        crate::MAX_FEATURES * 16
                     )));
                 }
                 let mut out = Vec::new();
@@ -122,9 +272,6 @@ impl Layout {
                 out
             }
             ObservationSpace::Discrete { n } => {
-                if n < 1 {
-                    return Err(space("Discrete(0) observations".into()));
-                }
                 vec![Feature {
                     name: "observation".into(),
                     low: 0.0,
@@ -135,23 +282,14 @@ impl Layout {
             }
         };
         let actions = match action {
-            ActionSpace::Discrete { n } => {
-                if n < 1 || n > i32::MAX as u64 {
-                    return Err(space(format!("Discrete({n}) actions")));
-                }
-                Actions::Discrete {
-                    n,
-                    names: (0..n).map(|a| format!("action = {a}")).collect(),
-                }
-            }
-            ActionSpace::MultiDiscrete { nvec } => {
-                if nvec.is_empty() || nvec.iter().any(|&n| n < 1 || n > i32::MAX as u64) {
-                    return Err(space(format!("MultiDiscrete({nvec:?}) actions")));
-                }
-                Actions::MultiDiscrete { nvec }
-            }
+            // No name per value: an unnamed value reads "action = a" (memory is O(1) in n).
+            ActionSpace::Discrete { n } => Actions::Discrete {
+                n,
+                names: Vec::new(),
+            },
+            ActionSpace::MultiDiscrete { nvec } => Actions::MultiDiscrete { nvec },
             ActionSpace::Box { low, high } => {
-                if low.is_empty() || low.len() != high.len() {
+                if low.len() != high.len() {
                     return Err(space("a Box action needs as many lows as highs".into()));
                 }
                 let mut grid = Vec::new();

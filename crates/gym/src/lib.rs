@@ -67,7 +67,10 @@ pub use diagnose::{
     report as diagnosis_report, to_csv as diagnosis_csv, write_report as write_diagnosis,
 };
 pub use error::Error;
-pub use external::{ActionSpace, Evolution, ObservationSpace, SlotStatus};
+pub use external::{
+    ActionSpace, Declared, Evolution, MAX_ACTION_DIMENSIONS, MAX_DISCRETE_VALUES, MAX_GRID,
+    MAX_OBSERVATION_FEATURES, ObservationSpace, SlotStatus, check_declared,
+};
 pub use faults::{FaultMode, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, Protocol};
 pub use play::{
     CONFIRMATION_SEEDS, EpisodeResult, PlayOptions, TEST_SEEDS, TestMode, VALIDATION_SEEDS,

@@ -304,10 +304,13 @@ impl Layout {
             origin: format!("layout of {}", self.env),
             message,
         };
-        if self.features.is_empty() || self.features.len() > 1024 {
+        if self.features.is_empty()
+            || self.features.len() as u64 > crate::external::MAX_OBSERVATION_FEATURES
+        {
             return Err(bad(format!(
-                "{} features: expected 1 to 1024",
-                self.features.len()
+                "{} features: expected 1 to {}",
+                self.features.len(),
+                crate::external::MAX_OBSERVATION_FEATURES
             )));
         }
         for (k, f) in self.features.iter().enumerate() {
@@ -317,14 +320,31 @@ impl Layout {
                     f.name, f.low, f.high
                 )));
             }
-            if !(2..=1 << 20).contains(&f.levels) {
+            // A discrete feature judges each of its values; a measured one a grid over its range.
+            let most = if f.source == RangeSource::Discrete {
+                crate::external::MAX_DISCRETE_VALUES
+            } else {
+                u64::from(crate::external::MAX_GRID)
+            };
+            if !(2..=most).contains(&u64::from(f.levels)) {
                 return Err(bad(format!(
-                    "feature {k} ({}): {} thresholds, expected 2 to 1048576",
+                    "feature {k} ({}): {} thresholds, expected 2 to {most}",
                     f.name, f.levels
                 )));
             }
         }
-        let count = |n: u64| (1..=i32::MAX as u64).contains(&n);
+        let count = |n: u64| (1..=crate::external::MAX_DISCRETE_VALUES).contains(&n);
+        let dimensions = match &self.actions {
+            Actions::Discrete { .. } => 1,
+            Actions::MultiDiscrete { nvec } => nvec.len(),
+            Actions::Grid { grid, .. } => grid.len(),
+        };
+        if dimensions as u64 > crate::external::MAX_ACTION_DIMENSIONS {
+            return Err(bad(format!(
+                "{dimensions} action dimensions: expected at most {}",
+                crate::external::MAX_ACTION_DIMENSIONS
+            )));
+        }
         match &self.actions {
             Actions::Discrete { n, .. } if !count(*n) => Err(bad(format!(
                 "Discrete({n}) actions: expected 1 to 2147483647 values"

@@ -6,8 +6,10 @@ use gnp::Program;
 use gnp::evolution::Run;
 use gnprl_envs::{Action, Env};
 use gnprl_gym::{
-    ActionSpace, Evolution, Layout, ObservationSpace, PolicyAction, SlotStatus, task_of,
+    ActionSpace, Evolution, Layout, MAX_ACTION_DIMENSIONS, MAX_DISCRETE_VALUES, ObservationSpace,
+    PolicyAction, SlotStatus, task_of,
 };
+use proptest::prelude::*;
 
 /// Generations of `Evolution` over `slots` copies of the native environment, stepped round
 /// robin: each generation's row and the final population.
@@ -172,7 +174,11 @@ fn a_layout_that_could_not_drive_a_program_is_refused_not_a_panic() {
     )
     .unwrap_err()
     .to_string();
-    assert!(huge.contains("thresholds, expected 2 to 1048576"), "{huge}");
+    assert!(
+        huge.contains("Discrete(1099511627776) has 1099511627776 values")
+            && huge.contains("at most 2147483647"),
+        "{huge}"
+    );
     let good = task_of(&small_config("Pendulum-v1", 10, 1))
         .unwrap()
         .layout()
@@ -196,4 +202,128 @@ fn a_layout_that_could_not_drive_a_program_is_refused_not_a_panic() {
     );
     let err = Evolution::new(small_config("Pendulum-v1", 10, 1).gnp, 1, bad, 1).unwrap_err();
     assert!(err.to_string().contains("grid values"), "{err}");
+}
+
+/// A discrete size as a space may declare it: anywhere up to 2^63, and often near the limit.
+fn declared_size() -> impl Strategy<Value = u64> {
+    prop_oneof![
+        0u64..=1 << 63,
+        (0u32..=63).prop_map(|k| 1u64 << k),
+        (0u64..4).prop_map(|d| MAX_DISCRETE_VALUES - 1 + d),
+        0u64..5,
+    ]
+}
+
+/// `Discrete(n)` as the action (`action`) or the observation of an outside environment.
+fn discrete_layout(n: u64, action: bool) -> Result<Layout, gnprl_gym::Error> {
+    let (observation, action_space) = if action {
+        (
+            ObservationSpace::Box {
+                names: vec!["x".into()],
+                low: vec![0.0],
+                high: vec![1.0],
+                measured: vec![false],
+            },
+            ActionSpace::Discrete { n },
+        )
+    } else {
+        (
+            ObservationSpace::Discrete { n },
+            ActionSpace::Discrete { n: 2 },
+        )
+    };
+    Layout::external("Big-v0", observation, action_space, 16, 5)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// Any `Discrete(n)` an environment declares, `n` up to 2^63, is either held in memory
+    /// that does not grow with `n` (the layout is the same few hundred bytes) or refused with an
+    /// error naming the space and the limit; never an allocation of `n` of anything.
+    #[test]
+    fn any_discrete_size_is_held_in_bounded_memory_or_refused_by_name(
+        n in declared_size(),
+        action in any::<bool>(),
+    ) {
+        match discrete_layout(n, action) {
+            Ok(layout) => {
+                prop_assert!((1..=MAX_DISCRETE_VALUES).contains(&n));
+                let bytes = serde_json::to_string(&layout).unwrap().len();
+                prop_assert!(bytes < 1000, "Discrete({}): a layout of {} bytes", n, bytes);
+                let library = layout.library();
+                // An action takes each of the n values; a judgment's threshold splits at least two.
+                let (range, values) = if action {
+                    (library.processings()[0], n)
+                } else {
+                    (library.judgments()[0], n.max(2))
+                };
+                prop_assert_eq!((range.min, range.max as u64), (0, values - 1));
+            }
+            Err(e) => {
+                let message = e.to_string();
+                prop_assert!(e.is_bad_input(), "{}", message);
+                let role = if action { "action" } else { "observation" };
+                let space = format!("env Big-v0: the {role} space Discrete({n})");
+                prop_assert!(message.starts_with(&space), "{}", message);
+                if n == 0 {
+                    prop_assert!(message.ends_with("is empty"), "{}", message);
+                } else {
+                    prop_assert!(n > MAX_DISCRETE_VALUES, "{}", message);
+                    prop_assert!(message.contains("at most 2147483647"), "{}", message);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn too_many_dimensions_are_refused_before_anything_is_made_of_them() {
+    let wide = MAX_ACTION_DIMENSIONS as usize + 1;
+    let message = Layout::external(
+        "Wide-v0",
+        ObservationSpace::Discrete { n: 3 },
+        ActionSpace::MultiDiscrete {
+            nvec: vec![2; wide],
+        },
+        16,
+        5,
+    )
+    .unwrap_err()
+    .to_string();
+    assert_eq!(
+        message,
+        "env Wide-v0: the action space MultiDiscrete of 1025 entries has 1025 dimensions; gnprl takes at most 1024 (each action dimension is a processing function)"
+    );
+    let message = Layout::external(
+        "Wide-v0",
+        ObservationSpace::Discrete { n: 3 },
+        ActionSpace::MultiDiscrete {
+            nvec: vec![3, 1 << 40],
+        },
+        16,
+        5,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        message.contains("has an entry of 1099511627776 values; gnprl takes at most 2147483647"),
+        "{message}"
+    );
+    let message = Layout::external(
+        "Wide-v0",
+        ObservationSpace::Discrete { n: 3 },
+        ActionSpace::Box {
+            low: vec![0.0],
+            high: vec![1.0],
+        },
+        16,
+        u32::MAX,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        message.contains("action_grid = 4294967295: expected 2 to 1048576"),
+        "{message}"
+    );
 }
