@@ -26,6 +26,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import reprlib
 import tempfile
 import time
 from typing import Any, Callable, Optional, Union
@@ -199,8 +200,8 @@ def evolve(
             side (a flat ``Box`` or ``Discrete`` observation; a ``Discrete``,
             ``MultiDiscrete`` or ``Box`` action). A native id made by a function (with its
             own spaces) gets the native layout and gives the native run's program bit for bit.
-        subnodes: subnodes per node, 1 (standard GNP) to 64 (the adaptive mode trains only
-            natively, ``gnprl gym train -m adaptive``).
+        subnodes: subnodes per node, 1 (standard GNP) to 64, or ``"adaptive"`` (docs/ADAPTIVE.md:
+            more subnodes become selectable when the rewards drop, whatever their sign).
         population, generations, episodes: individuals per generation (the paper's shares of
             elite, crossover and mutation offspring), generations at most, episodes per
             evaluation (the generation shares their seeds); defaults 300, 1000, 3.
@@ -237,11 +238,6 @@ def evolve(
         )
     if isinstance(subnodes, bool) or not isinstance(subnodes, (int, np.integer, str)):
         raise ValueError(f"subnodes: {subnodes!r} is not a number of subnodes")
-    if str(subnodes) == "adaptive":
-        raise ValueError(
-            "subnodes: 'adaptive' trains only natively (gnprl gym train -m adaptive): a program "
-            "stepped from Python has a fixed number of subnodes"
-        )
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed: {seed!r} is not an integer >= 0")
     if stop_at == "solved":
@@ -423,13 +419,53 @@ def _step(env, action, name: str, slot: int, seed: int, t: int):
         # One number for the event: the steps the episode had taken when this one raised (an
         # environment that counts from 1 calls it step t + 1; "step t" beside it read as two).
         raise RuntimeError(
-            f"env {name}: step() raised after {_steps(t)} of the episode with seed {seed} "
-            f"(slot {slot}): {type(e).__name__}: {e}; the checkpoint is intact"
+            f"env {name}: step({reprlib.repr(action)}) raised after {_steps(t)} of the episode with "
+            f"seed {seed} (slot {slot}): {type(e).__name__}: {e}; the checkpoint is intact"
         ) from e
 
 
 def _steps(n: int) -> str:
     return "1 step" if n == 1 else f"{n} steps"
+
+
+def _bad_value(name: str, problem: str, seed: int, steps: int, slot: int) -> ValueError:
+    """A value of the environment that no episode can go on from, named as the Rust side names
+    one (gnprl_gym's Error::Misbehaved): the environment, the value, the episode's seed and the
+    steps it had taken."""
+    return ValueError(
+        f"env {name}: {problem}, after {_steps(steps)} of the episode with seed {seed} (slot {slot})"
+    )
+
+
+def _reward_of(reward: Any, name: str, seed: int, steps: int, slot: int) -> float:
+    """The reward of an episode's ``steps``-th step as a finite float, or the error naming it."""
+    try:
+        value = float(reward)
+    except (TypeError, ValueError):
+        raise _bad_value(name, f"the reward is {reprlib.repr(reward)}, not a number", seed, steps, slot) from None
+    if not math.isfinite(value):
+        raise _bad_value(name, f"the reward is {value}", seed, steps, slot)
+    return value
+
+
+def _observe(flatten, obs: Any, name: str, seed: int, steps: int, slot: int) -> list:
+    """The observation as a list of floats, or the error naming it (one not of the space)."""
+    try:
+        return flatten(obs)
+    except (TypeError, ValueError) as e:
+        raise _bad_value(
+            name, f"the observation {reprlib.repr(obs)} is not one of its space ({e})", seed, steps, slot
+        ) from None
+
+
+def _reset(env, seed: int, name: str, slot: int):
+    try:
+        return env.reset(seed=seed)
+    except Exception as e:  # the environment's own error, named
+        raise RuntimeError(
+            f"env {name}: reset() raised for the episode with seed {seed} (slot {slot}): "
+            f"{type(e).__name__}: {e}; the checkpoint is intact"
+        ) from e
 
 
 def _evolve_external(
@@ -540,19 +576,20 @@ def _evaluate(evolution, envs, flatten, unflatten, name):
             if not busy[s]:
                 seed = evolution.start(s)
                 if seed is not None:
-                    obs[s], _ = envs[s].reset(seed=seed)
+                    obs[s], _ = _reset(envs[s], seed, name, s)
                     seeds[s], steps[s], busy[s] = seed, 0, True
         if not any(busy):
             return
         for s in range(n):
             if not busy[s]:
                 continue
-            action = unflatten(evolution.act(s, flatten(obs[s])))
+            action = unflatten(evolution.act(s, _observe(flatten, obs[s], name, seeds[s], steps[s], s)))
             obs[s], reward, terminated, truncated, _ = _step(envs[s], action, name, s, seeds[s], steps[s])
             steps[s] += 1
-            status, seed = evolution.reward(s, float(reward), bool(terminated), bool(truncated))
+            reward = _reward_of(reward, name, seeds[s], steps[s], s)
+            status, seed = evolution.reward(s, reward, bool(terminated), bool(truncated))
             if status == "next":
-                obs[s], _ = envs[s].reset(seed=seed)
+                obs[s], _ = _reset(envs[s], seed, name, s)
                 seeds[s], steps[s] = seed, 0
             elif status == "finished":
                 busy[s] = False
@@ -572,7 +609,14 @@ def _evaluate_async(evolution, venv, flatten, unflatten, name):
     def reset(mask: list, wanted: list):
         if not any(mask):
             return None
-        obs, _ = venv.reset(seed=wanted, options={"reset_mask": np.array(mask, dtype=np.bool_)})
+        try:
+            obs, _ = venv.reset(seed=wanted, options={"reset_mask": np.array(mask, dtype=np.bool_)})
+        except Exception as e:
+            where = ", ".join(f"slot {s} for the episode with seed {wanted[s]}" for s in range(n) if mask[s])
+            raise RuntimeError(
+                f"env {name}: a reset in a worker process raised {type(e).__name__}: {e} ({where}); "
+                "the checkpoint is intact"
+            ) from e
         return obs
 
     mask, wanted = [True] * n, [0] * n
@@ -582,7 +626,11 @@ def _evaluate_async(evolution, venv, flatten, unflatten, name):
             busy[s], seeds[s], wanted[s] = True, seed, seed
     obs = reset(mask, wanted)
     while any(busy):
-        actions = [unflatten(evolution.act(s, flatten(obs[s]))) if busy[s] else idle.sample() for s in range(n)]
+        actions = [
+            unflatten(evolution.act(s, _observe(flatten, obs[s], name, seeds[s], steps[s], s)))
+            if busy[s] else idle.sample()
+            for s in range(n)
+        ]
         try:
             obs, rewards, terminated, truncated, _ = venv.step(np.stack([np.asarray(a) for a in actions]))
         except Exception as e:
@@ -600,7 +648,8 @@ def _evaluate_async(evolution, venv, flatten, unflatten, name):
                 mask[s] = ended
                 continue
             steps[s] += 1
-            status, seed = evolution.reward(s, float(rewards[s]), bool(terminated[s]), bool(truncated[s]))
+            reward = _reward_of(rewards[s], name, seeds[s], steps[s], s)
+            status, seed = evolution.reward(s, reward, bool(terminated[s]), bool(truncated[s]))
             if status == "finished":
                 seed = evolution.start(s)
                 busy[s] = seed is not None
@@ -620,14 +669,20 @@ def _validate(evolution, env, flatten, unflatten, name, seeds, max_steps) -> flo
     for seed in seeds:
         policy = evolution.best_policy()
         policy.reset(seed)
-        obs, _ = env.reset(seed=seed)
+        obs, _ = _reset(env, seed, name, 0)
         episode, t, done = 0.0, 0, False
         while not done:
-            action = unflatten(policy.act(flatten(obs)))
+            values = _observe(flatten, obs, name, seed, t, 0)
+            try:
+                action = unflatten(policy.act(values))
+            except ValueError as e:
+                # "observation: observation[0] is NaN at step 3": where, and which episode.
+                raise ValueError(f"env {name}: {e} of the validation episode with seed {seed}") from None
             obs, reward, terminated, truncated, _ = _step(env, action, name, 0, seed, t)
-            policy.reward(float(reward), bool(terminated), bool(truncated))
-            episode += float(reward)
             t += 1
+            reward = _reward_of(reward, name, seed, t, 0)
+            policy.reward(reward, bool(terminated), bool(truncated))
+            episode += reward
             done = terminated or truncated or t >= max_steps
         returns.append(episode)
     return sum(returns) / max(len(returns), 1)

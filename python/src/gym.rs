@@ -21,6 +21,8 @@ fn from_gym(argument: &str, error: Error) -> PyErr {
         Error::Interrupted => PyKeyboardInterrupt::new_err(format!(
             "{argument}: interrupted; a checkpoint was saved (resume=True continues)"
         )),
+        // An environment's bad value names the environment and the episode itself.
+        Error::Misbehaved { .. } => PyValueError::new_err(error.to_string()),
         // An error that already starts with the argument ("observation: ...") keeps one prefix.
         e if e.is_bad_input() && e.to_string().starts_with(&format!("{argument}: ")) => {
             PyValueError::new_err(e.to_string())

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import gymnasium as gym
 import numpy as np
@@ -197,8 +198,9 @@ def test_a_bad_observation_is_named_once():
     with pytest.raises(ValueError) as e:
         gnprl.evolve(lambda: _TwoFeatures(bad_step=1), 2, population=10, generations=1, episodes=1, stop_at=None)
     message = str(e.value)
-    assert message.count("observation:") == 1, message
-    assert "observation[0] is NaN at step 1" in message and "(observation[0])" not in message, message
+    assert re.fullmatch(
+        r"env _TwoFeatures: observation\[0\] is NaN, after 1 step of the episode with seed \d+ \(slot 0\)", message
+    ), message
 
 
 class _CountsFromOne(_TwoFeatures):
@@ -217,7 +219,7 @@ def test_a_failing_step_is_one_event_with_one_step_number():
     with pytest.raises(RuntimeError) as e:
         gnprl.evolve(lambda: _CountsFromOne(), 2, population=10, generations=1, episodes=1, stop_at=None)
     message = str(e.value)
-    assert "step() raised after 2 steps of the episode with seed" in message, message
+    assert re.search(r"step\([01]\) raised after 2 steps of the episode with seed", message), message
     assert "OSError: sensor lost at step 3" in message and "step 2 of" not in message, message
 
 
@@ -410,12 +412,12 @@ def test_an_environment_that_fails_is_an_error_naming_it_and_the_checkpoint_stay
         gnprl.evolve(Reach, 2, progress=stop_after_two, **args)
     assert json.loads((run / "checkpoint.json").read_text())["generation"] == 2
     before = {p.name: p.read_bytes() for p in run.iterdir()}
-    with pytest.raises(RuntimeError, match=r"env Reach: step\(\) raised after 3 steps of the episode with seed \d+ \(slot \d+\): OSError: the robot's cable came loose"):
+    with pytest.raises(RuntimeError, match=r"env Reach: step\(array\(\[-?[0-9.]+\], dtype=float32\)\) raised after 3 steps of the episode with seed \d+ \(slot \d+\): OSError: the robot's cable came loose"):
         gnprl.evolve(lambda: Reach(fail_at=3), 2, resume=True, **args)
     assert {p.name: p.read_bytes() for p in run.iterdir()} == before
     with pytest.raises(ValueError, match="already holds a run"):
         gnprl.evolve(Reach, 2, **args)
-    with pytest.raises(ValueError, match=r"observation\[0\] is NaN at step 2"):
+    with pytest.raises(ValueError, match=r"env Reach: observation\[0\] is NaN, after 2 steps of the episode with seed \d+"):
         gnprl.evolve(lambda: Reach(nan_at=2), 2, population=10, generations=1, episodes=1, seed=1, stop_at=None)
     with pytest.raises(ValueError, match=r"env: Blackjack-v1: the observation space Tuple"):
         gnprl.evolve("Blackjack-v1", population=10, generations=1)
@@ -495,8 +497,6 @@ def test_a_program_speaks_its_environment_s_spaces(tmp_path):
     assert raw.dtype == np.int64 and raw.shape == (2,) and 0 <= raw[0] < 3 and 0 <= raw[1] < 2
     bound = gnprl.load(tmp_path / "run", env=Picker())
     assert Picker().action_space.contains(bound.act(3))
-    with pytest.raises(ValueError, match="subnodes: 'adaptive' trains only natively"):
-        gnprl.evolve("CartPole-v1", subnodes="adaptive")
 
 
 def test_dynamics_changes_the_physics_the_classic_environments_derive():
@@ -575,3 +575,102 @@ def test_a_huge_discrete_space_trains_in_bounded_memory_or_is_refused_by_name(tm
     with pytest.raises(ValueError) as e:
         gnprl.evolve(lambda: _Declares(observation_space=gym.spaces.Discrete(2**40)), 2, generations=1)
     assert "the observation space Discrete(1099511627776) has 1099511627776 values; gnprl takes at most 2147483647" in str(e.value)
+
+
+#: A detector quick enough to fire within Pendulum-v1's 200-step episodes.
+_QUICK_DETECTOR = {"adaptive": {"warmup": 20, "fast_window": 5, "slow_window": 40, "recover_hold": 10}}
+
+
+def test_an_adaptive_program_acts_from_python_as_it_plays_natively(tmp_path):
+    # MountainCar-v0 pays -1 a step and Pendulum-v1 a varying cost: rewards below 0, which the
+    # detector watches as it watches positive ones. A loaded adaptive program steps in a plain
+    # Gymnasium loop exactly as gnprl gym test plays it, faults or none.
+    seeds = [1_000_000 + i for i in range(4)]
+    for env, config in [("MountainCar-v0", None), ("Pendulum-v1", {"gnp": _QUICK_DETECTOR})]:
+        out = tmp_path / env
+        gnprl.evolve(env, "adaptive", population=20, generations=2, episodes=1, seed=1, stop_at=None,
+                     checkpoint_dir=out, config=config)
+        assert 'subnodes = "adaptive"' in (out / "config.toml").read_text()
+        for schedule in ["none", "40:0+1"]:
+            native = _gnprl.gym_play(str(out / "best.json"), seeds, schedule, "zero", True)
+            python = [play_in_gymnasium(out, s, schedule) for s in seeds]
+            assert python == native, (env, schedule)
+
+
+def test_an_adaptive_run_on_an_environment_in_python_is_the_native_run():
+    kwargs = dict(population=16, generations=2, episodes=1, seed=3, stop_at=None)
+    native = gnprl.evolve("Pendulum-v1", "adaptive",
+                          config={"gnp": {**_QUICK_DETECTOR, **PAPER_SELECTION["gnp"]}, "run": PAPER_SELECTION["run"]},
+                          **kwargs)
+    python = gnprl.evolve(lambda: gym.make("Pendulum-v1"), "adaptive", slots=3,
+                          config={"gnp": _QUICK_DETECTOR}, **kwargs)
+    assert python.to_json() == native.to_json()
+
+
+class _Misbehaving(_TwoFeatures):
+    """Goes wrong in the way ``mode`` says at its 2nd step (or at every reset); behaves with
+    ``mode`` None."""
+
+    def __init__(self, mode=None):
+        super().__init__()
+        self.mode = mode
+
+    def reset(self, seed=None, options=None):
+        if self.mode == "reset raises":
+            raise OSError("no more episodes")
+        return super().reset(seed=seed)
+
+    def step(self, action):
+        assert self.action_space.contains(action), f"{action} is not in {self.action_space}"
+        obs, reward, terminated, truncated, info = super().step(action)
+        if self.t == 2:
+            if self.mode == "NaN reward":
+                reward = math.nan
+            elif self.mode == "no reward":
+                reward = None
+            elif self.mode == "infinite observation":
+                obs[0] = math.inf
+            elif self.mode == "wrong shape":
+                obs = np.zeros(3)
+        return obs, reward, terminated, truncated, info
+
+
+class _Shifted(gym.ActionWrapper):
+    """A user's wrapper that moves every action outside the space its environment takes."""
+
+    def action(self, action):
+        return action + 5
+
+
+@pytest.mark.parametrize("mode, error, message", [
+    ("NaN reward", ValueError, r"the reward is nan, after 2 steps of"),
+    ("no reward", ValueError, r"the reward is None, not a number, after 2 steps of"),
+    ("infinite observation", ValueError, r"observation\[0\] is inf, after 2 steps of"),
+    ("wrong shape", ValueError, r"an observation of 3 values, for 2 features, after 2 steps of"),
+    ("reset raises", RuntimeError, r"reset\(\) raised for"),
+    ("wrapper", RuntimeError, r"step\([01]\) raised after 0 steps of"),
+])
+def test_a_misbehaving_environment_is_named_and_the_run_resumes_from_its_checkpoint(tmp_path, mode, error, message):
+    run = tmp_path / "run"
+    args = dict(population=10, generations=4, episodes=1, seed=1, stop_at=None, checkpoint_dir=run,
+                config={"run": {"checkpoint_every": 1}})
+
+    def stop_after_two(p):
+        if p["generation"] == 1:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        gnprl.evolve(_Misbehaving, 2, progress=stop_after_two, **args)
+    before = {p.name: p.read_bytes() for p in run.iterdir()}
+    bad = (lambda: _Shifted(_Misbehaving())) if mode == "wrapper" else (lambda: _Misbehaving(mode))
+    with pytest.raises(error) as e:
+        gnprl.evolve(bad, 2, resume=True, **args)
+    # The environment, the value, the step and the episode's seed; the files as they were.
+    text = str(e.value)
+    assert text.startswith("env _Misbehaving: "), text
+    assert re.search(message, text) and re.search(r"episode with seed \d+ \(slot \d+\)", text), text
+    assert {p.name: p.read_bytes() for p in run.iterdir()} == before
+    # A later resume with an environment that behaves goes on from the last checkpoint.
+    resumed = gnprl.evolve(_Misbehaving, 2, resume=True, **args)
+    straight = gnprl.evolve(_Misbehaving, 2, **{**args, "checkpoint_dir": tmp_path / "straight"})
+    assert resumed.to_json() == straight.to_json()

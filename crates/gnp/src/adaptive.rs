@@ -27,11 +27,14 @@ pub struct AdaptiveConfig {
     pub slow_window: u32,
     /// Steps at the start of an episode during which no trouble is declared. Default 200.
     pub warmup: u32,
-    /// Trouble when the fast average falls below (1 − drop) × baseline. Default 0.3.
+    /// Trouble when the fast average falls below baseline − drop × |baseline| ((1 − drop) ×
+    /// baseline for a positive one). Default 0.3.
     pub trouble_drop: f64,
-    /// No trouble is declared while the baseline is below this (nothing to lose). Default 0.02.
+    /// No trouble is declared while |baseline| is below this (too near 0 to measure a share
+    /// of). Default 0.02.
     pub min_baseline: f64,
-    /// Recovered when the fast average is at least this fraction of the pre-trouble baseline...
+    /// Recovered when the fast average is at least the pre-trouble baseline less
+    /// (1 − recover_ratio) × its size (this fraction of it, for a positive one)...
     /// Default 0.9.
     pub recover_ratio: f64,
     /// ... for this many consecutive steps. Default 100.
@@ -178,10 +181,14 @@ impl TroubleDetector {
         let rate = |window: u32, steps: u32| 1.0 / f64::from(window.min(steps));
         self.fast += (reward - self.fast) * rate(c.fast_window, self.steps);
         self.slow += (reward - self.slow) * rate(c.slow_window, self.steps);
+        // Drops and recoveries are measured in the baseline's own size, |baseline|, so that a
+        // task whose rewards are negative (−1 a step, a cost) is watched as one whose rewards
+        // are positive: for a positive baseline these are the ratios "fast < (1 − drop) ×
+        // baseline" and "fast ≥ ratio × reference".
         if !self.in_trouble {
             if self.steps > c.warmup
-                && self.slow >= c.min_baseline
-                && self.fast < (1.0 - c.trouble_drop) * self.slow
+                && self.slow.abs() >= c.min_baseline
+                && self.fast < self.slow - c.trouble_drop * self.slow.abs()
             {
                 self.in_trouble = true;
                 self.reference = self.slow;
@@ -192,7 +199,7 @@ impl TroubleDetector {
             return Signal::Steady;
         }
         self.trouble_steps += 1;
-        if self.fast >= c.recover_ratio * self.reference {
+        if self.fast >= self.reference - (1.0 - c.recover_ratio) * self.reference.abs() {
             self.recovered_for += 1;
             if self.recovered_for >= c.recover_hold {
                 self.in_trouble = false;

@@ -42,6 +42,17 @@ pub enum Error {
         "{env}: action dimension {dimension} is unbounded, so no grid of values can be laid over it"
     )]
     UnboundedAction { env: String, dimension: usize },
+    /// An environment stepped from outside gave a value no episode can go on from (a NaN or
+    /// infinite observation or reward, an observation of the wrong size): the message names the
+    /// environment, the value, and where it came (the steps its episode had taken, its seed).
+    #[error("env {env}: {problem}, after {} of the episode with seed {seed} (slot {slot})", steps_text(*steps))]
+    Misbehaved {
+        env: String,
+        problem: String,
+        steps: u32,
+        seed: u64,
+        slot: usize,
+    },
     /// A space declares more than a layout can hold (checked before anything is made from it).
     #[error("env {env}: the {role} space {space} {size}; gnprl takes at most {limit} ({why})")]
     SpaceTooLarge {
@@ -95,11 +106,22 @@ impl Error {
                 | Error::Order { .. }
                 | Error::UnboundedAction { .. }
                 | Error::SpaceTooLarge { .. }
+                | Error::Misbehaved { .. }
                 | Error::LayoutMismatch { .. }
                 | Error::Program { .. }
                 | Error::OtherRun { .. }
                 | Error::Exists { .. }
                 | Error::External { .. }
         )
+    }
+}
+
+/// "1 step", "3 steps": the steps an episode had taken when something happened (one number for
+/// the event, whether the environment counts its steps from 0 or from 1).
+pub fn steps_text(steps: u32) -> String {
+    if steps == 1 {
+        "1 step".into()
+    } else {
+        format!("{steps} steps")
     }
 }

@@ -375,7 +375,7 @@ impl Evolution {
         self
     }
 
-    /// A run of `gnp` (validated here; fixed subnodes) from `seed` over `layout`, with `slots`
+    /// A run of `gnp` (validated here; fixed or adaptive subnodes) from `seed` over `layout`, with `slots`
     /// environments stepped side by side.
     pub fn new(
         gnp: GnpConfig,
@@ -385,13 +385,6 @@ impl Evolution {
     ) -> Result<Evolution, Error> {
         gnp.validate().map_err(Error::Config)?;
         layout.validate()?;
-        if gnp.program.subnodes.is_adaptive() {
-            return Err(Error::Option {
-                key: "program.subnodes",
-                value: "adaptive".into(),
-                expected: "a fixed number for an environment stepped from outside",
-            });
-        }
         if slots == 0 {
             return Err(Error::Option {
                 key: "slots",
@@ -470,6 +463,20 @@ impl Evolution {
 
     /// The seed of episode `episode` of individual `individual` this generation, as
     /// [`gnp::evolution::evaluate`] derives it.
+    /// The error for a value `slot`'s environment gave after `steps` steps of its episode.
+    fn misbehaved(&self, slot: usize, problem: String, steps: u32) -> Error {
+        let seed = self.slots[slot]
+            .as_ref()
+            .map_or(0, |s| self.episode_seed(s.individual, s.episode));
+        Error::Misbehaved {
+            env: self.layout.env.clone(),
+            problem,
+            steps,
+            seed,
+            slot,
+        }
+    }
+
     fn episode_seed(&self, individual: usize, episode: u32) -> u64 {
         let index = if self.gnp.episode.shared_seeds {
             0
@@ -505,7 +512,7 @@ impl Evolution {
             program.reset_q();
         }
         let mut rng = gnp::seed::rng(evaluation_seed(self.seed, self.generation, individual));
-        let stepper = Stepper::new(&program, &self.params, &mut rng).map_err(Error::Config)?;
+        let stepper = Stepper::new(&program, &self.params, &mut rng);
         let observed = Observed::new(self.layout.clone());
         self.slots[slot] = Some(Slot {
             individual,
@@ -523,30 +530,27 @@ impl Evolution {
 
     /// The action of `slot`'s program for `observation`.
     pub fn act(&mut self, slot: usize, observation: &[f64]) -> Result<PolicyAction, Error> {
-        let layout_env = self.layout.env.clone();
         let s = self.slot(slot)?;
-        if observation.len() != s.observed.seen.len() {
-            return Err(Error::Parse {
-                origin: "observation".into(),
-                message: format!(
-                    "{} values, but {layout_env} has {} features",
-                    observation.len(),
-                    s.observed.seen.len()
-                ),
-            });
-        }
-        if let Some(k) = observation.iter().position(|x| !x.is_finite()) {
-            return Err(Error::Parse {
-                origin: "observation".into(),
-                message: format!(
-                    "{layout_env}: {} is {} at step {} of individual {}",
+        let problem = if observation.len() != s.observed.seen.len() {
+            Some(format!(
+                "an observation of {} values, for {} features",
+                observation.len(),
+                s.observed.seen.len()
+            ))
+        } else {
+            observation.iter().position(|x| !x.is_finite()).map(|k| {
+                format!(
+                    "{} is {}",
                     s.observed.layout.features[k].label(k),
-                    observation[k],
-                    s.steps,
-                    s.individual
-                ),
-            });
+                    observation[k]
+                )
+            })
+        };
+        if let Some(problem) = problem {
+            let steps = s.steps;
+            return Err(self.misbehaved(slot, problem, steps));
         }
+        let s = self.slot(slot)?;
         s.observed.seen.copy_from_slice(observation);
         s.stepper.act(&mut s.program, &mut s.observed, &mut s.rng);
         Ok(s.observed.action())
@@ -562,10 +566,8 @@ impl Evolution {
         truncated: bool,
     ) -> Result<SlotStatus, Error> {
         if !reward.is_finite() {
-            return Err(Error::Parse {
-                origin: "reward".into(),
-                message: format!("{reward} is not a finite number"),
-            });
+            let steps = self.slot(slot)?.steps + 1;
+            return Err(self.misbehaved(slot, format!("the reward is {reward}"), steps));
         }
         let max_steps = self.params.steps;
         let episodes = self.gnp.episode.episodes.max(1);
@@ -593,7 +595,7 @@ impl Evolution {
             s.episode += 1;
             s.episode_return = 0.0;
             s.steps = 0;
-            s.stepper = Stepper::new(&s.program, &params, &mut s.rng).map_err(Error::Config)?;
+            s.stepper = Stepper::new(&s.program, &params, &mut s.rng);
             s.observed.reset(0);
             let (individual, episode) = (s.individual, s.episode);
             return Ok(SlotStatus::NextEpisode(

@@ -115,7 +115,7 @@ impl Policy {
             })?;
         let params = ExecParams::from_config(config);
         let mut rng = gnp::seed::rng(0);
-        let stepper = Stepper::new(&program, &params, &mut rng).map_err(Error::Config)?;
+        let stepper = Stepper::new(&program, &params, &mut rng);
         let mut policy = Policy {
             observed: Observed::new(layout),
             program,
@@ -135,8 +135,7 @@ impl Policy {
     /// values keep what was learned.
     pub fn reset(&mut self, seed: u64) {
         self.rng = gnp::seed::rng(derive(seed, &[crate::purpose::TEST_CHOICES]));
-        self.stepper = Stepper::new(&self.program, &self.params, &mut self.rng)
-            .expect("the configuration was accepted by Policy::new");
+        self.stepper = Stepper::new(&self.program, &self.params, &mut self.rng);
         self.observed.reset(seed);
     }
 

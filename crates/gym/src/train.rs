@@ -407,6 +407,9 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
     let library = template.layout().library();
     let config_toml = config.to_toml();
     gnprl_io::create_dir(out)?;
+    // What a writer killed mid-write left (a hidden `*.tmp`), never a result: gone before the run
+    // goes on, so that a resumed run's directory is an uninterrupted one's.
+    gnprl_io::remove_stale_temps(out)?;
     let config_path = out.join("config.toml");
     if config_path.is_file() {
         let existing = gnprl_io::read_text(&config_path)?;
@@ -731,6 +734,7 @@ pub fn resume_external(
     layout: Layout,
     slots: usize,
 ) -> Result<Option<crate::Evolution>, Error> {
+    gnprl_io::remove_stale_temps(out)?;
     let path = out.join("checkpoint.json");
     if !path.is_file() {
         return Ok(None);

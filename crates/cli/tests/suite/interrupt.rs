@@ -1,5 +1,6 @@
 //! Interruptions: SIGKILL at many moments, then resume, gives the uninterrupted run's bytes and
-//! never leaves a partial result file; SIGINT and SIGTERM stop cleanly after a checkpoint.
+//! never leaves a partial result file; SIGINT and SIGTERM stop cleanly after a checkpoint. For
+//! the wall task (`train`, `reproduce`) and a native Gymnasium environment (`gym train`).
 
 use super::{is_timing, snapshot};
 use std::io::{BufRead, BufReader};
@@ -35,10 +36,31 @@ const REPRODUCE: &[&str] = &[
     "20",
 ];
 
+/// A native Gymnasium environment's run: Acrobot-v1's episodes last up to 500 steps, so that a
+/// generation takes long enough for a signal to land inside the run.
+const GYM_TRAIN: &[&str] = &[
+    "gym",
+    "train",
+    "--env",
+    "Acrobot-v1",
+    "--population",
+    "60",
+    "--generations",
+    "30",
+    "--episodes",
+    "2",
+    "--stop-at",
+    "none",
+    "--checkpoint-every",
+    "2",
+    "--seed",
+    "7",
+];
+
 fn command(args: &[&str], out: &Path, resume: bool) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_gnprl"));
     c.args(args).arg("--out").arg(out);
-    if resume && args[0] == "train" {
+    if resume && (args[0] == "train" || args.starts_with(&["gym", "train"])) {
         c.arg("--resume");
     }
     c.stdout(Stdio::null()).stderr(Stdio::piped());
@@ -119,6 +141,44 @@ fn train_killed_at_five_moments_resumes_to_identical_files() {
 fn reproduce_killed_at_five_moments_resumes_to_identical_files() {
     // Tiny runs: the kill lands between runs as well as inside one.
     killed_and_resumed_equals_straight(REPRODUCE, &[1, 10, 20, 30, 40]);
+}
+
+#[test]
+fn gym_train_killed_at_five_moments_resumes_to_identical_files() {
+    killed_and_resumed_equals_straight(GYM_TRAIN, &[2, 5, 9, 14, 20]);
+}
+
+#[test]
+fn gym_train_stopped_by_ctrl_c_resumes_to_identical_files() {
+    let straight = tempfile::tempdir().unwrap();
+    assert!(
+        command(GYM_TRAIN, straight.path(), false)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    for (i, target) in [3, 11].into_iter().enumerate() {
+        let code = run_until(GYM_TRAIN, dir.path(), i > 0, target, "-INT");
+        assert_eq!(code, Some(130), "stopped by Ctrl-C at generation {target}");
+        assert_no_partial_files(dir.path());
+        assert!(dir.path().join("checkpoint.json").is_file());
+    }
+    assert!(
+        command(GYM_TRAIN, dir.path(), true)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let expected = snapshot(straight.path(), &is_timing);
+    let resumed = snapshot(dir.path(), &is_timing);
+    assert_eq!(
+        expected.iter().map(|(n, _)| n).collect::<Vec<_>>(),
+        resumed.iter().map(|(n, _)| n).collect::<Vec<_>>()
+    );
+    for ((name, a), (_, b)) in expected.iter().zip(&resumed) {
+        assert!(a == b, "{name} differs after Ctrl-C and resume");
+    }
 }
 
 #[test]

@@ -5,6 +5,7 @@ use gnp::{
     AdaptiveConfig, ExecParams, GnpConfig, NodeId, Program, ProgramConfig, Signal, Subnodes,
     TroubleDetector, run_episode, seed,
 };
+use rand::Rng;
 
 fn config() -> AdaptiveConfig {
     AdaptiveConfig::default()
@@ -81,6 +82,44 @@ fn no_trouble_during_warmup_or_below_the_minimum_baseline() {
     // Nothing to lose: a baseline below min_baseline never signals.
     assert_eq!(
         signals(repeat(0.01, 500).chain(repeat(0.0, 500)), config()),
+        vec![]
+    );
+}
+
+#[test]
+fn negative_rewards_are_watched_as_positive_ones_are() {
+    // A cost of −1 a step (MountainCar-v0's reward), steady or noisy, is no trouble.
+    assert_eq!(signals(repeat(-1.0, 3000), config()), vec![]);
+    let noisy = (0..3000u32).map(|i| if i.is_multiple_of(2) { -0.7 } else { -1.3 });
+    assert_eq!(signals(noisy, config()), vec![]);
+    // The cost doubling is trouble about when losing the whole of a positive reward is, and
+    // the cost falling back a recovery about when the reward comes back (not at the same
+    // step: the threshold moves with the baseline's size, which shrinks in one case and grows
+    // in the other).
+    let costs = repeat(-1.0, 500)
+        .chain(repeat(-2.0, 200))
+        .chain(repeat(-1.0, 400));
+    let gains = repeat(1.0, 500)
+        .chain(repeat(0.0, 200))
+        .chain(repeat(1.0, 400));
+    let s = signals(costs, config());
+    assert_eq!(
+        s.iter().map(|x| x.1).collect::<Vec<_>>(),
+        [Signal::Trouble, Signal::Recovered],
+        "{s:?}"
+    );
+    let mirrored = signals(gains, config());
+    assert_eq!(s.len(), mirrored.len());
+    for (cost, gain) in s.iter().zip(&mirrored) {
+        assert!(
+            cost.1 == gain.1 && cost.0.abs_diff(gain.0) <= 10,
+            "{s:?} {mirrored:?}"
+        );
+    }
+    assert!((501..=560).contains(&s[0].0), "trouble at step {}", s[0].0);
+    // A cost that only grows less than the drop allowed (−1 to −1.2) is no trouble either.
+    assert_eq!(
+        signals(repeat(-1.0, 500).chain(repeat(-1.2, 500)), config()),
         vec![]
     );
 }
@@ -211,4 +250,58 @@ fn the_executor_opens_the_alternatives_in_trouble_and_retires_them_after() {
         distinct.len() <= 2,
         "retired alternatives still chosen: {used:?}"
     );
+}
+
+#[test]
+fn an_adaptive_episode_stepped_from_outside_is_the_episode_run_episode_runs() {
+    // The program and rewards of the test above (trouble, then recovery), run by `run_episode`
+    // and stepped from outside by a `Stepper`: the same calls to the task, the same Q values
+    // bit for bit, the same draws from the stream.
+    let mut task = Script::new(1, 4, 2);
+    task.rewards = repeat(1.0, 400)
+        .chain(repeat(0.0, 200))
+        .chain(repeat(1.0, 600))
+        .collect();
+    let shape = ProgramConfig {
+        judgment_nodes: 0,
+        processing_nodes: 2,
+        subnodes: Subnodes::Fixed(4),
+    };
+    let mut p = Program::blank(&shape, &task.library);
+    for s in 0..4 {
+        p.set_subnode(NodeId(1), s, s, 0, &[NodeId(2)]);
+        p.set_subnode(NodeId(2), s, 0, 0, &[NodeId(1)]);
+    }
+    p.set_start_next(NodeId(1));
+    let mut gnp = adaptive_gnp();
+    gnp.adaptive.epsilon_boost = 0.5;
+    gnp.learning.epsilon = 0.1;
+    gnp.episode.steps = 1200;
+    let params = ExecParams::from_config(&gnp);
+    for seed in 0..4 {
+        let (mut a, mut b) = (p.clone(), p.clone());
+        let (mut task_a, mut task_b) = (task.clone(), task.clone());
+        let (mut rng_a, mut rng_b) = (seed::rng(seed), seed::rng(seed));
+        let outcome = run_episode(&mut a, &mut task_a, &params, &mut rng_a, &mut ());
+        let mut stepper = gnp::Stepper::new(&b, &params, &mut rng_b);
+        let (mut total, mut troubled) = (0.0, 0);
+        for _ in 0..params.steps {
+            stepper.act(&mut b, &mut task_b, &mut rng_b);
+            let reward = gnp::Task::end_step(&mut task_b, 0);
+            stepper.reward(&mut b, reward, None);
+            total += reward;
+            troubled += u32::from(stepper.in_trouble());
+        }
+        assert!(troubled > 0, "seed {seed}: the detector never saw trouble");
+        assert!(!stepper.in_trouble(), "seed {seed}: never recovered");
+        assert_eq!(
+            (outcome.total_reward, outcome.steps),
+            (total, stepper.step())
+        );
+        assert_eq!(task_a.log, task_b.log, "seed {seed}");
+        let bits = |p: &Program| p.q_values().iter().map(|q| q.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&a), bits(&b), "seed {seed}");
+        assert_eq!(a, b, "seed {seed}: the subnodes' order after the recovery");
+        assert_eq!(rng_a.next_u64(), rng_b.next_u64(), "seed {seed}");
+    }
 }

@@ -532,7 +532,7 @@ fn stepped<T: gnp::Task>(
     params: &ExecParams,
     rng: &mut GnpRng,
 ) -> (f64, u32) {
-    let mut stepper = gnp::Stepper::new(program, params, rng).unwrap();
+    let mut stepper = gnp::Stepper::new(program, params, rng);
     let mut total = 0.0;
     for _ in 0..params.steps {
         stepper.act(program, task, rng);
@@ -590,15 +590,4 @@ fn a_stepped_episode_ends_as_the_task_says() {
         assert_eq!((total, steps), (3.0, 2));
         assert_eq!(p.q_values(), expected.q_values(), "{end:?}");
     }
-}
-
-#[test]
-fn a_stepper_refuses_the_adaptive_mode() {
-    let task = Script::new(1, 1, 2);
-    let mut config = GnpConfig::default();
-    config.program.subnodes = gnp::Subnodes::Adaptive;
-    let p = Program::blank(&shape(1, 1, 4), &task.library);
-    let err =
-        gnp::Stepper::new(&p, &ExecParams::from_config(&config), &mut seed::rng(1)).unwrap_err();
-    assert!(err.to_string().contains("adaptive"), "{err}");
 }

@@ -108,6 +108,22 @@ fn an_externally_stepped_run_is_the_native_run_bit_for_bit() {
 }
 
 #[test]
+fn an_externally_stepped_adaptive_run_is_the_native_run_bit_for_bit() {
+    // Pendulum-v1 pays costs (negative rewards), which the detector watches too; a short
+    // warm-up, so that trouble and recoveries happen within its 200-step episodes.
+    let mut config = small_config("Pendulum-v1", 16, 3);
+    config.gnp.program.subnodes = gnp::Subnodes::Adaptive;
+    config.gnp.adaptive.warmup = 20;
+    config.gnp.adaptive.fast_window = 5;
+    config.gnp.adaptive.slow_window = 40;
+    config.gnp.adaptive.recover_hold = 10;
+    let expected = native(&config, 2);
+    for slots in [1, 3] {
+        assert_eq!(driven(&config, slots, 2), expected, "{slots} slots");
+    }
+}
+
+#[test]
 fn an_external_layout_comes_from_the_spaces_and_bad_spaces_are_refused() {
     let layout = Layout::external(
         "Mine-v0",
@@ -154,11 +170,32 @@ fn an_external_layout_comes_from_the_spaces_and_bad_spaces_are_refused() {
     assert!(message.contains("start it first"), "{message}");
     let message = evolution.start(5).unwrap_err().to_string();
     assert!(message.contains("slot = 5"), "{message}");
-    evolution.start(0).unwrap().unwrap();
+    let seed = evolution.start(0).unwrap().unwrap();
+    // A bad value names the environment, the value, the episode's seed and its steps so far.
     let message = evolution.act(0, &[0.0]).unwrap_err().to_string();
-    assert!(
-        message.contains("1 values, but Mine-v0 has 2 features"),
-        "{message}"
+    assert_eq!(
+        message,
+        format!(
+            "env Mine-v0: an observation of 1 values, for 2 features, after 0 steps of the episode with seed {seed} (slot 0)"
+        )
+    );
+    let message = evolution.act(0, &[0.0, f64::INFINITY]).unwrap_err();
+    assert!(message.is_bad_input());
+    assert_eq!(
+        message.to_string(),
+        format!(
+            "env Mine-v0: observation[1] (v) is inf, after 0 steps of the episode with seed {seed} (slot 0)"
+        )
+    );
+    evolution.act(0, &[0.0, 0.0]).unwrap();
+    evolution.reward(0, 1.0, false, false).unwrap();
+    evolution.act(0, &[0.0, 0.0]).unwrap();
+    let message = evolution.reward(0, f64::NAN, false, false).unwrap_err();
+    assert_eq!(
+        message.to_string(),
+        format!(
+            "env Mine-v0: the reward is NaN, after 2 steps of the episode with seed {seed} (slot 0)"
+        )
     );
     assert!(evolution.advance().is_err());
 }
