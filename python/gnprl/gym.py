@@ -23,6 +23,7 @@ A trained program then plays in a plain Gymnasium loop::
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
@@ -34,7 +35,7 @@ from typing import Any, Callable, Optional, Union
 import gymnasium as gym
 import numpy as np
 
-from . import _gnprl
+from . import _gnprl, _orphans
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -517,7 +518,8 @@ def _evolve_external(
         # One process per copy (gymnasium.vector.AsyncVectorEnv), for environments whose own
         # step is the cost; resets are ours, with the seeds evaluation needs.
         envs = gym.vector.AsyncVectorEnv(
-            [make_env] * count, autoreset_mode=gym.vector.AutoresetMode.DISABLED
+            [functools.partial(_watched, make_env, os.getpid())] * count,
+            autoreset_mode=gym.vector.AutoresetMode.DISABLED,
         )
         evaluate = _evaluate_async
     else:
@@ -562,6 +564,13 @@ def _evolve_external(
     program = GymProgram(evolution.best_policy())
     program._flatten, program._unflatten = flatten, unflatten
     return program
+
+
+def _watched(make_env, parent: int):
+    """In an async copy's worker process: the environment, and a watch that ends the process
+    soon after ``parent`` dies, even in the middle of a long step (gnprl._orphans)."""
+    _orphans.watch_parent(parent)
+    return make_env()
 
 
 def _evaluate(evolution, envs, flatten, unflatten, name):

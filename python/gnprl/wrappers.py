@@ -9,10 +9,10 @@ feature reads 0 (``"zero"``, the paper's broken sensor), the last value it read 
 (``"freeze"``, a stuck sensor), or a uniformly random value of its range at every step
 (``"noise"``; the range is the space's bounds, for a native environment the range its judgments
 span, ``gnprl gym list``, and for an unbounded feature of another environment (-1, 1) unless
-``ranges`` says otherwise; the noise is drawn from ``numpy``'s generator of the reset's seed, not
-the native task's stream). Step ``s`` is the observation after ``s`` steps since the reset (the
-reset's own observation is step 0), as in ``gnprl gym test --faults``: with ``"zero"`` and
-``"freeze"`` a native program sees exactly what it sees there.
+``ranges`` says otherwise; the readings come from the native task's own stream for the reset's
+seed, ``_gnprl.GymNoise``, at an ``f32``'s precision). Step ``s`` is the observation after ``s``
+steps since the reset (the reset's own observation is step 0), as in ``gnprl gym test
+--faults``: in every mode a native program sees exactly what it sees there.
 
 :func:`simulation_one` and :func:`simulation_two` are the paper's two protocols as schedules
 for any feature order.
@@ -85,7 +85,7 @@ class ObservationFaults(gym.ObservationWrapper):
         self._last: Optional[np.ndarray] = None
         self._frozen = np.zeros(features, dtype=space.dtype)
         self._failed: set[int] = set()
-        self._noise = np.random.default_rng(0)
+        self._noise = _gnprl.GymNoise(0)
 
     def failed_at(self, step: int) -> set[int]:
         """The features failed at step ``step``."""
@@ -100,7 +100,7 @@ class ObservationFaults(gym.ObservationWrapper):
         self._last = None
         self._failed = set()
         if seed is not None:
-            self._noise = np.random.default_rng(seed)
+            self._noise = _gnprl.GymNoise(seed)
         return super().reset(seed=seed, options=options)
 
     def step(self, action: Any) -> Any:
@@ -121,7 +121,7 @@ class ObservationFaults(gym.ObservationWrapper):
                 seen[k] = self._frozen[k]
             else:
                 lo, hi = self.ranges[k]
-                seen[k] = lo + (hi - lo) * self._noise.random()
+                seen[k] = self._noise.reading(lo, hi)
         self._failed = now
         self._last = seen
         return seen

@@ -198,6 +198,24 @@ pub fn gym_train(
     Ok(serde_json::to_string(&trained.summary).expect("a summary serialises"))
 }
 
+/// The readings of features failed in the `noise` mode for the episode with reset seed
+/// `seed`: the native task's stream (`gnprl_gym::NoiseStream`), for `ObservationFaults`.
+#[pyclass(module = "gnprl._gnprl")]
+pub struct GymNoise(gnprl_gym::NoiseStream);
+
+#[pymethods]
+impl GymNoise {
+    #[new]
+    fn new(seed: u64) -> GymNoise {
+        GymNoise(gnprl_gym::NoiseStream::new(seed))
+    }
+
+    /// The next reading of a feature whose range is `[low, high]`.
+    fn reading(&mut self, low: f64, high: f64) -> f64 {
+        self.0.reading(low, high)
+    }
+}
+
 /// A trained program as a policy: observations in, actions out, rewards back for Sarsa.
 #[pyclass(module = "gnprl._gnprl")]
 pub struct GymPolicy {

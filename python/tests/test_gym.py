@@ -108,6 +108,9 @@ def test_a_program_in_a_gymnasium_loop_plays_the_native_test_s_episodes(cartpole
         ("none", "zero", False),
         ("3:2,6:3", "zero", True),
         ("4:0+2", "freeze", True),
+        # One noise model: the wrapper draws the native task's stream.
+        ("0:1,5:2", "noise", True),
+        ("2:0+1+3", "noise", False),
     ]:
         native = _gnprl.gym_play(str(out / "best.json"), seeds, schedule, mode, learning)
         python = [play_in_gymnasium(out, s, schedule, mode, learning) for s in seeds]

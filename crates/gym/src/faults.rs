@@ -47,6 +47,31 @@ impl FeatureSet {
     }
 }
 
+/// What features failed in the `noise` mode read: a stream of the episode's seed, each reading
+/// uniform over the feature's range and held at an observation's precision (an `f32`, as every
+/// environment's observations are here). The one noise model: the native task draws from it,
+/// and so does Python's `gnprl.wrappers.ObservationFaults` (through the binding), so that a
+/// program sees the same noise either way for the same schedule and seed.
+#[derive(Clone, Debug)]
+pub struct NoiseStream(gnp::seed::GnpRng);
+
+impl NoiseStream {
+    /// The stream of the episode whose reset seed is `seed`.
+    pub fn new(seed: u64) -> NoiseStream {
+        NoiseStream(gnp::seed::rng(gnp::seed::derive(
+            seed,
+            &[crate::purpose::NOISE],
+        )))
+    }
+
+    /// The next reading of a feature whose range is `[low, high]`.
+    pub fn reading(&mut self, low: f64, high: f64) -> f64 {
+        use rand::RngExt;
+        let value = low + (high - low) * self.0.random::<f64>();
+        f64::from(value as f32)
+    }
+}
+
 /// What a failed feature reads.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

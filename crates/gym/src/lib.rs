@@ -71,7 +71,9 @@ pub use external::{
     ActionSpace, Declared, Evolution, MAX_ACTION_DIMENSIONS, MAX_DISCRETE_VALUES, MAX_GRID,
     MAX_OBSERVATION_FEATURES, ObservationSpace, SlotStatus, check_declared,
 };
-pub use faults::{FaultMode, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, Protocol};
+pub use faults::{
+    FaultMode, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, NoiseStream, Protocol,
+};
 pub use play::{
     CONFIRMATION_SEEDS, EpisodeResult, PlayOptions, TEST_SEEDS, TestMode, VALIDATION_SEEDS,
     VALIDATION_SPAN, confirmation_seeds, mean_sd, play, simulation_one, simulation_two, test_seeds,

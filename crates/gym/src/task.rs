@@ -16,12 +16,10 @@
 //! layout allows and give finite observations).
 
 use crate::error::Error;
-use crate::faults::{FaultMode, FeatureSchedule, FeatureSet};
+use crate::faults::{FaultMode, FeatureSchedule, FeatureSet, NoiseStream};
 use crate::space::{Actions, Layout, to_action};
-use gnp::seed::{GnpRng, derive};
 use gnp::{EpisodeEnd, Library, Task};
 use gnprl_envs::Env;
-use rand::RngExt;
 
 /// An environment, its layout, a fault schedule, and one episode's state.
 #[derive(Clone)]
@@ -46,7 +44,7 @@ pub struct GymTask {
     episode_return: f64,
     over: Option<EpisodeEnd>,
     error: Option<String>,
-    noise: GnpRng,
+    noise: NoiseStream,
     /// Judgments per feature this episode, for the usage order.
     reads: Vec<u32>,
     /// Environment steps each program step takes with the same action (1: the paper's one).
@@ -102,7 +100,7 @@ impl GymTask {
             episode_return: 0.0,
             over: None,
             error: None,
-            noise: gnp::seed::rng(0),
+            noise: NoiseStream::new(0),
             action_repeat: 1,
             segment: 0,
             segment_returns: Vec::new(),
@@ -228,7 +226,7 @@ impl GymTask {
                     FaultMode::Freeze => self.frozen[k],
                     FaultMode::Noise => {
                         let f = &self.layout.features[k];
-                        f.low + (f.high - f.low) * self.noise.random::<f64>()
+                        self.noise.reading(f.low, f.high)
                     }
                 }
             } else {
@@ -278,7 +276,7 @@ impl Task for GymTask {
 
     fn reset(&mut self, seed: u64) {
         self.env.reset(seed);
-        self.noise = gnp::seed::rng(derive(seed, &[crate::purpose::NOISE]));
+        self.noise = NoiseStream::new(seed);
         self.params = self.layout.actions.initial();
         self.step = 0;
         self.episode_return = 0.0;

@@ -30,6 +30,7 @@ seeded by the run or the episode, and a worker process reused by a later job car
 into it); the wall-clock seconds are measured, one core per run (``RAYON_NUM_THREADS=1`` in the
 workers), and are committed as inputs, never regenerated. A stored run must match the plan (its
 budget, its seed among the plan's runs) or the study refuses it. Files are written atomically.
+A worker ends within a second of the study's death (``gnprl._orphans``), never mid-write.
 """
 
 from __future__ import annotations
@@ -44,6 +45,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from typing import Any, Callable, Optional
 
+from .. import _orphans
 from .envs import training_env
 
 
@@ -224,15 +226,16 @@ def tuned_settings(out: str) -> dict:
 def write_atomic(path: str, text: str) -> None:
     """Writes ``text`` to ``path`` through a temporary file in the same directory."""
     os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=".tmp-")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with _orphans.writing():
+        fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=".tmp-")
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as f:
+                f.write(text)
+            os.replace(tmp, path)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
 
 
 def _train_job(env: EnvPlan, method_key: str, seed: int, out: str, track: str = "episodes",
@@ -328,7 +331,13 @@ def _pool(workers: int) -> ProcessPoolExecutor:
     # whose Rayon pool already has threads can deadlock.
     os.environ["RAYON_NUM_THREADS"] = "1"
     os.environ["OMP_NUM_THREADS"] = "1"
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+    # Each worker ends within a second of this process's death (no orphan trains on).
+    return ProcessPoolExecutor(
+        max_workers=workers,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=_orphans.watch_parent,
+        initargs=(os.getpid(),),
+    )
 
 
 def _cost(env: str) -> int:

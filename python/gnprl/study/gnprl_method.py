@@ -27,7 +27,7 @@ import tempfile
 import time
 from typing import Any, Optional
 
-from .. import _gnprl
+from .. import _gnprl, _orphans
 from ..gym import GYM_ENVIRONMENTS, GymProgram, evolve
 
 #: Individuals per generation and episodes per evaluation. Chosen in a pilot on CartPole-v1
@@ -142,7 +142,7 @@ def train(
         raise ValueError(
             f"budget: {budget} episodes buy no generation of {population} x {episodes} episodes"
         )
-    with tempfile.TemporaryDirectory(prefix="gnprl-study-") as root:
+    with _orphans.temporary_directory("gnprl-study-") as root:
         out = os.path.join(root, "run")
         # The seconds at the end of each generation, for the curve (the progress callback runs
         # after each one).
@@ -224,6 +224,7 @@ class Player:
         # Removed when the player is garbage-collected.
         self._files = tempfile.TemporaryDirectory(prefix="gnprl-champion-")
         self._dir = self._files.name
+        _orphans.remove_if_orphaned(self._dir)
         for name in _FILES:
             with open(os.path.join(self._dir, name), "w", encoding="utf-8") as f:
                 f.write(champion[name])
