@@ -30,6 +30,7 @@ import os
 import reprlib
 import tempfile
 import time
+import tomllib
 from typing import Any, Callable, Optional, Union
 
 import gymnasium as gym
@@ -485,7 +486,10 @@ def _evolve_external(
     config_toml = _gnprl.gym_external_config(
         name, subnodes, max_steps, solved, population, generations, episodes, seed, target, keys
     )
-    thresholds, action_grid, rollouts = _task_options(config_toml)
+    settings = tomllib.loads(config_toml)
+    thresholds, action_grid, rollouts = (
+        _setting(settings, f"task.{key}") for key in ("thresholds", "action_grid", "range_rollouts")
+    )
     native = False
     if name in GYM_ENVIRONMENTS:
         reference = gym.make(name)
@@ -513,7 +517,7 @@ def _evolve_external(
             f"checkpoint_dir: {checkpoint_dir} already holds a run (config.toml); pass resume=True "
             "to continue it, or choose another directory"
         )
-    count = min(slots, _population(config_toml))
+    count = min(slots, _setting(settings, "gnp.evolution.population"))
     if vectorization == "async":
         # One process per copy (gymnasium.vector.AsyncVectorEnv), for environments whose own
         # step is the cost; resets are ours, with the seeds evaluation needs.
@@ -526,9 +530,9 @@ def _evolve_external(
         envs = [first] + [make_env() for _ in range(count - 1)]
         evaluate = _evaluate
     evolution = _gnprl.GymEvolution(config_toml, layout, count, checkpoint_dir if resume else None)
-    total = _generations(config_toml)
-    episode_steps = _toml_value(config_toml, "gnp.episode", "steps")
-    validation_seeds = [2_000_000 + i for i in range(_validation_episodes(config_toml))]
+    total = _setting(settings, "gnp.evolution.generations")
+    episode_steps = _setting(settings, "gnp.episode.steps")
+    validation_seeds = [2_000_000 + i for i in range(_setting(settings, "run.validation_episodes"))]
     solved = target is not None and any(
         h["validation"] is not None and h["validation"] >= target for h in evolution.history
     )
@@ -697,32 +701,10 @@ def _validate(evolution, env, flatten, unflatten, name, seeds, max_steps) -> flo
     return sum(returns) / max(len(returns), 1)
 
 
-def _toml_value(config_toml: str, section: str, key: str):
-    current = None
-    for line in config_toml.splitlines():
-        line = line.strip()
-        if line.startswith("["):
-            current = line.strip("[]")
-        elif current == section and line.split("=")[0].strip() == key:
-            return json.loads(line.split("=", 1)[1].strip())
-    raise KeyError(f"{section}.{key}")
-
-
-def _task_options(config_toml: str):
-    return (
-        _toml_value(config_toml, "task", "thresholds"),
-        _toml_value(config_toml, "task", "action_grid"),
-        _toml_value(config_toml, "task", "range_rollouts"),
-    )
-
-
-def _population(config_toml: str) -> int:
-    return _toml_value(config_toml, "gnp.evolution", "population")
-
-
-def _generations(config_toml: str) -> int:
-    return _toml_value(config_toml, "gnp.evolution", "generations")
-
-
-def _validation_episodes(config_toml: str) -> int:
-    return _toml_value(config_toml, "run", "validation_episodes")
+def _setting(config: dict, key: str):
+    """The value at the dotted ``key`` (``"gnp.evolution.population"``) of a parsed run
+    configuration (``tomllib``)."""
+    value = config
+    for part in key.split("."):
+        value = value[part]
+    return value
