@@ -10,7 +10,8 @@ feature reads 0 (``"zero"``, the paper's broken sensor), the last value it read 
 (``"noise"``; the range is the space's bounds, for a native environment the range its judgments
 span, ``gnprl gym list``, and for an unbounded feature of another environment (-1, 1) unless
 ``ranges`` says otherwise; the readings come from the native task's own stream for the reset's
-seed, ``_gnprl.GymNoise``, at an ``f32``'s precision). Step ``s`` is the observation after ``s``
+seed, at an ``f32``'s precision: the wrapper applies the native task's fault model,
+``_gnprl.GymFaults``). Step ``s`` is the observation after ``s``
 steps since the reset (the reset's own observation is step 0), as in ``gnprl gym test
 --faults``: in every mode a native program sees exactly what it sees there.
 
@@ -81,11 +82,11 @@ class ObservationFaults(gym.ObservationWrapper):
         if len(ranges) != features:
             raise ValueError(f"ranges: {len(ranges)} ranges for {features} features")
         self.ranges = ranges
+        # The native task's fault model applies the schedule: one model, in Rust.
+        self._view = _gnprl.GymFaults(schedule, mode, ranges)
         self._steps = 0
-        self._last: Optional[np.ndarray] = None
-        self._frozen = np.zeros(features, dtype=space.dtype)
-        self._failed: set[int] = set()
-        self._noise = _gnprl.GymNoise(0)
+        self._reset_seed: Optional[int] = None
+        self._resetting = False
 
     def failed_at(self, step: int) -> set[int]:
         """The features failed at step ``step``."""
@@ -97,11 +98,11 @@ class ObservationFaults(gym.ObservationWrapper):
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None) -> Any:
         self._steps = 0
-        self._last = None
-        self._failed = set()
-        if seed is not None:
-            self._noise = _gnprl.GymNoise(seed)
-        return super().reset(seed=seed, options=options)
+        self._reset_seed, self._resetting = seed, True
+        try:
+            return super().reset(seed=seed, options=options)
+        finally:
+            self._resetting = False
 
     def step(self, action: Any) -> Any:
         self._steps += 1
@@ -109,22 +110,12 @@ class ObservationFaults(gym.ObservationWrapper):
 
     def observation(self, observation: Any) -> Any:
         raw = np.asarray(observation)
-        seen = raw.copy()
-        now = self.failed_at(self._steps)
-        for k in sorted(now):
-            if k not in self._failed:
-                # Stuck at the last value read before the failure (its first, failing at once).
-                self._frozen[k] = raw[k] if self._last is None else self._last[k]
-            if self.mode == "zero":
-                seen[k] = 0
-            elif self.mode == "freeze":
-                seen[k] = self._frozen[k]
-            else:
-                lo, hi = self.ranges[k]
-                seen[k] = self._noise.reading(lo, hi)
-        self._failed = now
-        self._last = seen
-        return seen
+        values = raw.astype(np.float64).reshape(-1).tolist()
+        if self._resetting:
+            seen = self._view.reset(self._reset_seed, values)
+        else:
+            seen = self._view.observe(self._steps, values)
+        return np.asarray(seen, dtype=raw.dtype).reshape(raw.shape)
 
 
 def _default_ranges(env: gym.Env, space: gym.spaces.Box) -> list[tuple[float, float]]:

@@ -198,21 +198,53 @@ pub fn gym_train(
     Ok(serde_json::to_string(&trained.summary).expect("a summary serialises"))
 }
 
-/// The readings of features failed in the `noise` mode for the episode with reset seed
-/// `seed`: the native task's stream (`gnprl_gym::NoiseStream`), for `ObservationFaults`.
+/// The native task's fault model (`gnprl_gym::FaultedView`) for `ObservationFaults`: what a
+/// program sees of each observation of `len(ranges)` features under `schedule` (the command
+/// line's syntax) and `mode` (zero, freeze, noise over each feature's `(low, high)`).
 #[pyclass(module = "gnprl._gnprl")]
-pub struct GymNoise(gnprl_gym::NoiseStream);
+pub struct GymFaults(gnprl_gym::FaultedView);
 
 #[pymethods]
-impl GymNoise {
+impl GymFaults {
     #[new]
-    fn new(seed: u64) -> GymNoise {
-        GymNoise(gnprl_gym::NoiseStream::new(seed))
+    fn new(schedule: &str, mode: &str, ranges: Vec<(f64, f64)>) -> PyResult<GymFaults> {
+        let schedule = gnprl_gym::FeatureSchedule::parse(schedule, ranges.len())
+            .map_err(|e| from_gym("schedule", e))?;
+        let mode: gnprl_gym::FaultMode = mode.parse().map_err(|e| bad("mode", e))?;
+        Ok(GymFaults(gnprl_gym::FaultedView::new(
+            schedule, mode, ranges,
+        )))
     }
 
-    /// The next reading of a feature whose range is `[low, high]`.
-    fn reading(&mut self, low: f64, high: f64) -> f64 {
-        self.0.reading(low, high)
+    /// The view of an episode's first observation (reset seed `seed`; None goes on with the
+    /// noise stream as it is).
+    fn reset(&mut self, seed: Option<u64>, observation: Vec<f64>) -> PyResult<Vec<f64>> {
+        self.check(&observation)?;
+        Ok(self.0.reset(seed, observation).to_vec())
+    }
+
+    /// The view of the observation after `step` steps of the episode.
+    fn observe(&mut self, step: u32, observation: Vec<f64>) -> PyResult<Vec<f64>> {
+        self.check(&observation)?;
+        Ok(self.0.observe(step, observation).to_vec())
+    }
+
+    /// The features failed now.
+    fn failed(&self) -> Vec<usize> {
+        self.0.failed().iter().collect()
+    }
+}
+
+impl GymFaults {
+    fn check(&self, observation: &[f64]) -> PyResult<()> {
+        let features = self.0.seen().len();
+        if observation.len() != features {
+            return Err(bad(
+                "observation",
+                format!("{} values, for {features} features", observation.len()),
+            ));
+        }
+        Ok(())
     }
 }
 

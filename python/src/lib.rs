@@ -62,7 +62,7 @@ fn _gnprl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(library::wall_task_rewards, m)?)?;
     m.add_function(wrap_pyfunction!(library::speed_term, m)?)?;
     m.add_class::<gym::GymPolicy>()?;
-    m.add_class::<gym::GymNoise>()?;
+    m.add_class::<gym::GymFaults>()?;
     m.add_function(wrap_pyfunction!(gym::gym_environments, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_layout, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_schedule, m)?)?;

@@ -72,6 +72,115 @@ impl NoiseStream {
     }
 }
 
+/// The one place the fault model is applied: what a program sees of each observation under a
+/// [`FeatureSchedule`] and a [`FaultMode`]. The native task ([`crate::GymTask`]) and Python's
+/// `gnprl.wrappers.ObservationFaults` (through the binding) both see observations through one,
+/// so the same schedule, mode and seed give the same readings in either.
+///
+/// Invariant: [`FaultedView::observe`] allocates nothing; failures accumulate until
+/// [`FaultedView::reset`]; a frozen feature reads what it was seen reading at the step before it
+/// failed (its first reading, failing from step 0).
+#[derive(Clone, Debug)]
+pub struct FaultedView {
+    schedule: FeatureSchedule,
+    mode: FaultMode,
+    /// Each feature's `(low, high)`: the range `noise` draws over.
+    ranges: Vec<(f64, f64)>,
+    noise: NoiseStream,
+    failed: FeatureSet,
+    frozen: Vec<f64>,
+    seen: Vec<f64>,
+    /// The observation being viewed (scratch, so that a step allocates nothing).
+    raw: Vec<f64>,
+}
+
+impl FaultedView {
+    /// A view of observations of `ranges.len()` features.
+    pub fn new(schedule: FeatureSchedule, mode: FaultMode, ranges: Vec<(f64, f64)>) -> FaultedView {
+        let n = ranges.len();
+        FaultedView {
+            schedule,
+            mode,
+            ranges,
+            noise: NoiseStream::new(0),
+            failed: FeatureSet::EMPTY,
+            frozen: vec![0.0; n],
+            seen: vec![0.0; n],
+            raw: vec![0.0; n],
+        }
+    }
+
+    pub fn schedule(&self) -> &FeatureSchedule {
+        &self.schedule
+    }
+
+    pub fn mode(&self) -> FaultMode {
+        self.mode
+    }
+
+    /// A new episode whose first observation is `raw`: nothing failed yet, the noise stream
+    /// that of reset seed `seed` (`None` goes on with the stream as it is, as an environment
+    /// reset without a seed goes on with its own). Returns the view of step 0.
+    pub fn reset(&mut self, seed: Option<u64>, raw: impl IntoIterator<Item = f64>) -> &[f64] {
+        if let Some(seed) = seed {
+            self.noise = NoiseStream::new(seed);
+        }
+        self.failed = FeatureSet::EMPTY;
+        self.read(raw);
+        // Before the first reading there is nothing to freeze at: a feature failed from step 0
+        // reads its first value.
+        self.seen.copy_from_slice(&self.raw);
+        self.apply(0)
+    }
+
+    /// The view of `raw`, the observation after `step` steps of the episode.
+    pub fn observe(&mut self, step: u32, raw: impl IntoIterator<Item = f64>) -> &[f64] {
+        self.read(raw);
+        self.apply(step)
+    }
+
+    fn read(&mut self, raw: impl IntoIterator<Item = f64>) {
+        for (r, x) in self.raw.iter_mut().zip(raw) {
+            *r = x;
+        }
+    }
+
+    fn apply(&mut self, step: u32) -> &[f64] {
+        let now = self.schedule.failed_at(step);
+        let newly = FeatureSet(now.0 & !self.failed.0);
+        for k in 0..self.seen.len() {
+            if newly.contains(k) {
+                // The stuck value is the last one read before the failure.
+                self.frozen[k] = self.seen[k];
+            }
+            self.seen[k] = if now.contains(k) {
+                match self.mode {
+                    FaultMode::Zero => 0.0,
+                    FaultMode::Freeze => self.frozen[k],
+                    FaultMode::Noise => {
+                        let (low, high) = self.ranges[k];
+                        self.noise.reading(low, high)
+                    }
+                }
+            } else {
+                self.raw[k]
+            };
+        }
+        self.failed = now;
+        &self.seen
+    }
+
+    /// The view as it stands.
+    pub fn seen(&self) -> &[f64] {
+        &self.seen
+    }
+
+    /// The features failed now.
+    pub fn failed(&self) -> FeatureSet {
+        self.failed
+    }
+}
+
 /// What a failed feature reads.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

@@ -72,7 +72,8 @@ pub use external::{
     MAX_OBSERVATION_FEATURES, ObservationSpace, SlotStatus, check_declared,
 };
 pub use faults::{
-    FaultMode, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, NoiseStream, Protocol,
+    FaultMode, FaultedView, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, NoiseStream,
+    Protocol,
 };
 pub use play::{
     CONFIRMATION_SEEDS, EpisodeResult, PlayOptions, TEST_SEEDS, TestMode, VALIDATION_SEEDS,

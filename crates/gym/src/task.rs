@@ -16,7 +16,7 @@
 //! layout allows and give finite observations).
 
 use crate::error::Error;
-use crate::faults::{FaultMode, FeatureSchedule, FeatureSet, NoiseStream};
+use crate::faults::{FaultMode, FaultedView, FeatureSchedule, FeatureSet};
 use crate::space::{Actions, Layout, to_action};
 use gnp::{EpisodeEnd, Library, Task};
 use gnprl_envs::Env;
@@ -28,14 +28,9 @@ pub struct GymTask {
     layout: Layout,
     library: Library,
     reward_scale: f64,
-    schedule: FeatureSchedule,
-    mode: FaultMode,
     // ----- one episode -----
-    /// The observation as the program sees it.
-    seen: Vec<f64>,
-    /// What a frozen feature reads: its value when it failed.
-    frozen: Vec<f64>,
-    failed: FeatureSet,
+    /// The observation as the program sees it (failed features as the fault model says).
+    view: FaultedView,
     /// The action's processing parameters, one per dimension.
     params: Vec<i32>,
     /// The continuous action's values (a grid's), reused every step.
@@ -44,7 +39,6 @@ pub struct GymTask {
     episode_return: f64,
     over: Option<EpisodeEnd>,
     error: Option<String>,
-    noise: NoiseStream,
     /// Judgments per feature this episode, for the usage order.
     reads: Vec<u32>,
     /// Environment steps each program step takes with the same action (1: the paper's one).
@@ -58,8 +52,8 @@ impl std::fmt::Debug for GymTask {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("GymTask")
             .field("env", &self.env.id())
-            .field("schedule", &self.schedule.to_string())
-            .field("mode", &self.mode)
+            .field("schedule", &self.view.schedule().to_string())
+            .field("mode", &self.view.mode())
             .finish_non_exhaustive()
     }
 }
@@ -85,22 +79,17 @@ impl GymTask {
         let values = vec![0.0; params.len()];
         Ok(GymTask {
             library: layout.library(),
-            seen: vec![0.0; dim],
-            frozen: vec![0.0; dim],
+            view: FaultedView::new(FeatureSchedule::none(), FaultMode::Zero, ranges(&layout)),
             reads: vec![0; dim],
             env,
             layout,
             reward_scale: 1.0,
-            schedule: FeatureSchedule::none(),
-            mode: FaultMode::Zero,
-            failed: FeatureSet::EMPTY,
             params,
             values,
             step: 0,
             episode_return: 0.0,
             over: None,
             error: None,
-            noise: NoiseStream::new(0),
             action_repeat: 1,
             segment: 0,
             segment_returns: Vec::new(),
@@ -142,22 +131,20 @@ impl GymTask {
         schedule: FeatureSchedule,
         mode: FaultMode,
     ) -> Result<GymTask, Error> {
+        let features = self.layout.features.len();
         if let Some(k) = schedule.largest_feature()
-            && k >= self.seen.len()
+            && k >= features
         {
             return Err(Error::Schedule {
                 schedule: schedule.to_string(),
                 entry: k.to_string(),
                 expected: format!(
-                    "feature indices 0..{} ({} has {} features)",
-                    self.seen.len(),
+                    "feature indices 0..{features} ({} has {features} features)",
                     self.env.id(),
-                    self.seen.len()
                 ),
             });
         }
-        self.schedule = schedule;
-        self.mode = mode;
+        self.view = FaultedView::new(schedule, mode, ranges(&self.layout));
         Ok(self)
     }
 
@@ -190,50 +177,41 @@ impl GymTask {
     }
 
     /// The observation as the program sees it now.
+    #[inline]
     pub fn seen(&self) -> &[f64] {
-        &self.seen
+        self.view.seen()
     }
 
     /// The features failed now.
     pub fn failed(&self) -> FeatureSet {
-        self.failed
+        self.view.failed()
     }
 
-    /// The program's view of the environment's current observation at the current step: failed
-    /// features replaced as the mode says. Refuses a NaN or infinite observation.
-    fn observe(&mut self) {
-        let now = self.schedule.failed_at(self.step);
-        let newly = FeatureSet(now.0 & !self.failed.0);
-        let raw = self.env.observation();
-        for (k, &x) in raw.iter().enumerate() {
-            let x = f64::from(x);
-            if !x.is_finite() && self.error.is_none() {
-                self.error = Some(format!(
-                    "{}: observation[{k}] ({}) is {x} at step {}",
-                    self.env.id(),
-                    self.layout.features[k].name,
-                    self.step
-                ));
-                self.over = Some(EpisodeEnd::Terminated);
-            }
-            if newly.contains(k) {
-                // The stuck value is the last one read before the failure.
-                self.frozen[k] = self.seen[k];
-            }
-            self.seen[k] = if now.contains(k) {
-                match self.mode {
-                    FaultMode::Zero => 0.0,
-                    FaultMode::Freeze => self.frozen[k],
-                    FaultMode::Noise => {
-                        let f = &self.layout.features[k];
-                        self.noise.reading(f.low, f.high)
-                    }
-                }
-            } else {
-                x
-            };
+    /// Keeps the first NaN or infinite value of the environment's observation as the episode's
+    /// error, and ends the episode on it.
+    fn check_observation(&mut self) {
+        if self.error.is_some() {
+            return;
         }
-        self.failed = now;
+        let raw = self.env.observation();
+        if let Some(k) = raw.iter().position(|x| !x.is_finite()) {
+            self.error = Some(format!(
+                "{}: observation[{k}] ({}) is {} at step {}",
+                self.env.id(),
+                self.layout.features[k].name,
+                raw[k],
+                self.step
+            ));
+            self.over = Some(EpisodeEnd::Terminated);
+        }
+    }
+
+    /// The program's view of the environment's current observation at the current step.
+    fn observe(&mut self) {
+        self.check_observation();
+        let raw = self.env.observation();
+        self.view
+            .observe(self.step, raw.iter().map(|&x| f64::from(x)));
     }
 
     /// One environment step with the action as it stands; Sarsa's (scaled) reward.
@@ -276,29 +254,24 @@ impl Task for GymTask {
 
     fn reset(&mut self, seed: u64) {
         self.env.reset(seed);
-        self.noise = NoiseStream::new(seed);
         self.params = self.layout.actions.initial();
         self.step = 0;
         self.episode_return = 0.0;
         self.over = None;
         self.error = None;
-        self.failed = FeatureSet::EMPTY;
         self.reads.fill(0);
         self.segment_returns.clear();
-        // Before the first reading there is nothing to freeze at: a feature failed from step 0
-        // reads its first value.
+        self.check_observation();
         let raw = self.env.observation();
-        for (s, &x) in self.seen.iter_mut().zip(raw) {
-            *s = f64::from(x);
-        }
-        self.observe();
+        self.view
+            .reset(Some(seed), raw.iter().map(|&x| f64::from(x)));
     }
 
     #[inline]
     fn judge(&mut self, _agent: usize, function: usize, param: i32) -> usize {
         self.reads[function] += 1;
         let threshold = self.layout.features[function].threshold(param);
-        usize::from(self.seen[function] < threshold)
+        usize::from(self.view.seen()[function] < threshold)
     }
 
     #[inline]
@@ -326,4 +299,9 @@ impl Task for GymTask {
     fn fitness(&self, _total_reward: f64, _steps: u32) -> f64 {
         self.episode_return
     }
+}
+
+/// Each feature's `(low, high)` in `layout`: the range a `noise` fault draws over.
+fn ranges(layout: &Layout) -> Vec<(f64, f64)> {
+    layout.features.iter().map(|f| (f.low, f.high)).collect()
 }

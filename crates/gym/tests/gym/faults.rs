@@ -146,3 +146,31 @@ fn the_protocols_report_a_segment_per_fault_level_and_an_episode_set_per_k() {
         assert_eq!(returns, &plain.iter().map(|e| e.total).collect::<Vec<_>>());
     }
 }
+
+#[test]
+fn the_fault_model_is_one_view_for_any_caller() {
+    use gnprl_gym::{FaultedView, NoiseStream};
+    let schedule = FeatureSchedule::parse("0:2,2:0+1", 3).unwrap();
+    let ranges = vec![(-1.0, 1.0), (0.0, 10.0), (5.0, 6.0)];
+    // Freeze: feature 2 fails at once and reads its first value; features 0 and 1 fail at step
+    // 2 and read what they read at step 1.
+    let mut freeze = FaultedView::new(schedule.clone(), FaultMode::Freeze, ranges.clone());
+    assert_eq!(freeze.reset(Some(7), [0.5, 3.0, 5.5]), [0.5, 3.0, 5.5]);
+    assert_eq!(freeze.observe(1, [0.25, 4.0, 5.9]), [0.25, 4.0, 5.5]);
+    assert_eq!(freeze.observe(2, [0.0, 9.0, 5.1]), [0.25, 4.0, 5.5]);
+    assert_eq!(freeze.failed(), FeatureSet::of(&[0, 1, 2]));
+    // Noise: the episode seed's stream, each reading inside its range at f32 precision, and
+    // the same readings again for the same seed; a reset without a seed goes on with it.
+    let mut noise = FaultedView::new(schedule, FaultMode::Noise, ranges);
+    let first = noise.reset(Some(7), [0.5, 3.0, 5.5]).to_vec();
+    let mut stream = NoiseStream::new(7);
+    assert_eq!(first, [0.5, 3.0, stream.reading(5.0, 6.0)]);
+    assert!(first[2] == f64::from(first[2] as f32) && (5.0..=6.0).contains(&first[2]));
+    assert_eq!(noise.reset(Some(7), [0.5, 3.0, 5.5]), first.as_slice());
+    let next = noise.reset(None, [0.5, 3.0, 5.5]).to_vec();
+    assert_eq!(next[2], {
+        let mut s = NoiseStream::new(7);
+        s.reading(5.0, 6.0);
+        s.reading(5.0, 6.0)
+    });
+}
