@@ -19,21 +19,16 @@
 
 use crate::error::Error;
 use crate::policy::{Observed, PolicyAction};
-use crate::space::{Actions, Feature, Layout, RangeSource};
+use crate::space::{
+    Actions, Feature, Layout, MAX_ACTION_DIMENSIONS, MAX_DISCRETE_VALUES, MAX_GRID,
+    MAX_OBSERVATION_FEATURES, RangeSource,
+};
 use crate::train::GenerationRow;
 use gnp::evolution::{
     FitnessStats, breeding_rng, evaluation_seed, initial_population, next_generation, task_seed,
 };
 use gnp::seed::{GnpRng, derive};
 use gnp::{EpisodeEnd, ExecParams, GnpConfig, Library, Program, Stepper, Task};
-
-/// The most observation features a layout holds: each is a judgment function.
-pub const MAX_OBSERVATION_FEATURES: u64 = 1024;
-/// The most action dimensions a layout holds: each is a processing function.
-pub const MAX_ACTION_DIMENSIONS: u64 = 1024;
-/// The most values of a discrete observation or action dimension: a value is a node's
-/// parameter, an `i32`.
-pub const MAX_DISCRETE_VALUES: u64 = i32::MAX as u64;
 
 /// The sizes a space declares, all that [`check_declared`] needs: the caller reads them from
 /// the space (a shape, `n`, `nvec`'s length and extremes) without making anything of that size.
@@ -174,10 +169,6 @@ pub enum ActionSpace {
     MultiDiscrete { nvec: Vec<u64> },
     Box { low: Vec<f64>, high: Vec<f64> },
 }
-
-/// The most values a layout lays over a feature (`thresholds`) or a `Box` action dimension
-/// (`action_grid`).
-pub const MAX_GRID: u32 = 1 << 20;
 
 impl ObservationSpace {
     /// The sizes the space declares.

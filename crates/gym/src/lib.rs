@@ -68,8 +68,7 @@ pub use diagnose::{
 };
 pub use error::Error;
 pub use external::{
-    ActionSpace, Declared, Evolution, MAX_ACTION_DIMENSIONS, MAX_DISCRETE_VALUES, MAX_GRID,
-    MAX_OBSERVATION_FEATURES, ObservationSpace, SlotStatus, check_declared,
+    ActionSpace, Declared, Evolution, ObservationSpace, SlotStatus, check_declared,
 };
 pub use faults::{
     FaultMode, FaultedView, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, NoiseStream,
@@ -81,7 +80,10 @@ pub use play::{
     usage_order, validation_seeds,
 };
 pub use policy::{Policy, PolicyAction};
-pub use space::{Actions, Feature, Layout, LayoutOptions, RangeSource, measure_ranges, short};
+pub use space::{
+    Actions, Feature, Layout, LayoutOptions, MAX_ACTION_DIMENSIONS, MAX_DISCRETE_VALUES, MAX_GRID,
+    MAX_OBSERVATION_FEATURES, RangeSource, measure_ranges, short,
+};
 pub use sweep::{GymRow, GymSweep, GymSweepError, GymTest, GymTestKind, GymTrained};
 pub use task::GymTask;
 pub use train::{

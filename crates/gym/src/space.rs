@@ -59,6 +59,17 @@ impl Feature {
     }
 }
 
+/// The most observation features a layout holds: each is a judgment function.
+pub const MAX_OBSERVATION_FEATURES: u64 = 1024;
+/// The most action dimensions a layout holds: each is a processing function.
+pub const MAX_ACTION_DIMENSIONS: u64 = 1024;
+/// The most values of a discrete observation or action dimension: a value is a node's
+/// parameter, an `i32`.
+pub const MAX_DISCRETE_VALUES: u64 = i32::MAX as u64;
+/// The most values a layout lays over a feature (`thresholds`) or a `Box` action dimension
+/// (`action_grid`).
+pub const MAX_GRID: u32 = 1 << 20;
+
 /// What processing functions do: set the action (or one of its dimensions) to a value.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -304,13 +315,11 @@ impl Layout {
             origin: format!("layout of {}", self.env),
             message,
         };
-        if self.features.is_empty()
-            || self.features.len() as u64 > crate::external::MAX_OBSERVATION_FEATURES
-        {
+        if self.features.is_empty() || self.features.len() as u64 > MAX_OBSERVATION_FEATURES {
             return Err(bad(format!(
                 "{} features: expected 1 to {}",
                 self.features.len(),
-                crate::external::MAX_OBSERVATION_FEATURES
+                MAX_OBSERVATION_FEATURES
             )));
         }
         for (k, f) in self.features.iter().enumerate() {
@@ -322,9 +331,9 @@ impl Layout {
             }
             // A discrete feature judges each of its values; a measured one a grid over its range.
             let most = if f.source == RangeSource::Discrete {
-                crate::external::MAX_DISCRETE_VALUES
+                MAX_DISCRETE_VALUES
             } else {
-                u64::from(crate::external::MAX_GRID)
+                u64::from(MAX_GRID)
             };
             if !(2..=most).contains(&u64::from(f.levels)) {
                 return Err(bad(format!(
@@ -333,16 +342,16 @@ impl Layout {
                 )));
             }
         }
-        let count = |n: u64| (1..=crate::external::MAX_DISCRETE_VALUES).contains(&n);
+        let count = |n: u64| (1..=MAX_DISCRETE_VALUES).contains(&n);
         let dimensions = match &self.actions {
             Actions::Discrete { .. } => 1,
             Actions::MultiDiscrete { nvec } => nvec.len(),
             Actions::Grid { grid, .. } => grid.len(),
         };
-        if dimensions as u64 > crate::external::MAX_ACTION_DIMENSIONS {
+        if dimensions as u64 > MAX_ACTION_DIMENSIONS {
             return Err(bad(format!(
                 "{dimensions} action dimensions: expected at most {}",
-                crate::external::MAX_ACTION_DIMENSIONS
+                MAX_ACTION_DIMENSIONS
             )));
         }
         match &self.actions {
