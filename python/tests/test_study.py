@@ -236,6 +236,7 @@ def test_committed_study_tables_are_what_the_code_writes(tmp_path):
         if n.endswith((".csv", ".md")) and not n.startswith("diagnosis.")
     ]
     names += [os.path.join("figures", n) for n in os.listdir(COMMITTED / "figures")]
+    names.append("settings.json")
     assert "report.md" in names and len(names) > 10
     _, mismatch, errors = filecmp.cmpfiles(COMMITTED, tmp_path, names, shallow=False)
     assert not mismatch and not errors, (mismatch, errors)

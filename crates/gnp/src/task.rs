@@ -124,6 +124,19 @@ pub enum EpisodeEnd {
     Truncated,
 }
 
+impl EpisodeEnd {
+    /// Gymnasium's pair of flags as an end: `terminated` wins over `truncated`; neither is none.
+    pub fn of(terminated: bool, truncated: bool) -> Option<EpisodeEnd> {
+        if terminated {
+            Some(EpisodeEnd::Terminated)
+        } else if truncated {
+            Some(EpisodeEnd::Truncated)
+        } else {
+            None
+        }
+    }
+}
+
 /// A task a GNP program controls.
 ///
 /// The executor calls, for each step and each agent in order: any number of [`judge`](Task::judge)

@@ -564,13 +564,7 @@ impl Evolution {
         let episodes = self.gnp.episode.episodes.max(1);
         let scale = self.reward_scale;
         let s = self.slot(slot)?;
-        let end = if terminated {
-            Some(EpisodeEnd::Terminated)
-        } else if truncated {
-            Some(EpisodeEnd::Truncated)
-        } else {
-            None
-        };
+        let end = EpisodeEnd::of(terminated, truncated);
         s.stepper.reward(&mut s.program, reward * scale, end);
         s.episode_return += reward;
         s.steps += 1;

@@ -230,19 +230,14 @@ pub fn play(
         .collect()
 }
 
-/// The mean and (sample) standard deviation of the episodes' returns.
+/// The mean and (sample) standard deviation of the episodes' returns (`gnprl_stats::MeanSd`);
+/// NaN for no episode.
 pub fn mean_sd(values: &[f64]) -> (f64, f64) {
-    let n = values.len() as f64;
     if values.is_empty() {
         return (f64::NAN, f64::NAN);
     }
-    let mean = values.iter().sum::<f64>() / n;
-    let sd = if values.len() < 2 {
-        0.0
-    } else {
-        (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-    };
-    (mean, sd)
+    let m = gnprl_stats::MeanSd::of(values.iter().copied());
+    (m.mean, m.sd)
 }
 
 /// The features most read first, by the judgments of fault-free episodes on `seeds` (Sarsa on);

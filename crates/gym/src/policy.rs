@@ -175,13 +175,7 @@ impl Policy {
     /// The reward of the step the last [`act`](Policy::act) chose, and how the episode ended
     /// (`terminated` wins over `truncated`).
     pub fn reward(&mut self, reward: f64, terminated: bool, truncated: bool) {
-        let end = if terminated {
-            Some(EpisodeEnd::Terminated)
-        } else if truncated {
-            Some(EpisodeEnd::Truncated)
-        } else {
-            None
-        };
+        let end = EpisodeEnd::of(terminated, truncated);
         self.stepper
             .reward(&mut self.program, reward * self.reward_scale, end);
     }

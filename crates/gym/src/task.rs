@@ -228,13 +228,7 @@ impl GymTask {
                 }
                 self.step += 1;
                 self.episode_return += step.reward;
-                self.over = if step.terminated {
-                    Some(EpisodeEnd::Terminated)
-                } else if step.truncated {
-                    Some(EpisodeEnd::Truncated)
-                } else {
-                    None
-                };
+                self.over = EpisodeEnd::of(step.terminated, step.truncated);
                 self.observe();
                 step.reward * self.reward_scale
             }

@@ -62,11 +62,12 @@ fn metrics<T: Task>(task: &T, plan: &SweepPlan<T>) -> Vec<Metric<T>> {
     list
 }
 
+/// The mean (`gnprl_stats::MeanSd`), NaN for no value.
 fn mean(values: &[f64]) -> f64 {
     if values.is_empty() {
         f64::NAN
     } else {
-        values.iter().sum::<f64>() / values.len() as f64
+        gnprl_stats::MeanSd::of(values.iter().copied()).mean
     }
 }
 

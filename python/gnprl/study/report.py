@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import csv
 import io
+import json
 import math
 import os
 import platform
@@ -427,6 +428,7 @@ def write_outputs(out: str, size: str, records: list, rows: list, chance: dict) 
     write_atomic(os.path.join(out, "claims.csv"), _csv(claims, [
         "env", "claim", "measure", "n_gnp_rl", "n_other", "median_gnp_rl", "median_other",
         "a12", "a12_low", "a12_high", "p", "p_holm", "verdict"]))
+    write_atomic(os.path.join(out, "settings.json"), settings_json(records))
     figure_paths = figures(out, records, measures, plans, fault_shares(rows))
     write_atomic(os.path.join(out, "report.md"),
                  markdown(size, plans, records, summary, claims, chance, figure_paths, tuned, by_track))
@@ -777,18 +779,49 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
         "",
         "## Settings",
         "",
+        "Each method starts from its own defaults, whose source is below, and trains with the "
+        "settings its tuning chose (section Tuning); a run's whole settings, defaults included, "
+        "are in `settings.json` beside this report.",
+        "",
     ]
+    sources: dict = {}
     for m in METHODS:
-        for env in plans:
+        source = next((settings[(m.key, env)][1] for env in plans if (m.key, env) in settings), None)
+        if source is not None:
+            sources.setdefault(source, []).append(m.label)
+    lines += [f"- **{', '.join(labels)}**: {source}." for source, labels in sources.items()]
+    lines += ["", "| environment | method | tuned settings |", "|---|---|---|"]
+    for env in plans:
+        for m in METHODS:
             if (m.key, env) in settings:
-                values, source = settings[(m.key, env)]
-                shown = ", ".join(f"{k} = {val}" for k, val in values.items() if k != "source")
-                lines.append(f"- **{m.label}, {env}** ({source}): {shown}.")
+                params = settings[(m.key, env)][0].get("tuned") or tuned_params(records, m.key, env)
+                shown = ", ".join(f"{k} {_setting(v)}" for k, v in sorted(params.items())) or "its own defaults"
+                lines.append(f"| {env} | {m.label} | {shown} |")
     lines += ["", "## Figures", ""]
     for path in figure_paths:
         lines.append(f"![{path}]({path})")
         lines.append("")
     return "\n".join(lines) + "\n"
+
+
+def tuned_params(records: list, method: str, env: str) -> dict:
+    """The tuned settings the episodes track's runs of ``method`` on ``env`` trained with."""
+    return next(
+        (r.get("params", {}) for r in records
+         if (r["method"], r["env"]) == (method, env) and r.get("track", "episodes") == "episodes"),
+        {},
+    )
+
+
+def settings_json(records: list) -> str:
+    """``settings.json``: each (environment, method)'s whole settings and their source, as the
+    episodes track's runs recorded them (every run of a pair shares them)."""
+    table: dict = {}
+    for r in records:
+        if r.get("track", "episodes") == "episodes":
+            table.setdefault(r["env"], {}).setdefault(
+                r["method"], {"settings": r["settings"], "source": r["settings_source"]})
+    return json.dumps(table, indent=1, sort_keys=True, default=str) + "\n"
 
 
 def _setting(value: Any) -> str:

@@ -466,8 +466,9 @@ fn verdict(t: &ClaimTest) -> Verdict {
     }
 }
 
+/// The mean (`gnprl_stats::MeanSd`; 0 for no value).
 fn mean(v: &[f64]) -> f64 {
-    v.iter().sum::<f64>() / v.len().max(1) as f64
+    gnprl_stats::MeanSd::of(v.iter().copied()).mean
 }
 
 /// One-sided p-values of `h` over `l` and the other way.
