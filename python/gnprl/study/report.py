@@ -745,31 +745,20 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
         "",
         "## What is not equal between the methods",
         "",
-        "- **Settings.** " + (
-            "Every method's settings were tuned the same way (section Tuning); where the text "
-            "below names a method's own settings, they are its defaults, which a tuned key "
-            "replaces. " if tuned else "") +
-        "GNP-RL's population (50 × 1 episode) was chosen for this budget in a pilot "
-        "on CartPole (seeds 1 and 2, which are also study seeds); the peers run their examples' "
-        "settings, sized for other budgets: fracnetics' CartPole and MountainCar examples evolve "
-        "1,000 individuals for 75–100 generations (20 here), its LunarLander example 50 for 2,000 "
-        "(about 13 here); NEAT's LunarLander configuration (150 genomes × 5 episodes) is used on "
-        "every environment. Acrobot has no fracnetics example: it gets the CartPole recipe sized "
-        "to Acrobot's spaces.",
-        "- **Episodes per evaluation.** GNP-RL 1 (one seed shared by the generation), fracnetics 1 "
-        "shared (LunarLander: 5 fixed and 1 new), NEAT 5 new per genome, CMA-ES 3 new per "
-        "candidate. A generation's best training return is therefore a luckier draw for GNP-RL "
-        "and fracnetics than for NEAT and CMA-ES: 'a training evaluation ≥ solved' and the "
-        "episodes and seconds to it favour them; 'test ≥ solved' (100 unseen seeds) does not.",
-        "- **Champions.** GNP-RL and fracnetics: the last generation's best; NEAT: the best genome "
+        *(_unequal_tuned() if tuned else _unequal_untuned()),
+        "- **Champions.** GNP-RL: the last generation's best, or where its tuning chose "
+        "`validation_episodes` the generation's best with the highest held-out mean; "
+        "fracnetics: the last generation's best; NEAT: the best genome "
         "of all generations; CMA-ES: the distribution mean (`xfavorite`) of its best restart.",
-        "- **Observations.** GNP-RL judges against 1,024 thresholds over each feature's range "
+        "- **Observations.** GNP-RL judges against " + _thresholds(records) + " thresholds over "
+        "each feature's range "
         "(the space's bounds, or what 100 random-action episodes reach, not counted in the "
         "budget); fracnetics splits its examples' hand-set ranges; NEAT and CMA-ES read raw "
         "values (MountainCar's velocity spans ±0.07).",
         "- **Learning in the test.** GNP-RL keeps learning (Sarsa) and exploring (ε as trained: "
-        "0.1 untuned) in its *adapting* test episodes, as in training; the other methods are "
-        "fixed policies (GNP-RL's *frozen greedy* mode is one too).",
+        + _epsilons(records) + ") in its *adapting* test "
+        "episodes, as in training; the other methods are fixed policies (GNP-RL's *frozen "
+        "greedy* mode is one too).",
         "- **Budget spent.** GNP-RL's budgets are whole generations; NEAT and CMA-ES stop before a "
         "generation that does not fit (CMA-ES restarts with a doubled population when its own "
         "criteria stop it, at most 9 times); `runs.csv` gives each run's episodes.",
@@ -802,6 +791,61 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
         lines.append(f"![{path}]({path})")
         lines.append("")
     return "\n".join(lines) + "\n"
+
+
+def _gnprl_values(records: list, key: str) -> list:
+    """The distinct values of a tuned GNP-RL setting among the runs (its defaults' if none)."""
+    return sorted({r["params"][key] for r in records
+                   if METHOD_BY_KEY[r["method"]].module == "gnprl_method" and key in r.get("params", {})})
+
+
+def _epsilons(records: list) -> str:
+    values = _gnprl_values(records, "epsilon")
+    if not values:
+        return "0.1 untuned"
+    return f"{_setting(values[0])} to {_setting(values[-1])} as tuned"
+
+
+def _thresholds(records: list) -> str:
+    values = _gnprl_values(records, "thresholds")
+    if not values:
+        return "1,024"
+    return f"{values[0]:,} to {values[-1]:,} (as tuned)"
+
+
+def _unequal_tuned() -> list:
+    """What is not equal in settings and evaluation when every method was tuned."""
+    return [
+        "- **Settings.** Every method's settings were tuned the same way (section Tuning): the "
+        "same number of trials at the study's budget, scored on seeds no study run uses, each "
+        "method over its own settings (GNP-RL over more of them than the peers: 8 to 10 against 3 "
+        "to 7, so that its trials cover its space more thinly). The source each method's "
+        "defaults come from is in section Settings.",
+        "- **Episodes per evaluation**, as tuned (section Settings): GNP-RL 1, 3 or 5 (shared by "
+        "the generation or new), fracnetics 1 shared (LunarLander: 5 fixed and 1 new), NEAT "
+        "`runs_per_net` new per genome, CMA-ES 1, 3 or 5 new per candidate. The fewer and the "
+        "more shared, the luckier a generation's best training return: 'a training evaluation "
+        "≥ solved' and the episodes and seconds to it favour those methods; 'test ≥ solved' "
+        "(100 unseen seeds) does not.",
+    ]
+
+
+def _unequal_untuned() -> list:
+    """What is not equal in settings and evaluation when the methods run their own settings."""
+    return [
+        "- **Settings.** GNP-RL's population (50 × 1 episode) was chosen for this budget in a "
+        "pilot on CartPole (seeds 1 and 2, which are also study seeds); the peers run their "
+        "examples' settings, sized for other budgets: fracnetics' CartPole and MountainCar "
+        "examples evolve 1,000 individuals for 75–100 generations (20 here), its LunarLander "
+        "example 50 for 2,000 (about 13 here); NEAT's LunarLander configuration (150 genomes × "
+        "5 episodes) is used on every environment. Acrobot has no fracnetics example: it gets "
+        "the CartPole recipe sized to Acrobot's spaces.",
+        "- **Episodes per evaluation.** GNP-RL 1 (one seed shared by the generation), fracnetics 1 "
+        "shared (LunarLander: 5 fixed and 1 new), NEAT 5 new per genome, CMA-ES 3 new per "
+        "candidate. A generation's best training return is therefore a luckier draw for GNP-RL "
+        "and fracnetics than for NEAT and CMA-ES: 'a training evaluation ≥ solved' and the "
+        "episodes and seconds to it favour them; 'test ≥ solved' (100 unseen seeds) does not.",
+    ]
 
 
 def tuned_params(records: list, method: str, env: str) -> dict:
