@@ -371,3 +371,80 @@ fn every_path_the_architecture_names_exists() {
         "ARCHITECTURE.md names missing paths: {missing:?}"
     );
 }
+
+/// ARCHITECTURE.md's text under each crate's heading (`### crates/gnp`, `### python/`), by the
+/// crate's directory.
+fn sections() -> BTreeMap<PathBuf, String> {
+    let root = root();
+    let mut out: BTreeMap<PathBuf, String> = BTreeMap::new();
+    let mut current: Option<PathBuf> = None;
+    for line in architecture().lines() {
+        if let Some(heading) = line.strip_prefix("### ") {
+            current = heading
+                .split('`')
+                .nth(1)
+                .map(|d| root.join(d.trim_end_matches('/')))
+                .filter(|d| d.join("Cargo.toml").is_file());
+        } else if line.starts_with("## ") {
+            current = None;
+        }
+        if let Some(dir) = &current {
+            let text = out.entry(dir.clone()).or_default();
+            text.push_str(line);
+            text.push('\n');
+        }
+    }
+    out
+}
+
+/// And the other way: every source file of a crate is named in its crate's section, as
+/// `file.rs`, `` `module` `` or `dir/` (a unit-test file, `tests.rs`, aside).
+#[test]
+fn every_source_file_is_named_in_its_crate_s_section() {
+    let sections = sections();
+    let mut unnamed = Vec::new();
+    let mut checked = 0;
+    for src in source_roots() {
+        let dir = src.parent().unwrap().to_path_buf();
+        let Some(text) = sections.get(&dir) else {
+            unnamed.push(format!("{}: no section", dir.display()));
+            continue;
+        };
+        for path in modules(&src).into_values() {
+            let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+            if matches!(stem.as_str(), "lib" | "main" | "tests") {
+                continue;
+            }
+            let name = if stem == "mod" {
+                let parent = path.parent().unwrap().file_name().unwrap();
+                parent.to_string_lossy().to_string()
+            } else {
+                stem
+            };
+            checked += 1;
+            let named = [
+                format!("{name}.rs"),
+                format!("`{name}`"),
+                format!("{name}/"),
+            ]
+            .iter()
+            .any(|form| text.contains(form.as_str()));
+            if !named {
+                unnamed.push(
+                    path.strip_prefix(root())
+                        .unwrap_or(&path)
+                        .display()
+                        .to_string(),
+                );
+            }
+        }
+    }
+    assert!(
+        checked > 80,
+        "only {checked} files checked: is the reader right?"
+    );
+    assert!(
+        unnamed.is_empty(),
+        "source files ARCHITECTURE.md does not name in their crate's section: {unnamed:?}"
+    );
+}
