@@ -14,9 +14,13 @@ from pathlib import Path
 #: episodes up to 500 steps long: a generation lasts long enough for a signal to land inside
 #: the run), every generation printed as it ends.
 SCRIPT = """
-import sys
+import signal, sys
 import gymnasium as gym
 import gnprl
+
+# Ctrl-C as an interactive terminal delivers it: a test run in the background inherits SIGINT
+# ignored, and Python then installs no KeyboardInterrupt handler.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 
 gnprl.evolve(
     lambda: gym.make("Acrobot-v1"), 2, population=16, generations=12, episodes=1, seed=4,
