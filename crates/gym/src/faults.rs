@@ -90,8 +90,6 @@ pub struct FaultedView {
     failed: FeatureSet,
     frozen: Vec<f64>,
     seen: Vec<f64>,
-    /// The observation being viewed (scratch, so that a step allocates nothing).
-    raw: Vec<f64>,
 }
 
 impl FaultedView {
@@ -106,7 +104,6 @@ impl FaultedView {
             failed: FeatureSet::EMPTY,
             frozen: vec![0.0; n],
             seen: vec![0.0; n],
-            raw: vec![0.0; n],
         }
     }
 
@@ -125,49 +122,57 @@ impl FaultedView {
         if let Some(seed) = seed {
             self.noise = NoiseStream::new(seed);
         }
-        self.failed = FeatureSet::EMPTY;
-        self.read(raw);
+        for (s, x) in self.seen.iter_mut().zip(raw) {
+            *s = x;
+        }
         // Before the first reading there is nothing to freeze at: a feature failed from step 0
         // reads its first value.
-        self.seen.copy_from_slice(&self.raw);
-        self.apply(0)
+        let now = self.schedule.failed_at(0);
+        let features = self.seen.len();
+        for k in now.iter().take_while(|&k| k < features) {
+            self.frozen[k] = self.seen[k];
+            self.seen[k] = self.failed_reading(k);
+        }
+        self.failed = now;
+        &self.seen
     }
 
     /// The view of `raw`, the observation after `step` steps of the episode.
     pub fn observe(&mut self, step: u32, raw: impl IntoIterator<Item = f64>) -> &[f64] {
-        self.read(raw);
-        self.apply(step)
-    }
-
-    fn read(&mut self, raw: impl IntoIterator<Item = f64>) {
-        for (r, x) in self.raw.iter_mut().zip(raw) {
-            *r = x;
-        }
-    }
-
-    fn apply(&mut self, step: u32) -> &[f64] {
         let now = self.schedule.failed_at(step);
-        let newly = FeatureSet(now.0 & !self.failed.0);
-        for k in 0..self.seen.len() {
-            if newly.contains(k) {
-                // The stuck value is the last one read before the failure.
-                self.frozen[k] = self.seen[k];
+        if now.is_empty() {
+            // No fault (every training episode): the observation as it is.
+            for (s, x) in self.seen.iter_mut().zip(raw) {
+                *s = x;
             }
-            self.seen[k] = if now.contains(k) {
-                match self.mode {
-                    FaultMode::Zero => 0.0,
-                    FaultMode::Freeze => self.frozen[k],
-                    FaultMode::Noise => {
-                        let (low, high) = self.ranges[k];
-                        self.noise.reading(low, high)
-                    }
+        } else {
+            let newly = FeatureSet(now.0 & !self.failed.0);
+            for (k, x) in raw.into_iter().enumerate().take(self.seen.len()) {
+                if newly.contains(k) {
+                    // The stuck value is the last one read before the failure.
+                    self.frozen[k] = self.seen[k];
                 }
-            } else {
-                self.raw[k]
-            };
+                self.seen[k] = if now.contains(k) {
+                    self.failed_reading(k)
+                } else {
+                    x
+                };
+            }
         }
         self.failed = now;
         &self.seen
+    }
+
+    /// What failed feature `k` reads now.
+    fn failed_reading(&mut self, k: usize) -> f64 {
+        match self.mode {
+            FaultMode::Zero => 0.0,
+            FaultMode::Freeze => self.frozen[k],
+            FaultMode::Noise => {
+                let (low, high) = self.ranges[k];
+                self.noise.reading(low, high)
+            }
+        }
     }
 
     /// The view as it stands.
