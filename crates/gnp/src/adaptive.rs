@@ -69,8 +69,8 @@ impl Default for AdaptiveConfig {
 impl AdaptiveConfig {
     /// Checks the values of an adaptive program's configuration; `subnodes` is how many
     /// subnodes each of its nodes carries.
-    pub fn validate(&self, subnodes: u32) -> Result<(), crate::ConfigError> {
-        use crate::ConfigError as E;
+    pub fn validate(&self, subnodes: u32) -> Result<(), crate::error::ConfigError> {
+        use crate::error::ConfigError as E;
         if self.base_subnodes == 0 || self.base_subnodes >= subnodes {
             return Err(E::new(
                 "adaptive.base_subnodes",

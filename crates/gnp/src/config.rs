@@ -5,28 +5,8 @@
 //! [`GnpConfig::validate`] accepted it; its errors name the key and the value.
 
 use crate::Subnodes;
+pub use crate::error::ConfigError;
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
-
-/// A configuration value out of its allowed range. The message names the key and the value.
-#[derive(Debug, Error, Clone, PartialEq)]
-#[error("{key} = {value}: {expected}")]
-pub struct ConfigError {
-    /// Dotted key, e.g. `learning.alpha`.
-    pub key: String,
-    pub value: String,
-    pub expected: String,
-}
-
-impl ConfigError {
-    pub fn new(key: &str, value: impl ToString, expected: impl Into<String>) -> Self {
-        ConfigError {
-            key: key.to_string(),
-            value: value.to_string(),
-            expected: expected.into(),
-        }
-    }
-}
 
 /// The whole algorithm's configuration.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]

@@ -43,6 +43,7 @@
 
 pub mod adaptive;
 pub mod config;
+mod error;
 pub mod evolution;
 mod exec;
 mod program;

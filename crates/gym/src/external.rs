@@ -17,18 +17,22 @@
 //! and the order in which their steps arrive (each individual's episodes run in order on one
 //! slot; tests/gym/external.rs checks it against the native run).
 
+use crate::config::GymConfig;
 use crate::error::Error;
 use crate::policy::{Observed, PolicyAction};
 use crate::space::{
     Actions, Feature, Layout, MAX_ACTION_DIMENSIONS, MAX_DISCRETE_VALUES, MAX_GRID,
     MAX_OBSERVATION_FEATURES, RangeSource,
 };
-use crate::train::GenerationRow;
+use crate::train::{
+    GenerationRow, GymSummary, generations_csv, json, read_checkpoint, write, write_checkpoint,
+};
 use gnp::evolution::{
     FitnessStats, breeding_rng, evaluation_seed, initial_population, next_generation, task_seed,
 };
 use gnp::seed::{GnpRng, derive};
 use gnp::{EpisodeEnd, ExecParams, GnpConfig, Library, Program, Stepper, Task};
+use std::path::Path;
 
 /// The sizes a space declares, all that [`check_declared`] needs: the caller reads them from
 /// the space (a shape, `n`, `nvec`'s length and extremes) without making anything of that size.
@@ -669,4 +673,83 @@ impl Evolution {
     pub fn history(&self) -> &[GenerationRow] {
         &self.history
     }
+}
+
+/// Writes an external run's files into `out` after a generation: `config.toml`, `layout.json`,
+/// `generations.csv`, `best.json` and, every `run.checkpoint_every` generations or when
+/// `finished`, `checkpoint.json` (then also `summary.json` when finished).
+pub fn save_external(
+    out: &Path,
+    config: &GymConfig,
+    evolution: &Evolution,
+    finished: bool,
+) -> Result<(), Error> {
+    gnprl_io::create_dir(out)?;
+    let config_toml = config.to_toml();
+    let config_path = out.join("config.toml");
+    if config_path.is_file() && gnprl_io::read_text(&config_path)? != config_toml {
+        return Err(Error::OtherRun {
+            dir: out.to_path_buf(),
+        });
+    }
+    write(config_path, &config_toml)?;
+    write(out.join("layout.json"), &json(evolution.layout()))?;
+    let history = evolution.history();
+    write(
+        out.join("generations.csv"),
+        &generations_csv(history, false),
+    )?;
+    let best = evolution.best();
+    if let Some(best) = best {
+        write(out.join("best.json"), &best.to_json_string())?;
+    }
+    if finished
+        || evolution
+            .generation()
+            .is_multiple_of(config.run.checkpoint_every)
+    {
+        write_checkpoint(
+            out,
+            &config_toml,
+            evolution.generation(),
+            history,
+            evolution.steps(),
+            best.map(|b| (b, &[][..])),
+            evolution.population(),
+            None,
+        )?;
+    }
+    if finished {
+        let summary = GymSummary::of(config, history, evolution.steps(), None);
+        write(out.join("summary.json"), &json(&summary))?;
+    }
+    Ok(())
+}
+
+/// An external run continued from the checkpoint in `out`, if there is one for `config`.
+pub fn resume_external(
+    out: &Path,
+    config: &GymConfig,
+    layout: Layout,
+    slots: usize,
+) -> Result<Option<Evolution>, Error> {
+    gnprl_io::remove_stale_temps(out)?;
+    let path = out.join("checkpoint.json");
+    if !path.is_file() {
+        return Ok(None);
+    }
+    layout.validate()?;
+    let restored = read_checkpoint(out, &config.to_toml(), &layout.library())?;
+    Evolution::resume(
+        config.gnp.clone(),
+        config.seed,
+        layout,
+        slots,
+        restored.generation,
+        restored.population,
+        restored.history,
+        restored.last_best,
+        restored.steps,
+    )
+    .map(Some)
 }

@@ -69,6 +69,7 @@ pub use diagnose::{
 pub use error::Error;
 pub use external::{
     ActionSpace, Declared, Evolution, ObservationSpace, SlotStatus, check_declared,
+    resume_external, save_external,
 };
 pub use faults::{
     FaultMode, FaultedView, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, NoiseStream,
@@ -89,7 +90,7 @@ pub use task::GymTask;
 pub use train::{
     GenerationRow, GymSummary, PREDICTED_TEST_EPISODES, Progress, RUN_FALSE_PASS, TrainOptions,
     Trained, config_beside, confirmation_level, held_out_records, layout_beside, load_program,
-    lower_bound, resume_external, save_external, task_of, train, write_graph,
+    lower_bound, task_of, train, write_graph,
 };
 
 /// The environments a run can name, with the return at which Gymnasium counts each solved

@@ -194,20 +194,24 @@ struct Checkpoint {
 }
 
 /// A checkpoint's contents with its programs loaded.
-struct Restored {
-    generation: u32,
-    history: Vec<GenerationRow>,
-    steps: u64,
-    last_best: Option<Program>,
+pub(crate) struct Restored {
+    pub(crate) generation: u32,
+    pub(crate) history: Vec<GenerationRow>,
+    pub(crate) steps: u64,
+    pub(crate) last_best: Option<Program>,
     /// The last best's held-out records (kept in its document).
     last_records: Vec<ValidationDocument>,
-    population: Vec<Program>,
+    pub(crate) population: Vec<Program>,
     champion: Option<ProgramDocument>,
 }
 
 /// Reads `out/checkpoint.json` of the run whose configuration is `config_toml` (another run's
 /// is [`Error::OtherRun`]), its programs checked against `library`.
-fn read_checkpoint(out: &Path, config_toml: &str, library: &Library) -> Result<Restored, Error> {
+pub(crate) fn read_checkpoint(
+    out: &Path,
+    config_toml: &str,
+    library: &Library,
+) -> Result<Restored, Error> {
     let path = out.join("checkpoint.json");
     let text = gnprl_io::read_text(&path)?;
     let bad = |message: String| Error::Checkpoint {
@@ -255,7 +259,7 @@ fn read_checkpoint(out: &Path, config_toml: &str, library: &Library) -> Result<R
 /// Writes `out/checkpoint.json`: the run of `config_toml` at `generation` (the next to
 /// evaluate), with its history, steps, last best program, population and champion.
 #[allow(clippy::too_many_arguments)]
-fn write_checkpoint(
+pub(crate) fn write_checkpoint(
     out: &Path,
     config_toml: &str,
     generation: u32,
@@ -330,7 +334,7 @@ pub fn task_of(config: &GymConfig) -> Result<GymTask, Error> {
 
 /// `generations.csv`; the `confirmation` column only when the run confirms, so that the files
 /// of runs without it keep their bytes.
-fn generations_csv(history: &[GenerationRow], confirms: bool) -> String {
+pub(crate) fn generations_csv(history: &[GenerationRow], confirms: bool) -> String {
     let mut out = String::from("generation,best,mean,median,worst,validation");
     out.push_str(if confirms {
         ",confirmation,confirmation_lower\n"
@@ -389,12 +393,12 @@ fn held_out(
     })
 }
 
-fn write(path: PathBuf, text: &str) -> Result<(), Error> {
+pub(crate) fn write(path: PathBuf, text: &str) -> Result<(), Error> {
     gnprl_io::write_atomic(&path, text.as_bytes())?;
     Ok(())
 }
 
-fn json<T: Serialize>(value: &T) -> String {
+pub(crate) fn json<T: Serialize>(value: &T) -> String {
     let mut text = serde_json::to_string_pretty(value).expect("serialises");
     text.push('\n');
     text
@@ -674,83 +678,4 @@ pub fn layout_beside(program: &Path, config: &GymConfig) -> Result<Layout, Error
     })?;
     layout.validate()?;
     Ok(layout)
-}
-
-/// Writes an external run's files into `out` after a generation: `config.toml`, `layout.json`,
-/// `generations.csv`, `best.json` and, every `run.checkpoint_every` generations or when
-/// `finished`, `checkpoint.json` (then also `summary.json` when finished).
-pub fn save_external(
-    out: &Path,
-    config: &GymConfig,
-    evolution: &crate::Evolution,
-    finished: bool,
-) -> Result<(), Error> {
-    gnprl_io::create_dir(out)?;
-    let config_toml = config.to_toml();
-    let config_path = out.join("config.toml");
-    if config_path.is_file() && gnprl_io::read_text(&config_path)? != config_toml {
-        return Err(Error::OtherRun {
-            dir: out.to_path_buf(),
-        });
-    }
-    write(config_path, &config_toml)?;
-    write(out.join("layout.json"), &json(evolution.layout()))?;
-    let history = evolution.history();
-    write(
-        out.join("generations.csv"),
-        &generations_csv(history, false),
-    )?;
-    let best = evolution.best();
-    if let Some(best) = best {
-        write(out.join("best.json"), &best.to_json_string())?;
-    }
-    if finished
-        || evolution
-            .generation()
-            .is_multiple_of(config.run.checkpoint_every)
-    {
-        write_checkpoint(
-            out,
-            &config_toml,
-            evolution.generation(),
-            history,
-            evolution.steps(),
-            best.map(|b| (b, &[][..])),
-            evolution.population(),
-            None,
-        )?;
-    }
-    if finished {
-        let summary = GymSummary::of(config, history, evolution.steps(), None);
-        write(out.join("summary.json"), &json(&summary))?;
-    }
-    Ok(())
-}
-
-/// An external run continued from the checkpoint in `out`, if there is one for `config`.
-pub fn resume_external(
-    out: &Path,
-    config: &GymConfig,
-    layout: Layout,
-    slots: usize,
-) -> Result<Option<crate::Evolution>, Error> {
-    gnprl_io::remove_stale_temps(out)?;
-    let path = out.join("checkpoint.json");
-    if !path.is_file() {
-        return Ok(None);
-    }
-    layout.validate()?;
-    let restored = read_checkpoint(out, &config.to_toml(), &layout.library())?;
-    crate::Evolution::resume(
-        config.gnp.clone(),
-        config.seed,
-        layout,
-        slots,
-        restored.generation,
-        restored.population,
-        restored.history,
-        restored.last_best,
-        restored.steps,
-    )
-    .map(Some)
 }

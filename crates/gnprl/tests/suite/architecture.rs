@@ -1,11 +1,14 @@
 //! ARCHITECTURE.md and the source kept in step, by reading both: every path the document names
-//! exists; its crate graph is the workspace manifests' dependency graph, arrow for arrow; and no
-//! two source files of a crate import each other.
+//! exists, and every source file is named in its crate's section; its crate graph is the
+//! workspace manifests' dependency graph, arrow for arrow; and no two source files of a crate
+//! import each other.
 //!
 //! "Imports" is read from the text: `use` trees and `crate::`/`super::`/`self::` paths, each
-//! resolved to the deepest module file it names. A module file's references to its own
-//! submodules are not counted: it declares them, and re-exporting them is its job. So a cycle is
-//! two files, neither inside the other, each of which reaches into the other.
+//! resolved to the deepest module file it names, and a name a module re-exports (`pub use`,
+//! the crate root's above all) to the file that defines it, so that a cycle cannot hide behind
+//! `crate::Name`. A module file's references to its own submodules are not counted: it declares
+//! them, and re-exporting them is its job. So a cycle is two files, neither inside the other,
+//! each of which reaches into the other.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -72,41 +75,43 @@ fn code_of(text: &str) -> String {
     out
 }
 
+/// A `use` tree expanded into its paths: `super::{a::X, b}` is `super::a::X` and `super::b`.
+fn expand(tree: &str, prefix: &str, out: &mut Vec<String>) {
+    let tree = tree.trim();
+    if let Some(open) = tree.find('{') {
+        let head = tree[..open].trim().trim_end_matches("::");
+        let body = &tree[open + 1..tree.rfind('}').unwrap_or(tree.len())];
+        let base = join(prefix, head);
+        let mut depth = 0;
+        let mut start = 0;
+        for (i, c) in body.char_indices() {
+            match c {
+                '{' => depth += 1,
+                '}' => depth -= 1,
+                ',' if depth == 0 => {
+                    expand(&body[start..i], &base, out);
+                    start = i + 1;
+                }
+                _ => {}
+            }
+        }
+        expand(&body[start..], &base, out);
+    } else if !tree.is_empty() {
+        let item = tree.split(" as ").next().unwrap().trim();
+        out.push(join(prefix, item));
+    }
+}
+fn join(prefix: &str, rest: &str) -> String {
+    match (prefix.is_empty(), rest.is_empty()) {
+        (true, _) => rest.to_string(),
+        (_, true) => prefix.to_string(),
+        _ => format!("{prefix}::{rest}"),
+    }
+}
+
 /// Every path a piece of code names from `crate`, `super` or `self`: `use` trees expanded
 /// (`use super::{a::X, b}` names `super::a::X` and `super::b`) and paths in expressions.
 fn paths(code: &str) -> Vec<Vec<String>> {
-    fn expand(tree: &str, prefix: &str, out: &mut Vec<String>) {
-        let tree = tree.trim();
-        if let Some(open) = tree.find('{') {
-            let head = tree[..open].trim().trim_end_matches("::");
-            let body = &tree[open + 1..tree.rfind('}').unwrap_or(tree.len())];
-            let base = join(prefix, head);
-            let mut depth = 0;
-            let mut start = 0;
-            for (i, c) in body.char_indices() {
-                match c {
-                    '{' => depth += 1,
-                    '}' => depth -= 1,
-                    ',' if depth == 0 => {
-                        expand(&body[start..i], &base, out);
-                        start = i + 1;
-                    }
-                    _ => {}
-                }
-            }
-            expand(&body[start..], &base, out);
-        } else if !tree.is_empty() {
-            let item = tree.split(" as ").next().unwrap().trim();
-            out.push(join(prefix, item));
-        }
-    }
-    fn join(prefix: &str, rest: &str) -> String {
-        match (prefix.is_empty(), rest.is_empty()) {
-            (true, _) => rest.to_string(),
-            (_, true) => prefix.to_string(),
-            _ => format!("{prefix}::{rest}"),
-        }
-    }
     let mut found = Vec::new();
     // The `use` trees, expanded; the rest of the code is scanned for paths in expressions.
     let mut text = String::new();
@@ -148,11 +153,46 @@ fn paths(code: &str) -> Vec<Vec<String>> {
         .collect()
 }
 
-/// The module file `path` (named from module `here`) reaches: its deepest module.
+/// What each module re-exports (`pub use sub::Name;`, `pub use crate::a::{B, C};`): (module,
+/// name) to the module file the name comes from, so that `crate::Name` reaches the file that
+/// defines it, not the root that passes it on.
+type Reexports = BTreeMap<(Vec<String>, String), Vec<String>>;
+
+fn reexports(modules: &BTreeMap<Vec<String>, PathBuf>) -> Reexports {
+    let mut out = Reexports::new();
+    for (module, file) in modules {
+        let code = code_of(&std::fs::read_to_string(file).unwrap());
+        let mut rest = code.as_str();
+        while let Some(i) = rest.find("pub use ") {
+            let after = &rest[i + 8..];
+            let Some(end) = after.find(';') else { break };
+            let mut trees = Vec::new();
+            expand(&after[..end], "", &mut trees);
+            for tree in trees {
+                let mut segments: Vec<String> = tree.split("::").map(str::to_string).collect();
+                if !matches!(segments[0].as_str(), "crate" | "self" | "super") {
+                    segments.insert(0, "self".into());
+                }
+                let name = segments.last().unwrap().clone();
+                if let Some(target) = resolve(&segments, module, modules, &Reexports::new())
+                    && &target != module
+                {
+                    out.insert((module.clone(), name), target);
+                }
+            }
+            rest = &after[end..];
+        }
+    }
+    out
+}
+
+/// The module file `path` (named from module `here`) reaches: its deepest module, or for a
+/// name a module re-exports, the file it comes from.
 fn resolve(
     path: &[String],
     here: &[String],
     modules: &BTreeMap<Vec<String>, PathBuf>,
+    reexports: &Reexports,
 ) -> Option<Vec<String>> {
     let mut at: Vec<String> = here.to_vec();
     let mut segments = path.iter().peekable();
@@ -168,13 +208,23 @@ fn resolve(
         }
         _ => return None,
     }
-    for segment in segments {
+    let mut rest = segments.peekable();
+    while let Some(segment) = rest.peek() {
         let mut next = at.clone();
-        next.push(segment.clone());
-        if modules.contains_key(&next) {
-            at = next;
-        } else {
+        next.push((*segment).clone());
+        if !modules.contains_key(&next) {
             break;
+        }
+        at = next;
+        rest.next();
+    }
+    if let Some(name) = rest.next() {
+        // A chain of re-exports ends where the name is defined.
+        for _ in 0..8 {
+            match reexports.get(&(at.clone(), name.clone())) {
+                Some(target) => at = target.clone(),
+                None => break,
+            }
         }
     }
     Some(at)
@@ -197,11 +247,12 @@ fn no_two_source_files_import_each_other() {
     let mut cycles = Vec::new();
     for src in source_roots() {
         let modules = modules(&src);
+        let reexports = reexports(&modules);
         let mut edges: BTreeSet<(Vec<String>, Vec<String>)> = BTreeSet::new();
         for (module, file) in &modules {
             let code = code_of(&std::fs::read_to_string(file).unwrap());
             for path in paths(&code) {
-                let Some(target) = resolve(&path, module, &modules) else {
+                let Some(target) = resolve(&path, module, &modules, &reexports) else {
                     continue;
                 };
                 // A module's own submodules are its declaration, not an import.
@@ -250,15 +301,28 @@ fn the_import_reader_finds_what_it_should() {
             .map(|m| (m, PathBuf::new()))
             .collect();
     let here = vec!["a".to_string(), "b".to_string()];
+    let none = Reexports::new();
     assert_eq!(
-        resolve(&["super".into(), "Thing".into()], &here, &modules),
+        resolve(&["super".into(), "Thing".into()], &here, &modules, &none),
         Some(vec!["a".to_string()])
     );
     assert_eq!(
         resolve(
             &["crate".into(), "a".into(), "b".into(), "f".into()],
             &[],
-            &modules
+            &modules,
+            &none
+        ),
+        Some(here.clone())
+    );
+    // A root re-export (`pub use a::b::Thing;` in lib.rs) leads `crate::Thing` to a/b.rs.
+    let reexported: Reexports = [((vec![], "Thing".to_string()), here.clone())].into();
+    assert_eq!(
+        resolve(
+            &["crate".into(), "Thing".into()],
+            &["a".into()],
+            &modules,
+            &reexported
         ),
         Some(here.clone())
     );
