@@ -45,10 +45,22 @@ def watch_parent(parent: int) -> None:
             time.sleep(POLL_SECONDS)
         with _writing:
             for path in list(_temporary):
-                shutil.rmtree(path, ignore_errors=True)
+                _remove(path)
             os._exit(ORPHANED)
 
     threading.Thread(target=watch, name="gnprl-watch-parent", daemon=True).start()
+
+
+def _remove(path: str) -> None:
+    """Removes a directory that another thread of this process (a run in Rust, the GIL released)
+    may still be writing into: a file it creates after the listing makes one pass fail, so
+    passes are repeated until the directory is gone (its writes then fail: the process is
+    ending)."""
+    for _ in range(50):
+        shutil.rmtree(path, ignore_errors=True)
+        if not os.path.exists(path):
+            return
+        time.sleep(0.01)
 
 
 @contextlib.contextmanager
@@ -66,10 +78,14 @@ def remove_if_orphaned(path: str) -> None:
 
 @contextlib.contextmanager
 def temporary_directory(prefix: str) -> Iterator[str]:
-    """``tempfile.TemporaryDirectory``, also removed if the watch ends the process."""
-    with tempfile.TemporaryDirectory(prefix=prefix) as path:
+    """A temporary directory, removed on leaving, and also if the watch ends the process (made
+    and registered under the watch's lock, so that no directory escapes it)."""
+    with _writing:
+        path = tempfile.mkdtemp(prefix=prefix)
         _temporary.add(path)
-        try:
-            yield path
-        finally:
+    try:
+        yield path
+    finally:
+        with _writing:
             _temporary.discard(path)
+            shutil.rmtree(path, ignore_errors=True)
