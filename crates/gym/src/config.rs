@@ -151,6 +151,17 @@ impl GymConfig {
         let max_steps = gnprl_envs::make(env)
             .map_err(Error::from)?
             .max_episode_steps();
+        Ok(GymConfig::defaults(
+            env,
+            subnodes,
+            max_steps,
+            crate::solved_return(env),
+        ))
+    }
+
+    /// The defaults for any environment, from the two constants of it they depend on: its
+    /// episode limit and the return it counts as solved (the stop target).
+    fn defaults(env: &str, subnodes: Subnodes, max_steps: u32, solved: Option<f64>) -> GymConfig {
         let mut gnp = GnpConfig::default();
         gnp.program.subnodes = subnodes;
         gnp.episode.steps = max_steps;
@@ -167,7 +178,7 @@ impl GymConfig {
             seed: 1,
             task: TaskOptions::default(),
             run: RunOptions {
-                stop_at: crate::solved_return(env),
+                stop_at: solved,
                 champion: Champion::Validated,
                 confirmation_episodes: 500,
                 ..RunOptions::default()
@@ -176,7 +187,7 @@ impl GymConfig {
             external: false,
         };
         config.set_population(300);
-        Ok(config)
+        config
     }
 
     /// The defaults of [`GymConfig::new`] for an environment outside this crate named `env`,
@@ -187,11 +198,8 @@ impl GymConfig {
         max_steps: u32,
         solved: Option<f64>,
     ) -> GymConfig {
-        let mut config = GymConfig::new("CartPole-v1", subnodes).expect("CartPole-v1 is native");
-        config.env = env.to_string();
+        let mut config = GymConfig::defaults(env, subnodes, max_steps, solved);
         config.external = true;
-        config.gnp.episode.steps = max_steps;
-        config.run.stop_at = solved;
         // The Python-stepped evolution neither re-scores, confirms nor keeps a validated
         // champion yet (crate::external).
         config.gnp.episode.rescore_top = 0;
