@@ -57,62 +57,21 @@ pub enum Declared {
 /// [`Error::Parse`].
 pub fn check_declared(env: &str, action: bool, declared: Declared) -> Result<(), Error> {
     let role = if action { "action" } else { "observation" };
-    let too_large = |space: String, size: String, limit: u64, why: &'static str| {
-        Err(Error::SpaceTooLarge {
-            env: env.to_string(),
-            role,
-            space,
-            size,
-            limit,
-            why,
-        })
-    };
-    let empty = |space: String| {
-        Err(Error::Parse {
-            origin: format!("env {env}"),
-            message: format!("the {role} space {space} is empty"),
-        })
-    };
-    let per_dimension = if action {
-        (
-            MAX_ACTION_DIMENSIONS,
-            "each action dimension is a processing function",
-        )
-    } else {
-        (
-            MAX_OBSERVATION_FEATURES,
-            "each feature is a judgment function",
-        )
-    };
-    match declared {
-        Declared::Box { dimensions } => {
-            let space = format!("Box of {dimensions} values");
-            if dimensions == 0 {
-                return empty(space);
-            }
-            if dimensions > per_dimension.0 {
-                return too_large(
-                    space,
-                    format!("has {dimensions} dimensions"),
-                    per_dimension.0,
-                    per_dimension.1,
-                );
-            }
-        }
-        Declared::Discrete { n } => {
-            let space = format!("Discrete({n})");
-            if n == 0 {
-                return empty(space);
-            }
-            if n > MAX_DISCRETE_VALUES {
-                return too_large(
-                    space,
-                    format!("has {n} values"),
-                    MAX_DISCRETE_VALUES,
-                    "a value is a node's parameter, an i32",
-                );
-            }
-        }
+    // Each kind of space as (its name, its dimensions, whether it is empty, its largest
+    // discrete value and how to say it); the checks below are the same for every kind.
+    let (space, dimensions, empty, largest) = match declared {
+        Declared::Box { dimensions } => (
+            format!("Box of {dimensions} values"),
+            dimensions,
+            dimensions == 0,
+            None,
+        ),
+        Declared::Discrete { n } => (
+            format!("Discrete({n})"),
+            1,
+            n == 0,
+            Some((n, format!("has {n} values"))),
+        ),
         Declared::MultiDiscrete {
             dimensions,
             smallest,
@@ -127,26 +86,58 @@ pub fn check_declared(env: &str, action: bool, declared: Declared) -> Result<(),
                     ),
                 });
             }
-            if dimensions == 0 || smallest == 0 {
-                return empty(space);
-            }
-            if dimensions > per_dimension.0 {
-                return too_large(
-                    space,
-                    format!("has {dimensions} dimensions"),
-                    per_dimension.0,
-                    per_dimension.1,
-                );
-            }
-            if largest > MAX_DISCRETE_VALUES {
-                return too_large(
-                    space,
-                    format!("has an entry of {largest} values"),
-                    MAX_DISCRETE_VALUES,
-                    "a value is a node's parameter, an i32",
-                );
-            }
+            (
+                space,
+                dimensions,
+                dimensions == 0 || smallest == 0,
+                Some((largest, format!("has an entry of {largest} values"))),
+            )
         }
+    };
+    if empty {
+        return Err(Error::Parse {
+            origin: format!("env {env}"),
+            message: format!("the {role} space {space} is empty"),
+        });
+    }
+    let too_large = |space: String, size: String, limit: u64, why: &'static str| {
+        Err(Error::SpaceTooLarge {
+            env: env.to_string(),
+            role,
+            space,
+            size,
+            limit,
+            why,
+        })
+    };
+    let (most_dimensions, why) = if action {
+        (
+            MAX_ACTION_DIMENSIONS,
+            "each action dimension is a processing function",
+        )
+    } else {
+        (
+            MAX_OBSERVATION_FEATURES,
+            "each feature is a judgment function",
+        )
+    };
+    if dimensions > most_dimensions {
+        return too_large(
+            space,
+            format!("has {dimensions} dimensions"),
+            most_dimensions,
+            why,
+        );
+    }
+    if let Some((value, size)) = largest
+        && value > MAX_DISCRETE_VALUES
+    {
+        return too_large(
+            space,
+            size,
+            MAX_DISCRETE_VALUES,
+            "a value is a node's parameter, an i32",
+        );
     }
     Ok(())
 }
