@@ -201,10 +201,10 @@ fn subnodes_used(task: &Script, window: usize) -> Vec<Vec<usize>> {
     out
 }
 
-#[test]
-fn the_executor_opens_the_alternatives_in_trouble_and_retires_them_after() {
-    // P1 (4 subnodes, functions 0..3) <-> P2; one step = P1 then P2. Rewards: 1 for 400 steps,
-    // 0 for 200 (trouble), 1 again for 600 (recovery).
+/// P1 (4 subnodes, functions 0..3) <-> P2; one step = P1 then P2. Rewards: 1 for 400 steps, 0
+/// for 200 (trouble), 1 again for 600 (recovery). The task, the program and an adaptive
+/// episode's parameters (ε 0.1, raised to 0.5 in trouble, 1,200 steps).
+fn trouble_then_recovery() -> (Script, Program, ExecParams) {
     let mut task = Script::new(1, 4, 2);
     task.rewards = repeat(1.0, 400)
         .chain(repeat(0.0, 200))
@@ -228,7 +228,12 @@ fn the_executor_opens_the_alternatives_in_trouble_and_retires_them_after() {
     };
     gnp.learning.epsilon = 0.1;
     gnp.episode.steps = 1200;
-    let params = ExecParams::from_config(&gnp);
+    (task, p, ExecParams::from_config(&gnp))
+}
+
+#[test]
+fn the_executor_opens_the_alternatives_in_trouble_and_retires_them_after() {
+    let (mut task, mut p, params) = trouble_then_recovery();
     run_episode(&mut p, &mut task, &params, &mut seed::rng(3), &mut ());
     let used = subnodes_used(&task, 100);
     // Steps 1-400: only the two selectable subnodes.
@@ -254,30 +259,10 @@ fn the_executor_opens_the_alternatives_in_trouble_and_retires_them_after() {
 
 #[test]
 fn an_adaptive_episode_stepped_from_outside_is_the_episode_run_episode_runs() {
-    // The program and rewards of the test above (trouble, then recovery), run by `run_episode`
+    // The program and rewards of `trouble_then_recovery` (trouble, then recovery), run by `run_episode`
     // and stepped from outside by a `Stepper`: the same calls to the task, the same Q values
     // bit for bit, the same draws from the stream.
-    let mut task = Script::new(1, 4, 2);
-    task.rewards = repeat(1.0, 400)
-        .chain(repeat(0.0, 200))
-        .chain(repeat(1.0, 600))
-        .collect();
-    let shape = ProgramConfig {
-        judgment_nodes: 0,
-        processing_nodes: 2,
-        subnodes: Subnodes::Fixed(4),
-    };
-    let mut p = Program::blank(&shape, &task.library);
-    for s in 0..4 {
-        p.set_subnode(NodeId(1), s, s, 0, &[NodeId(2)]);
-        p.set_subnode(NodeId(2), s, 0, 0, &[NodeId(1)]);
-    }
-    p.set_start_next(NodeId(1));
-    let mut gnp = adaptive_gnp();
-    gnp.adaptive.epsilon_boost = 0.5;
-    gnp.learning.epsilon = 0.1;
-    gnp.episode.steps = 1200;
-    let params = ExecParams::from_config(&gnp);
+    let (task, p, params) = trouble_then_recovery();
     for seed in 0..4 {
         let (mut a, mut b) = (p.clone(), p.clone());
         let (mut task_a, mut task_b) = (task.clone(), task.clone());
