@@ -402,8 +402,10 @@ def test_evolve_on_a_user_s_own_environment(tmp_path):
     assert resumed.to_json() == straight.to_json()
 
 
-def test_an_environment_that_fails_is_an_error_naming_it_and_the_checkpoint_stays(tmp_path):
-    run = tmp_path / "run"
+def _stopped_after_two_generations(make_env, run):
+    """A four-generation run of ``make_env`` in ``run`` stopped (KeyboardInterrupt from its
+    progress callback) after its second generation, a checkpoint each generation; the run's
+    arguments, for resuming it."""
     args = dict(population=10, generations=4, episodes=1, seed=1, stop_at=None, checkpoint_dir=run,
                 config={"run": {"checkpoint_every": 1}})
 
@@ -412,7 +414,13 @@ def test_an_environment_that_fails_is_an_error_naming_it_and_the_checkpoint_stay
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        gnprl.evolve(Reach, 2, progress=stop_after_two, **args)
+        gnprl.evolve(make_env, 2, progress=stop_after_two, **args)
+    return args
+
+
+def test_an_environment_that_fails_is_an_error_naming_it_and_the_checkpoint_stays(tmp_path):
+    run = tmp_path / "run"
+    args = _stopped_after_two_generations(Reach, run)
     assert json.loads((run / "checkpoint.json").read_text())["generation"] == 2
     before = {p.name: p.read_bytes() for p in run.iterdir()}
     with pytest.raises(RuntimeError, match=r"env Reach: step\(array\(\[-?[0-9.]+\], dtype=float32\)\) raised after 3 steps of the episode with seed \d+ \(slot \d+\): OSError: the robot's cable came loose"):
@@ -655,15 +663,7 @@ class _Shifted(gym.ActionWrapper):
 ])
 def test_a_misbehaving_environment_is_named_and_the_run_resumes_from_its_checkpoint(tmp_path, mode, error, message):
     run = tmp_path / "run"
-    args = dict(population=10, generations=4, episodes=1, seed=1, stop_at=None, checkpoint_dir=run,
-                config={"run": {"checkpoint_every": 1}})
-
-    def stop_after_two(p):
-        if p["generation"] == 1:
-            raise KeyboardInterrupt
-
-    with pytest.raises(KeyboardInterrupt):
-        gnprl.evolve(_Misbehaving, 2, progress=stop_after_two, **args)
+    args = _stopped_after_two_generations(_Misbehaving, run)
     before = {p.name: p.read_bytes() for p in run.iterdir()}
     bad = (lambda: _Shifted(_Misbehaving())) if mode == "wrapper" else (lambda: _Misbehaving(mode))
     with pytest.raises(error) as e:
