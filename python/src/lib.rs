@@ -69,15 +69,15 @@ fn _gnprl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gym::gym_train, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_rollout, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_play, m)?)?;
-    m.add_class::<gym::GymEvolution>()?;
-    m.add_class::<gym::GymNativeEnv>()?;
+    m.add_class::<gym::external::GymEvolution>()?;
+    m.add_class::<gym::native_env::GymNativeEnv>()?;
     m.add_function(wrap_pyfunction!(stats::mann_whitney_greater, m)?)?;
     m.add_function(wrap_pyfunction!(stats::holm, m)?)?;
     m.add_function(wrap_pyfunction!(stats::a12, m)?)?;
     m.add_function(wrap_pyfunction!(stats::a12_interval, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_native_layout, m)?)?;
-    m.add_function(wrap_pyfunction!(gym::gym_external_layout, m)?)?;
-    m.add_function(wrap_pyfunction!(gym::gym_check_space, m)?)?;
-    m.add_function(wrap_pyfunction!(gym::gym_external_config, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::external::gym_external_layout, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::external::gym_check_space, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::external::gym_external_config, m)?)?;
     Ok(())
 }

@@ -49,6 +49,16 @@ def test_native_environments_equal_gymnasium_s_over_many_seeds_and_random_action
     assert steps_compared >= 43
 
 
+def test_the_registry_s_solved_returns_are_gymnasium_s():
+    # gnprl_envs::SPECS: each native id's solved return as gymnasium.spec(id) registers it (its
+    # episode limit is the native environment's truncation, which the test above compares with
+    # Gymnasium's step by step).
+    assert sorted(gnprl.GYM_ENVIRONMENTS) == sorted(
+        i for i in gym.registry if i in gnprl.GYM_ENVIRONMENTS)
+    for env_id, solved in gnprl.GYM_ENVIRONMENTS.items():
+        assert solved == gym.spec(env_id).reward_threshold, env_id
+
+
 #: The paper's selection (no re-scoring, the last generation's best, no confirmation): what the
 #: Python-stepped evolution does, so that a native run compares with it.
 PAPER_SELECTION = {

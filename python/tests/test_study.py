@@ -117,22 +117,26 @@ def test_tiny_study_is_complete_and_regenerable(tmp_path):
     from gnprl.study import tuned_settings
     from gnprl.study.tune import log_path, read_log
 
-    for env in plan.envs:
-        for m in METHODS:
-            rows = read_log(str(first), env.env, m.key)
-            assert rows is not None and len(rows) == plan.tune_trials, (env.env, m.key)
-            # Tuning seeds and scoring seeds are never the study's.
-            assert all(int(r["seed"]) > plan.runs for r in rows)
-            assert os.path.exists(log_path(str(first), env.env, m.key))
-    tuned = tuned_settings(str(first))
-    assert tuned, "no (environment, method) found settings that fit the tiny budget"
+    # Each budget track is tuned at its own budget, in a log of its own.
+    for track in TRACKS:
+        for env in plan.envs:
+            for m in METHODS:
+                rows = read_log(str(first), env.env, m.key, track)
+                assert rows is not None and len(rows) == plan.tune_trials, (track, env.env, m.key)
+                # Tuning seeds and scoring seeds are never the study's.
+                assert all(int(r["seed"]) > plan.runs for r in rows)
+                assert os.path.exists(log_path(str(first), env.env, m.key, track))
+    assert log_path(str(first), "CartPole-v1", "sgnp", "seconds") != log_path(str(first), "CartPole-v1", "sgnp")
+    tuned = {track: tuned_settings(str(first), track) for track in TRACKS}
+    assert all(tuned.values()), "no (environment, method) found settings that fit the tiny budget"
 
     assert main(["run", "--out", str(first), "--size", "tiny", "--workers", "2"]) == 0
     records = read_all_runs(str(first))
     assert len(records) == len(TRACKS) * len(METHODS) * len(plan.envs) * plan.runs
     budgets = {e.env: e.budget for e in plan.envs}
     for r in records:
-        assert r.get("params", {}) == tuned.get((r["env"], r["method"]), {}), (r["env"], r["method"])
+        track = r.get("track", "episodes")
+        assert r.get("params", {}) == tuned[track].get((r["env"], r["method"]), {}), (track, r["env"], r["method"])
         if r.get("track", "episodes") == "episodes":
             assert 0 < r["episodes"] <= budgets[r["env"]], r["method"]
         else:
@@ -219,7 +223,7 @@ COMMITTED = ROOT / "docs" / "results" / "gym"
 
 def test_committed_study_tables_are_what_the_code_writes(tmp_path):
     # Every CSV, figure and report.md of docs/results/gym, written again from its runs and its
-    # champions' test rows (re-testing every champion takes 10 minutes: README, "Beside NEAT,
+    # champions' test rows (re-testing every champion takes 10 minutes: docs/guide/study.md, "Beside NEAT,
     # fracnetics and CMA-ES"; the next test re-tests a sample).
     from gnprl.study.report import read_evaluation, write_outputs
 

@@ -92,12 +92,13 @@ pub fn arena_command(cmd: ArenaCommand) -> anyhow::Result<()> {
                     (ray.origin, ray.point_at(ray.hit.unwrap_or(range)))
                 })
                 .collect();
+            let plan = gnprl::floor_plan(&arena);
             let picture = gnprl_plot::ArenaPicture {
-                arena: &arena,
+                arena: &plan,
                 title: format!("arena {}", arena.name()),
                 trajectory: Vec::new(),
                 markers: Vec::new(),
-                robot: Some(pose),
+                robot: Some(gnprl::placement(pose)),
                 rays,
             };
             gnprl_plot::arena(&out, &picture, (800, 800))?;

@@ -132,6 +132,7 @@ fn parse_test_mode(text: &str) -> Result<TestMode, String> {
         ));
     }
     text.parse()
+        .map_err(|e: gnprl_sweep::UnknownName| e.to_string())
 }
 
 /// `--stop-at`: a return, or none.
@@ -279,42 +280,21 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     {
         config.set_env(env)?;
     }
-    if let Some(m) = args.subnodes {
-        config.gnp.program.subnodes = m;
+    gnprl_gym::Overrides {
+        subnodes: args.subnodes,
+        population: args.population,
+        generations: args.generations,
+        episodes: args.episodes,
+        seed: args.seed,
+        stop_at: args.stop_at.map(|StopAt(r)| r),
+        checkpoint_every: args.checkpoint_every,
+        epsilon: args.epsilon,
+        champion: args.champion,
+        confirmation_episodes: args.confirmation_episodes,
+        rescore_top: args.rescore_top,
+        rescore_episodes: args.rescore_episodes,
     }
-    if let Some(n) = args.population {
-        config.set_population(n);
-    }
-    if let Some(g) = args.generations {
-        config.gnp.evolution.generations = g;
-    }
-    if let Some(e) = args.episodes {
-        config.gnp.episode.episodes = e;
-    }
-    if let Some(s) = args.seed {
-        config.seed = s;
-    }
-    if let Some(StopAt(r)) = args.stop_at {
-        config.run.stop_at = r;
-    }
-    if let Some(k) = args.checkpoint_every {
-        config.run.checkpoint_every = k;
-    }
-    if let Some(e) = args.epsilon {
-        config.gnp.learning.epsilon = e;
-    }
-    if let Some(c) = args.champion {
-        config.run.champion = c;
-    }
-    if let Some(n) = args.confirmation_episodes {
-        config.run.confirmation_episodes = n;
-    }
-    if let Some(n) = args.rescore_top {
-        config.gnp.episode.rescore_top = n;
-    }
-    if let Some(e) = args.rescore_episodes {
-        config.gnp.episode.rescore_episodes = e;
-    }
+    .apply(&mut config);
     config.validate()?;
     let generations = config.gnp.evolution.generations;
     let bar = progress_bar(

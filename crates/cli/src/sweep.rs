@@ -20,7 +20,7 @@ use std::time::Duration;
 pub enum SweepCommand {
     /// Expand a sweep spec into an ordered run list in DIR; prints the number of runs and how to submit them
     Plan {
-        /// The sweep spec (TOML: base configuration, [grid] of keys × values, runs, tests; see README)
+        /// The sweep spec (TOML: base configuration, [grid] of keys × values, runs, tests; see docs/guide/sweeps.md)
         #[arg(long, value_name = "SWEEP.toml")]
         spec: PathBuf,
         /// The sweep directory to write (a directory holding a compatible plan is extended)

@@ -90,7 +90,8 @@
 //! - `env`: the [`Env`] trait, [`Step`], the `OrderEnforcing`/`TimeLimit` bookkeeping, the
 //!   conversion of an [`Action`] for a typed step.
 //! - `space`: [`Space`] and [`Action`].
-//! - `registry`: [`IDS`] and [`make`].
+//! - `registry`: [`IDS`], [`spec`] (an id's episode limit and solved return, from its
+//!   registration) and [`make`].
 //! - `seeding`: numpy's [`SeedSequence`], [`Pcg64`] and the [`NpRandom`] generator.
 //! - `numeric`: the operations whose bits depend on how numpy and CPython compute them: libm's
 //!   `pow`, numpy's float32 `sin`/`cos`, numpy's floor remainder, `np.clip`, Python's
@@ -121,6 +122,6 @@ pub use env::{Env, Step};
 pub use error::EnvError;
 pub use mountain_car::MountainCar;
 pub use pendulum::Pendulum;
-pub use registry::{IDS, make};
+pub use registry::{IDS, SPECS, Spec, make, spec};
 pub use seeding::{NpRandom, Pcg64, SeedSequence, seed_words};
 pub use space::{Action, Space};

@@ -4,7 +4,8 @@
 //! 1. evaluate every individual for one episode (Sarsa learning as it runs) — [`evaluate_population`]
 //!    (and, where the configuration asks, re-score the fittest few on more episodes — [`rescore`],
 //!    not the paper's);
-//! 2. copy the elite unchanged, with its Q values — [`next_generation`];
+//! 2. copy the elite unchanged, with its Q values — [`next_generation`] (after the
+//!    generation's statistics and best: [`select_and_breed`], the step every evolution takes);
 //! 3. fill the crossover share with pairs of tournament-selected parents exchanging whole nodes
 //!    with probability `Pc` each — [`crossover`];
 //! 4. fill the mutation share with tournament-selected parents whose every connection, function
@@ -322,6 +323,25 @@ pub fn next_generation(
     next
 }
 
+/// The step after a generation's evaluation, however its episodes were played (here by
+/// [`Run::advance`], or stepped from outside by a caller): its statistics and its best program,
+/// then `population` replaced by the next generation bred from `fitness` on the breeding stream
+/// of (`run_seed`, `generation`). Every evolution of the workspace breeds through here.
+pub fn select_and_breed(
+    population: &mut Vec<Program>,
+    fitness: &[f64],
+    config: &GnpConfig,
+    library: &Library,
+    run_seed: u64,
+    generation: u32,
+) -> (FitnessStats, Program) {
+    let stats = FitnessStats::of(fitness);
+    let best = population[stats.best_index].clone();
+    let mut rng = breeding_rng(run_seed, generation);
+    *population = next_generation(population, fitness, config, library, &mut rng);
+    (stats, best)
+}
+
 /// The random stream that breeds generation `generation + 1` from generation `generation`.
 pub fn breeding_rng(run_seed: u64, generation: u32) -> GnpRng {
     seed::rng(derive(run_seed, &[purpose::BREED, u64::from(generation)]))
@@ -455,15 +475,13 @@ impl Run {
             generation,
         );
         let fitness: Vec<f64> = outcomes.iter().map(|o| o.fitness).collect();
-        let stats = FitnessStats::of(&fitness);
-        let best = self.population[stats.best_index].clone();
-        let mut rng = breeding_rng(self.seed, generation);
-        self.population = next_generation(
-            &self.population,
+        let (stats, best) = select_and_breed(
+            &mut self.population,
             &fitness,
             &self.config,
             &self.library,
-            &mut rng,
+            self.seed,
+            generation,
         );
         self.generation += 1;
         GenerationReport {

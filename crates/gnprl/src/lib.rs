@@ -89,7 +89,7 @@ pub use replay::{
     ReplayData, check_replay_path, pose_text, program_graph_svg, replay_html, replay_of,
     shown_episode, test_subtitle, write_replay, write_run_replay,
 };
-pub use trajectory::{svg_and_png, trajectory};
+pub use trajectory::{floor_plan, placement, svg_and_png, trajectory};
 
 // Sweeps.
 pub use sweep::{

@@ -455,7 +455,7 @@ fn finished_without_checkpoint(
     summary.subnodes = config.program.subnodes;
     let csv_path = out.join("generations.csv");
     let history = parse_generations_csv(&gnprl_io::read_text(&csv_path)?)
-        .map_err(|message| in_file(&csv_path, message))?;
+        .map_err(|e| in_file(&csv_path, e.message))?;
     if history.len() != config.evolution.generations as usize
         || summary.generations != config.evolution.generations
     {
@@ -477,7 +477,7 @@ fn finished_without_checkpoint(
 }
 
 /// Reads `generations.csv` back (Rust prints each `f64` so that it parses to the same bits).
-fn parse_generations_csv(text: &str) -> Result<Vec<GenerationRow>, String> {
+fn parse_generations_csv(text: &str) -> Result<Vec<GenerationRow>, gnprl_sweep::Invalid> {
     let mut lines = text.lines();
     if lines.next() != Some("generation,best,mean,median,worst") {
         return Err("expected the header generation,best,mean,median,worst".into());
@@ -485,7 +485,12 @@ fn parse_generations_csv(text: &str) -> Result<Vec<GenerationRow>, String> {
     lines
         .enumerate()
         .map(|(i, line)| {
-            let bad = || format!("line {}: {line:?} is not a generation row", i + 2);
+            let bad = || {
+                gnprl_sweep::Invalid::from(format!(
+                    "line {}: {line:?} is not a generation row",
+                    i + 2
+                ))
+            };
             let fields: Vec<&str> = line.split(',').collect();
             let [generation, best, mean, median, worst] = fields[..] else {
                 return Err(bad());

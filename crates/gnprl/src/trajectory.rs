@@ -1,11 +1,49 @@
 //! The picture of a test episode: the robot's path in its arena, with the points where sensors
-//! failed marked and the robot drawn where the episode ended.
+//! failed marked and the robot drawn where the episode ended; and [`floor_plan`], what a
+//! simulator's arena looks like to the chart crate (which knows no simulator).
 
 use crate::error::Result;
 use crate::scenario::EpisodeRecord;
-use gnprl_plot::ArenaPicture;
-use khepera::Arena;
+use gnprl_plot::{ArenaPicture, Disc, FloorPlan, Placement, WallSegment};
+use khepera::{Arena, Pose};
 use std::path::Path;
+
+/// `arena` as plain geometry to draw: its walls, obstacles, start pose, bounds and the Khepera's
+/// body radius.
+pub fn floor_plan(arena: &Arena) -> FloorPlan {
+    FloorPlan {
+        name: arena.name().to_string(),
+        walls: arena
+            .walls()
+            .iter()
+            .map(|w| WallSegment {
+                a: w.a,
+                b: w.b,
+                thickness: w.thickness,
+            })
+            .collect(),
+        obstacles: arena
+            .obstacles()
+            .iter()
+            .map(|o| Disc {
+                center: o.center,
+                radius: o.radius,
+            })
+            .collect(),
+        start: placement(arena.start()),
+        body_radius: khepera::BODY_RADIUS,
+        bounds: arena.bounds(),
+    }
+}
+
+/// A simulator pose as the chart crate's placement.
+pub fn placement(pose: Pose) -> Placement {
+    Placement {
+        x: pose.x,
+        y: pose.y,
+        theta: pose.theta,
+    }
+}
 
 /// The path of an episode in its arena, with the points where sensors failed marked.
 pub fn trajectory(path: &Path, arena: &Arena, episode: &EpisodeRecord, title: &str) -> Result<()> {
@@ -39,12 +77,13 @@ pub fn trajectory(path: &Path, arena: &Arena, episode: &EpisodeRecord, title: &s
             ),
         );
     }
+    let plan = floor_plan(arena);
     let picture = ArenaPicture {
-        arena,
+        arena: &plan,
         title: title.to_string(),
         trajectory,
         markers,
-        robot: episode.trace.last().map(|t| t.pose),
+        robot: episode.trace.last().map(|t| placement(t.pose)),
         rays: Vec::new(),
     };
     Ok(gnprl_plot::arena(path, &picture, (800, 800))?)

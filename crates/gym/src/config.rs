@@ -148,9 +148,9 @@ impl GymConfig {
     /// on a 500-episode confirmation's lower bound (where it has one). docs/MODEL.md
     /// ("Gymnasium environments") says why.
     pub fn new(env: &str, subnodes: Subnodes) -> Result<GymConfig, Error> {
-        let max_steps = gnprl_envs::make(env)
+        let max_steps = gnprl_envs::spec(env)
             .map_err(Error::from)?
-            .max_episode_steps();
+            .max_episode_steps;
         Ok(GymConfig::defaults(
             env,
             subnodes,
@@ -212,7 +212,7 @@ impl GymConfig {
     /// Checks every value; the first problem names its key and value.
     pub fn validate(&self) -> Result<(), Error> {
         if !self.external {
-            gnprl_envs::make(&self.env).map_err(Error::from)?;
+            gnprl_envs::spec(&self.env).map_err(Error::from)?;
         } else if self.env.is_empty() {
             return Err(Error::Option {
                 key: "env",
@@ -306,12 +306,12 @@ impl GymConfig {
     /// Runs on `env` instead: the episode length and the validation target follow the new
     /// environment where they were the old one's defaults (its time limit, its solved return).
     pub fn set_env(&mut self, env: &str) -> Result<(), Error> {
-        let new = gnprl_envs::make(env)?;
-        let old_steps = gnprl_envs::make(&self.env)
+        let new = gnprl_envs::spec(env)?;
+        let old_steps = gnprl_envs::spec(&self.env)
             .ok()
-            .map(|e| e.max_episode_steps());
+            .map(|s| s.max_episode_steps);
         if old_steps.is_none_or(|steps| steps == self.gnp.episode.steps) {
-            self.gnp.episode.steps = new.max_episode_steps();
+            self.gnp.episode.steps = new.max_episode_steps;
         }
         if self.run.stop_at == crate::solved_return(&self.env) {
             self.run.stop_at = crate::solved_return(env);
@@ -335,6 +335,41 @@ impl GymConfig {
         toml::to_string(self).expect("a gym configuration serialises")
     }
 
+    /// This configuration with the keys of the TOML text `keys` laid over it, tables key by key
+    /// (`[gnp.learning] epsilon = 0.05` changes that one value); not validated. An unknown key
+    /// or a value of the wrong type is [`Error::Parse`] naming `origin`.
+    pub fn overlaid(&self, keys: &str, origin: &str) -> Result<GymConfig, Error> {
+        fn merge(table: &mut toml::Table, overlay: toml::Table) {
+            for (key, value) in overlay {
+                match (table.get_mut(&key), value) {
+                    (Some(toml::Value::Table(inner)), toml::Value::Table(value)) => {
+                        merge(inner, value)
+                    }
+                    (_, value) => {
+                        table.insert(key, value);
+                    }
+                }
+            }
+        }
+        let parse = |message: String| Error::Parse {
+            origin: origin.to_string(),
+            message,
+        };
+        let mut table = toml::Table::try_from(self).expect("a gym configuration serialises");
+        let overlay: toml::Table = toml::from_str(keys).map_err(|e| parse(e.to_string()))?;
+        merge(&mut table, overlay);
+        toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| parse(e.message().to_string()))
+    }
+
+    /// Whether `text` (a run's `config.toml`, or a checkpoint's copy of it) is this
+    /// configuration, compared as values: the rule by which every run directory (the wall
+    /// task's too) tells its own run from another's.
+    pub fn same_as_toml(&self, text: &str) -> bool {
+        toml::from_str::<GymConfig>(text).is_ok_and(|other| &other == self)
+    }
+
     /// Reads and validates a configuration; `origin` names the text in errors.
     pub fn from_toml(text: &str, origin: &str) -> Result<GymConfig, Error> {
         let config: GymConfig = toml::from_str(text).map_err(|e| Error::Parse {
@@ -343,5 +378,69 @@ impl GymConfig {
         })?;
         config.validate()?;
         Ok(config)
+    }
+}
+
+/// What a front end's options set in a configuration, each `None` leaving its value: the
+/// command line's flags (`gnprl gym train`) and `gnprl.evolve`'s arguments go through this one
+/// overlay, so that an option means the same in both.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overrides {
+    pub subnodes: Option<Subnodes>,
+    /// Individuals, in the paper's shares ([`GymConfig::set_population`]).
+    pub population: Option<u32>,
+    pub generations: Option<u32>,
+    /// Episodes per evaluation.
+    pub episodes: Option<u32>,
+    pub seed: Option<u64>,
+    /// `run.stop_at`: `Some(None)` trains every generation.
+    pub stop_at: Option<Option<f64>>,
+    pub checkpoint_every: Option<u32>,
+    pub epsilon: Option<f64>,
+    pub champion: Option<Champion>,
+    pub confirmation_episodes: Option<u32>,
+    pub rescore_top: Option<u32>,
+    pub rescore_episodes: Option<u32>,
+}
+
+impl Overrides {
+    /// Sets what is given in `config` (not validated).
+    pub fn apply(&self, config: &mut GymConfig) {
+        if let Some(m) = self.subnodes {
+            config.gnp.program.subnodes = m;
+        }
+        if let Some(n) = self.population {
+            config.set_population(n);
+        }
+        if let Some(g) = self.generations {
+            config.gnp.evolution.generations = g;
+        }
+        if let Some(e) = self.episodes {
+            config.gnp.episode.episodes = e;
+        }
+        if let Some(s) = self.seed {
+            config.seed = s;
+        }
+        if let Some(r) = self.stop_at {
+            config.run.stop_at = r;
+        }
+        if let Some(k) = self.checkpoint_every {
+            config.run.checkpoint_every = k;
+        }
+        if let Some(e) = self.epsilon {
+            config.gnp.learning.epsilon = e;
+        }
+        if let Some(c) = self.champion {
+            config.run.champion = c;
+        }
+        if let Some(n) = self.confirmation_episodes {
+            config.run.confirmation_episodes = n;
+        }
+        if let Some(n) = self.rescore_top {
+            config.gnp.episode.rescore_top = n;
+        }
+        if let Some(e) = self.rescore_episodes {
+            config.gnp.episode.rescore_episodes = e;
+        }
     }
 }

@@ -73,7 +73,7 @@ pub enum Error {
     #[error("{path}: {message}")]
     Checkpoint { path: PathBuf, message: String },
     #[error(
-        "{dir} holds a run with another configuration (its config.toml differs): choose another output directory, or resume the run with its own configuration"
+        "{dir} holds a run with another configuration (its config.toml holds other values): choose another output directory, or resume the run with its own configuration"
     )]
     OtherRun { dir: PathBuf },
     #[error(

@@ -213,12 +213,16 @@ impl FaultMode {
 }
 
 impl std::str::FromStr for FaultMode {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = gnprl_sweep::UnknownName;
+    fn from_str(s: &str) -> Result<Self, gnprl_sweep::UnknownName> {
         FaultMode::ALL
             .into_iter()
             .find(|m| m.name() == s)
-            .ok_or_else(|| format!("fault mode {s:?}: expected zero, freeze or noise"))
+            .ok_or_else(|| gnprl_sweep::UnknownName {
+                what: "fault mode",
+                value: s.to_string(),
+                expected: "zero, freeze or noise",
+            })
     }
 }
 

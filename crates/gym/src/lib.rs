@@ -27,12 +27,16 @@
 //! * `faults`: [`FeatureSchedule`] (`100:2,200:0+3`), [`FaultMode`] (zero, freeze, noise),
 //!   [`Protocol`] (Simulation I and II), [`FeatureOrder`].
 //! * `config`: [`GymConfig`] (`config.toml`).
-//! * `train`: [`train()`] and its files.
+//! * `train`: [`train()`], one run.
+//! * `run_dir`: a run directory's files ([`GenerationRow`], checkpoints, [`load_program`],
+//!   [`config_beside`]).
 //! * `play`: testing a trained program.
 //! * `policy`: [`Policy`] — a program as a policy for another's loop (observation in, action
 //!   out, reward back), the Python package's `Program.act`.
 //! * `external`: [`Evolution`] — a run whose environments the caller steps (Python's
-//!   `gnprl.evolve` on any Gymnasium environment), and [`Layout::external`].
+//!   `gnprl.evolve` on any Gymnasium environment), its run directory.
+//! * `outside`: such an environment's spaces ([`ObservationSpace`], [`ActionSpace`],
+//!   [`Declared`], [`check_declared`]) and [`Layout::external`].
 //! * `sweep`: [`GymSweep`] — gym runs as a task of `gnprl-sweep` (`task = "gym"` in a spec).
 //! * `bench`: [`bench_generation`], one generation's seconds.
 //! * `diagnose`: [`diagnose`] — the ablation behind `docs/results/gym/diagnosis.md`
@@ -53,34 +57,35 @@ mod diagnose;
 mod error;
 mod external;
 mod faults;
+mod outside;
 mod play;
 mod policy;
+mod run_dir;
 mod space;
 mod sweep;
 mod task;
 mod train;
 
 pub use bench::{GenerationBench, bench_generation};
-pub use config::{Champion, GymConfig, RunOptions, TaskOptions};
+pub use config::{Champion, GymConfig, Overrides, RunOptions, TaskOptions};
 pub use diagnose::{
     DiagnosisRow, DiagnosisSize, diagnose, from_csv as diagnosis_from_csv,
     report as diagnosis_report, to_csv as diagnosis_csv, write_report as write_diagnosis,
 };
 pub use error::Error;
-pub use external::{
-    ActionSpace, Declared, Evolution, ObservationSpace, SlotStatus, check_declared,
-    resume_external, save_external,
-};
+pub use external::{Evolution, SlotStatus, resume_external, save_external};
 pub use faults::{
     FaultMode, FaultedView, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, NoiseStream,
     Protocol,
 };
+pub use outside::{ActionSpace, Declared, ObservationSpace, check_declared};
 pub use play::{
     CONFIRMATION_SEEDS, EpisodeResult, PlayOptions, TEST_SEEDS, TestMode, VALIDATION_SEEDS,
     VALIDATION_SPAN, confirmation_seeds, mean_sd, play, simulation_one, simulation_two, test_seeds,
     usage_order, validation_seeds,
 };
 pub use policy::{Policy, PolicyAction};
+pub use run_dir::{GenerationRow, config_beside, held_out_records, load_program};
 pub use space::{
     Actions, Feature, Layout, LayoutOptions, MAX_ACTION_DIMENSIONS, MAX_DISCRETE_VALUES, MAX_GRID,
     MAX_OBSERVATION_FEATURES, RangeSource, measure_ranges, short,
@@ -88,9 +93,8 @@ pub use space::{
 pub use sweep::{GymRow, GymSweep, GymSweepError, GymTest, GymTestKind, GymTrained};
 pub use task::GymTask;
 pub use train::{
-    GenerationRow, GymSummary, PREDICTED_TEST_EPISODES, Progress, RUN_FALSE_PASS, TrainOptions,
-    Trained, config_beside, confirmation_level, held_out_records, layout_beside, load_program,
-    lower_bound, task_of, train, write_graph,
+    GymSummary, PREDICTED_TEST_EPISODES, Progress, RUN_FALSE_PASS, TrainOptions, Trained,
+    confirmation_level, layout_beside, lower_bound, task_of, train, write_graph,
 };
 
 /// The environments a run can name, with the return at which Gymnasium counts each solved
@@ -105,13 +109,7 @@ pub fn environments() -> Vec<(&'static str, Option<f64>)> {
 /// The mean return at which Gymnasium's registry counts an environment solved
 /// (`gymnasium.spec(id).reward_threshold`); Pendulum-v1 has none.
 pub fn solved_return(id: &str) -> Option<f64> {
-    match id {
-        "CartPole-v1" => Some(475.0),
-        "MountainCar-v0" => Some(-110.0),
-        "Acrobot-v1" => Some(-100.0),
-        "MountainCarContinuous-v0" => Some(90.0),
-        _ => None,
-    }
+    gnprl_envs::spec(id).ok().and_then(|s| s.reward_threshold)
 }
 
 /// The purposes of this crate's random streams, beside `gnp::seed::purpose`.

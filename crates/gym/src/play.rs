@@ -125,15 +125,15 @@ impl std::fmt::Display for TestMode {
 }
 
 impl std::str::FromStr for TestMode {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = gnprl_sweep::UnknownName;
+    fn from_str(s: &str) -> Result<Self, gnprl_sweep::UnknownName> {
         TestMode::ALL
             .into_iter()
             .find(|m| m.name() == s)
-            .ok_or_else(|| {
-                format!(
-                    "test mode {s:?}: expected adapting, adapting-greedy, frozen or frozen-greedy"
-                )
+            .ok_or_else(|| gnprl_sweep::UnknownName {
+                what: "test mode",
+                value: s.to_string(),
+                expected: "adapting, adapting-greedy, frozen or frozen-greedy",
             })
     }
 }

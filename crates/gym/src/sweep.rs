@@ -34,7 +34,7 @@ use crate::play::{
 };
 use crate::train::{TrainOptions, task_of, train};
 use gnp::Subnodes;
-use gnprl_sweep::{Control, Job, KeyError, KeyValue, Metric, Outcome, RunResult};
+use gnprl_sweep::{Control, Invalid, Job, KeyError, KeyValue, Metric, Outcome, RunResult};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -172,7 +172,7 @@ impl gnprl_sweep::Task for GymSweep {
     const NAME: &'static str = "gym";
     const SEED_KEY: &'static str = "seed";
 
-    fn tests(&self, section: &toml::Table) -> Result<Vec<GymTest>, String> {
+    fn tests(&self, section: &toml::Table) -> Result<Vec<GymTest>, Invalid> {
         let keys: TestKeys = toml::Value::Table(section.clone())
             .try_into()
             .map_err(|e: toml::de::Error| e.message().to_string())?;
@@ -184,13 +184,14 @@ impl gnprl_sweep::Task for GymSweep {
                 "fault_features = {}: expected 1..={}",
                 keys.fault_features,
                 crate::MAX_FEATURES
-            ));
+            )
+            .into());
         }
         let test_mode = keys.test_mode.unwrap_or(TestMode::of(keys.learning, false));
         let mut tests: Vec<GymTest> = Vec::new();
         for kind in keys.tests {
             if tests.iter().any(|t| t.kind == kind) {
-                return Err(format!("tests: {kind:?} is named twice"));
+                return Err(format!("tests: {kind:?} is named twice").into());
             }
             tests.push(GymTest {
                 kind,
@@ -271,8 +272,8 @@ impl gnprl_sweep::Task for GymSweep {
         Ok(config)
     }
 
-    fn validate(&self, config: &GymConfig) -> Result<(), String> {
-        config.validate().map_err(|e| e.to_string())
+    fn validate(&self, config: &GymConfig) -> Result<(), Invalid> {
+        config.validate().map_err(|e| e.to_string().into())
     }
 
     fn resolve(&self, _config: &mut GymConfig, _spec_dir: &Path) -> Result<(), GymSweepError> {
@@ -411,7 +412,7 @@ impl gnprl_sweep::Task for GymSweep {
     }
 
     fn checkpoint_generation(&self, dir: &Path) -> Option<u32> {
-        crate::train::checkpoint_generation(dir)
+        crate::run_dir::checkpoint_generation(dir)
     }
 
     fn training_metrics(&self) -> Vec<Metric<Self>> {

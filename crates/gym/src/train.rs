@@ -19,37 +19,16 @@ use crate::config::Champion;
 use crate::config::GymConfig;
 use crate::error::Error;
 use crate::play::{PlayOptions, confirmation_seeds, mean_sd, play, validation_seeds};
+use crate::run_dir::{
+    GenerationRow, generations_csv, json, read_checkpoint, write, write_checkpoint,
+};
 use crate::space::Layout;
 use crate::task::GymTask;
 use gnp::evolution::Run;
-use gnp::{Library, Program, ProgramDocument, Subnodes, ValidationDocument};
+use gnp::{Program, ProgramDocument, Subnodes, ValidationDocument};
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
-
-const CHECKPOINT_FORMAT: &str = "gnprl-gym-checkpoint";
-const CHECKPOINT_VERSION: u32 = 1;
-
-/// One row of `generations.csv`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GenerationRow {
-    pub generation: u32,
-    pub best: f64,
-    pub mean: f64,
-    pub median: f64,
-    pub worst: f64,
-    /// The best program's mean return over the validation episodes, when validated.
-    pub validation: Option<f64>,
-    /// Its mean over a confirmation's episodes, when its validation reached `run.stop_at` and
-    /// the run confirms (`run.confirmation_episodes`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub confirmation: Option<f64>,
-    /// The confirmation's one-sided lower prediction bound on a test's mean
-    /// ([`lower_bound`], at the level of the run's confirmation number): the run stops when it
-    /// reaches `run.stop_at`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub confirmation_lower: Option<f64>,
-}
 
 /// The false-pass rate of a whole run's confirmations: the chance that a run stops on a
 /// program whose 100-episode test mean falls below the target, at most.
@@ -176,117 +155,6 @@ fn held_out_mean(doc: &ProgramDocument) -> Option<f64> {
     })
 }
 
-/// What a checkpoint holds.
-#[derive(Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Checkpoint {
-    format: String,
-    version: u32,
-    config: String,
-    generation: u32,
-    history: Vec<GenerationRow>,
-    steps: u64,
-    last_best: Option<ProgramDocument>,
-    population: Vec<ProgramDocument>,
-    /// The champion so far with its held-out records (`run.champion = "validated"`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    champion: Option<ProgramDocument>,
-}
-
-/// A checkpoint's contents with its programs loaded.
-pub(crate) struct Restored {
-    pub(crate) generation: u32,
-    pub(crate) history: Vec<GenerationRow>,
-    pub(crate) steps: u64,
-    pub(crate) last_best: Option<Program>,
-    /// The last best's held-out records (kept in its document).
-    last_records: Vec<ValidationDocument>,
-    pub(crate) population: Vec<Program>,
-    champion: Option<ProgramDocument>,
-}
-
-/// Reads `out/checkpoint.json` of the run whose configuration is `config_toml` (another run's
-/// is [`Error::OtherRun`]), its programs checked against `library`.
-pub(crate) fn read_checkpoint(
-    out: &Path,
-    config_toml: &str,
-    library: &Library,
-) -> Result<Restored, Error> {
-    let path = out.join("checkpoint.json");
-    let text = gnprl_io::read_text(&path)?;
-    let bad = |message: String| Error::Checkpoint {
-        path: path.clone(),
-        message,
-    };
-    let checkpoint: Checkpoint = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
-    if checkpoint.format != CHECKPOINT_FORMAT || checkpoint.version != CHECKPOINT_VERSION {
-        return Err(bad(format!(
-            "format {:?} version {}, expected {CHECKPOINT_FORMAT:?} version {CHECKPOINT_VERSION}",
-            checkpoint.format, checkpoint.version
-        )));
-    }
-    if checkpoint.config != config_toml {
-        return Err(Error::OtherRun {
-            dir: out.to_path_buf(),
-        });
-    }
-    let load = |doc: ProgramDocument| {
-        doc.into_program(library)
-            .map_err(|e| bad(format!("a program: {e}")))
-    };
-    if let Some(champion) = &checkpoint.champion {
-        load(champion.clone())?;
-    }
-    Ok(Restored {
-        generation: checkpoint.generation,
-        history: checkpoint.history,
-        steps: checkpoint.steps,
-        last_records: checkpoint
-            .last_best
-            .as_ref()
-            .map(|d| d.validation.clone())
-            .unwrap_or_default(),
-        last_best: checkpoint.last_best.map(load).transpose()?,
-        population: checkpoint
-            .population
-            .into_iter()
-            .map(load)
-            .collect::<Result<Vec<_>, _>>()?,
-        champion: checkpoint.champion,
-    })
-}
-
-/// Writes `out/checkpoint.json`: the run of `config_toml` at `generation` (the next to
-/// evaluate), with its history, steps, last best program, population and champion.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn write_checkpoint(
-    out: &Path,
-    config_toml: &str,
-    generation: u32,
-    history: &[GenerationRow],
-    steps: u64,
-    last_best: Option<(&Program, &[ValidationDocument])>,
-    population: &[Program],
-    champion: Option<&ProgramDocument>,
-) -> Result<(), Error> {
-    let checkpoint = Checkpoint {
-        format: CHECKPOINT_FORMAT.into(),
-        version: CHECKPOINT_VERSION,
-        config: config_toml.to_string(),
-        generation,
-        history: history.to_vec(),
-        steps,
-        last_best: last_best.map(|(program, records)| {
-            let mut doc = program.to_document();
-            doc.validation = records.to_vec();
-            doc
-        }),
-        population: population.iter().map(Program::to_document).collect(),
-        champion: champion.cloned(),
-    };
-    write(out.join("checkpoint.json"), &json(&checkpoint))
-}
-
 /// Progress after one generation.
 #[derive(Clone, Copy, Debug)]
 pub struct Progress {
@@ -332,37 +200,6 @@ pub fn task_of(config: &GymConfig) -> Result<GymTask, Error> {
     Ok(GymTask::new(env, layout)?.with_reward_scale(config.task.reward_scale))
 }
 
-/// `generations.csv`; the `confirmation` column only when the run confirms, so that the files
-/// of runs without it keep their bytes.
-pub(crate) fn generations_csv(history: &[GenerationRow], confirms: bool) -> String {
-    let mut out = String::from("generation,best,mean,median,worst,validation");
-    out.push_str(if confirms {
-        ",confirmation,confirmation_lower\n"
-    } else {
-        "\n"
-    });
-    let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
-    for r in history {
-        out.push_str(&format!(
-            "{},{},{},{},{},{}",
-            r.generation,
-            r.best,
-            r.mean,
-            r.median,
-            r.worst,
-            cell(r.validation)
-        ));
-        if confirms {
-            out.push(',');
-            out.push_str(&cell(r.confirmation));
-            out.push(',');
-            out.push_str(&cell(r.confirmation_lower));
-        }
-        out.push('\n');
-    }
-    out
-}
-
 /// The mean and sample sd of `program`'s returns over `seeds` in *adapting* mode (the mode it
 /// trained in), as a held-out record of `role`.
 fn held_out(
@@ -393,17 +230,6 @@ fn held_out(
     })
 }
 
-pub(crate) fn write(path: PathBuf, text: &str) -> Result<(), Error> {
-    gnprl_io::write_atomic(&path, text.as_bytes())?;
-    Ok(())
-}
-
-pub(crate) fn json<T: Serialize>(value: &T) -> String {
-    let mut text = serde_json::to_string_pretty(value).expect("serialises");
-    text.push('\n');
-    text
-}
-
 /// Trains the run of `config` into `out` (resuming its checkpoint with `options.resume`).
 pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<Trained, Error> {
     config.validate()?;
@@ -422,7 +248,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
                 dir: out.to_path_buf(),
             });
         }
-        if existing != config_toml {
+        if !config.same_as_toml(&existing) {
             return Err(Error::OtherRun {
                 dir: out.to_path_buf(),
             });
@@ -431,7 +257,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
     let checkpoint_path = out.join("checkpoint.json");
     let (mut run, mut history, mut steps, mut last_best, mut last_records, mut champion) =
         if options.resume && checkpoint_path.is_file() {
-            let restored = read_checkpoint(out, &config_toml, &library)?;
+            let restored = read_checkpoint(out, config, &library)?;
             (
                 Run::resume(
                     config.gnp.clone(),
@@ -484,7 +310,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
     let solved = |history: &[GenerationRow]| solved_generation(config, history);
     let generations = config.gnp.evolution.generations;
     while !run.is_finished() && solved(&history).is_none() {
-        if options.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+        if options.stop.is_some_and(|s| s.load(Ordering::SeqCst)) {
             save(&run, &history, steps, &last_best, &last_records, &champion)?;
             return Err(Error::Interrupted);
         }
@@ -600,46 +426,6 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
     })
 }
 
-/// Loads a program file (`best.json`) for the layout of `config`.
-pub fn load_program(path: &Path, layout: &Layout) -> Result<Program, Error> {
-    let text = gnprl_io::read_text(path)?;
-    Program::from_json_str(&text, &layout.library()).map_err(|source| Error::Program {
-        path: path.display().to_string(),
-        source,
-    })
-}
-
-/// The held-out records a program file (`best.json`) carries: how its trainer validated it
-/// (empty for a program trained without validation).
-pub fn held_out_records(path: &Path) -> Result<Vec<ValidationDocument>, Error> {
-    let text = gnprl_io::read_text(path)?;
-    let doc: ProgramDocument = serde_json::from_str(&text).map_err(|e| Error::Parse {
-        origin: path.display().to_string(),
-        message: e.to_string(),
-    })?;
-    Ok(doc.validation)
-}
-
-/// The gym run's configuration beside a program file (`DIR/config.toml` for `DIR/best.json`),
-/// if there is one and it is a gym run's (it names an `env`); `None` for another task's run.
-pub fn config_beside(program: &Path) -> Result<Option<GymConfig>, Error> {
-    let Some(path) = program
-        .parent()
-        .map(|d| d.join("config.toml"))
-        .filter(|p| p.is_file())
-    else {
-        return Ok(None);
-    };
-    let text = gnprl_io::read_text(&path)?;
-    let is_gym = text
-        .parse::<toml::Table>()
-        .is_ok_and(|t| t.get("env").is_some_and(toml::Value::is_str));
-    if !is_gym {
-        return Ok(None);
-    }
-    GymConfig::from_toml(&text, &path.display().to_string()).map(Some)
-}
-
 /// Draws `program` as its graph into `path` (.dot, .svg or .png), its nodes named by the
 /// layout's features and actions ("pole angle ≥ 0.031", "push left").
 pub fn write_graph(
@@ -650,18 +436,6 @@ pub fn write_graph(
 ) -> Result<(), Error> {
     let view = gnp_graph::View::new(program, layout).with_title(title);
     Ok(gnp_graph::write(path, &view)?)
-}
-
-/// The generation a stopped run in `dir` resumes from, if it left a checkpoint.
-pub fn checkpoint_generation(dir: &Path) -> Option<u32> {
-    #[derive(Deserialize)]
-    struct Head {
-        generation: u32,
-    }
-    let text = std::fs::read_to_string(dir.join("checkpoint.json")).ok()?;
-    serde_json::from_str::<Head>(&text)
-        .ok()
-        .map(|h| h.generation)
 }
 
 /// The layout of the run whose program is `program` (a `best.json`): a native run's is made from

@@ -1,16 +1,15 @@
 //! Renders one picture of each kind (PNG and SVG) into a directory, to look at:
 //! `cargo run -p gnprl-plot --example gallery -- /tmp/gallery`.
 //!
-//! The arena pictures show a crude hand-written right-wall follower driving the simulator, not an
-//! evolved program.
+//! The arena pictures show a made-up floor plan and path (this crate knows no simulator; the
+//! wall task draws the simulator's arenas through `gnprl::floor_plan`).
 
 use std::path::PathBuf;
 
 use gnprl_plot::{
-    ArenaPicture, Interval, IntervalChart, IntervalSeries, LineChart, Series, arena,
-    interval_chart, line_chart, panels,
+    ArenaPicture, Disc, FloorPlan, Interval, IntervalChart, IntervalSeries, LineChart, Placement,
+    Series, WallSegment, arena, interval_chart, line_chart, panels,
 };
-use khepera::{Arena, SENSOR_COUNT, SensorSet, SimConfig, World};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = PathBuf::from(
@@ -75,19 +74,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         )?;
     }
 
-    for name in Arena::builtin_names() {
-        let arena_ = Arena::builtin(name).expect("built-in arena");
-        let picture = drive(&arena_, 600);
-        for ext in ["png", "svg"] {
-            arena(
-                &dir.join(format!("arena_{name}.{ext}")),
-                &picture,
-                (800, 800),
-            )?;
-        }
+    let plan = room();
+    let picture = drive(&plan, 600);
+    for ext in ["png", "svg"] {
+        arena(&dir.join(format!("arena_room.{ext}")), &picture, (800, 800))?;
     }
-    let wide = Arena::builtin("default").expect("built-in arena");
-    arena(&dir.join("arena_wide.png"), &drive(&wide, 300), (1000, 500))?;
+    arena(&dir.join("arena_wide.png"), &drive(&plan, 300), (1000, 500))?;
 
     let claims = claims_chart();
     let rows = claims.categories.len() as u32;
@@ -108,51 +100,64 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-/// Drives a crude right-wall follower for `steps` steps; sensor 2 fails a third of the way in.
-fn drive(arena_: &Arena, steps: usize) -> ArenaPicture<'_> {
-    let mut world = World::new(arena_, &SimConfig::default(), 7);
-    let mut trajectory = Vec::new();
-    let mut markers = Vec::new();
-    for step in 0..steps {
-        if step == steps / 3 {
-            world.set_faults(SensorSet::from_indices(&[2]).expect("sensor index"));
-            let p = world.pose();
-            markers.push(([p.x, p.y], "sensor 2 fails".to_string()));
-        }
-        let r = world.readings();
-        let front = r[2].max(r[3]);
-        let right = r[4].max(r[5]);
-        let (left, right_wheel) = if front > 300 {
-            (-4, 4)
-        } else if right > 500 {
-            (3, 6)
-        } else if right < 100 {
-            (7, 3)
-        } else {
-            (6, 6)
-        };
-        world.set_wheel_speeds(left, right_wheel);
-        world.step();
-        let p = world.pose();
-        trajectory.push([p.x, p.y]);
+/// A 1.2 m × 0.8 m room with an inner wall and two round obstacles.
+fn room() -> FloorPlan {
+    let wall = |a: [f64; 2], b: [f64; 2]| WallSegment {
+        a,
+        b,
+        thickness: 0.02,
+    };
+    FloorPlan {
+        name: "room".to_string(),
+        walls: vec![
+            wall([0.0, 0.0], [1.2, 0.0]),
+            wall([1.2, 0.0], [1.2, 0.8]),
+            wall([1.2, 0.8], [0.0, 0.8]),
+            wall([0.0, 0.8], [0.0, 0.0]),
+            wall([0.6, 0.0], [0.6, 0.35]),
+        ],
+        obstacles: vec![
+            Disc {
+                center: [0.3, 0.55],
+                radius: 0.06,
+            },
+            Disc {
+                center: [0.95, 0.3],
+                radius: 0.08,
+            },
+        ],
+        start: Placement {
+            x: 0.15,
+            y: 0.15,
+            theta: 0.0,
+        },
+        body_radius: 0.0275,
+        bounds: ([-0.01, -0.01], [1.21, 0.81]),
     }
-    let range = SimConfig::default().sensor_range;
-    let rays = (0..SENSOR_COUNT)
-        .map(|i| {
-            let ray = world.sensor_ray(i);
-            (ray.origin, ray.point_at(ray.hit.unwrap_or(range)))
-        })
+}
+
+/// A looping path of `steps` points around the room, a sensor failing a third of the way in, the
+/// robot and two rays at its end.
+fn drive(plan: &FloorPlan, steps: usize) -> ArenaPicture<'_> {
+    let trajectory: Vec<[f64; 2]> = (0..steps)
+        .map(|i| i as f64 / steps as f64 * std::f64::consts::TAU)
+        .map(|t| [0.6 + 0.45 * t.cos(), 0.5 + 0.22 * t.sin()])
         .collect();
+    let end = trajectory[steps - 1];
     ArenaPicture {
-        arena: arena_,
-        title: format!(
-            "Right-wall follower in \"{}\" ({steps} steps)",
-            arena_.name()
-        ),
+        arena: plan,
+        title: format!("A made-up path in \"{}\" ({steps} steps)", plan.name),
+        markers: vec![(trajectory[steps / 3], "sensor 2 fails".to_string())],
+        robot: Some(Placement {
+            x: end[0],
+            y: end[1],
+            theta: std::f64::consts::FRAC_PI_2,
+        }),
+        rays: vec![
+            (end, [end[0] + 0.1, end[1]]),
+            (end, [end[0] + 0.07, end[1] + 0.07]),
+        ],
         trajectory,
-        markers,
-        robot: Some(world.pose()),
-        rays,
     }
 }
 

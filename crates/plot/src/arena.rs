@@ -1,14 +1,17 @@
-//! Arena pictures: a [`khepera::Arena`] to scale with a trajectory, markers, the robot and its rays.
+//! Arena pictures: a [`FloorPlan`] (walls, round obstacles, a start pose) to scale with a
+//! trajectory, markers, the robot and its rays.
+//!
+//! The floor plan is plain geometry in metres: this crate knows no simulator, and the task that
+//! has one (the wall task's `gnprl::floor_plan`) says what its arena looks like.
 //!
 //! Invariants: one metre is the same number of pixels on both axes (the plotting frame is shrunk to
 //! the arena's aspect ratio, never the arena stretched to the frame); walls are drawn as the capsules
-//! the simulator collides with (every point within `thickness / 2` of the centre line), obstacles as
-//! discs of their radius, the robot as a disc of [`khepera::BODY_RADIUS`].
+//! a simulator collides with (every point within `thickness / 2` of the centre line), obstacles as
+//! discs of their radius, the robot as a disc of [`FloorPlan::body_radius`].
 
 use std::f64::consts::PI;
 use std::path::Path;
 
-use khepera::{Arena, BODY_RADIUS, Pose};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
@@ -20,11 +23,59 @@ use crate::style::{
     tick_label, ticks,
 };
 
+/// A position and heading in the plane: metres, and radians counter-clockwise from +x.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Placement {
+    /// Metres.
+    pub x: f64,
+    /// Metres.
+    pub y: f64,
+    /// Radians, counter-clockwise from +x.
+    pub theta: f64,
+}
+
+/// A wall: the points within `thickness / 2` of the segment `a`-`b` (metres).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallSegment {
+    /// One end of the centre line.
+    pub a: [f64; 2],
+    /// The other end of the centre line.
+    pub b: [f64; 2],
+    /// The full thickness.
+    pub thickness: f64,
+}
+
+/// A round obstacle (metres).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Disc {
+    /// The centre.
+    pub center: [f64; 2],
+    /// The radius.
+    pub radius: f64,
+}
+
+/// What an arena looks like from above, in metres.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FloorPlan {
+    /// The title when the picture gives none.
+    pub name: String,
+    /// The walls, drawn as capsules.
+    pub walls: Vec<WallSegment>,
+    /// The round obstacles.
+    pub obstacles: Vec<Disc>,
+    /// Where the robot starts, drawn as an outline with an arrow.
+    pub start: Placement,
+    /// The robot's radius (its body and start are drawn as discs of it).
+    pub body_radius: f64,
+    /// `(min, max)` corners of the box the picture shows at least.
+    pub bounds: ([f64; 2], [f64; 2]),
+}
+
 /// An arena with what happened in it. Everything is in metres, in the arena's frame.
 #[derive(Clone, Debug)]
 pub struct ArenaPicture<'a> {
     /// The walls, obstacles and start pose to draw.
-    pub arena: &'a Arena,
+    pub arena: &'a FloorPlan,
     /// Drawn above the picture; the arena's name if empty.
     pub title: String,
     /// The robot's centre at each step, drawn as a line fading from light (first step) to dark
@@ -33,7 +84,7 @@ pub struct ArenaPicture<'a> {
     /// Labelled points, e.g. where a sensor failed: a vermillion cross with its label beside it.
     pub markers: Vec<([f64; 2], String)>,
     /// If set, the robot's body disc and a tick from its centre in the heading direction.
-    pub robot: Option<Pose>,
+    pub robot: Option<Placement>,
     /// Sensor rays as `(origin, end)` segments, drawn thin.
     pub rays: Vec<([f64; 2], [f64; 2])>,
 }
@@ -66,7 +117,7 @@ impl Picture for ArenaPicture<'_> {
         let (width, height) = root.dim_in_pixel();
         let sizes = Sizes::for_area((width, height));
         let title = if self.title.is_empty() {
-            self.arena.name()
+            self.arena.name.as_str()
         } else {
             self.title.as_str()
         };
@@ -88,7 +139,8 @@ impl Picture for ArenaPicture<'_> {
 impl ArenaPicture<'_> {
     /// `(min, max)` corners of everything drawn, with a margin.
     fn extent(&self) -> ([f64; 2], [f64; 2]) {
-        let (mut lo, mut hi) = self.arena.bounds();
+        let (mut lo, mut hi) = self.arena.bounds;
+        let body_radius = self.arena.body_radius;
         let mut include = |p: [f64; 2], r: f64| {
             if p[0].is_finite() && p[1].is_finite() {
                 for k in 0..2 {
@@ -97,8 +149,8 @@ impl ArenaPicture<'_> {
                 }
             }
         };
-        let start = self.arena.start();
-        include([start.x, start.y], 3.0 * BODY_RADIUS);
+        let start = self.arena.start;
+        include([start.x, start.y], 3.0 * body_radius);
         self.trajectory.iter().for_each(|&p| include(p, 0.0));
         self.markers.iter().for_each(|(p, _)| include(*p, 0.0));
         self.rays.iter().for_each(|(a, b)| {
@@ -106,7 +158,7 @@ impl ArenaPicture<'_> {
             include(*b, 0.0);
         });
         if let Some(pose) = self.robot {
-            include([pose.x, pose.y], BODY_RADIUS);
+            include([pose.x, pose.y], body_radius);
         }
         let pad = ((hi[0] - lo[0]).max(hi[1] - lo[1]) * 0.03).max(0.01);
         ([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad])
@@ -120,11 +172,11 @@ impl ArenaPicture<'_> {
     ) -> DrawResult<DB> {
         let walls = self
             .arena
-            .walls()
+            .walls
             .iter()
             .map(|w| Polygon::new(capsule(w.a, w.b, w.thickness / 2.0), WALL_GREY.filled()));
         ctx.draw_series(walls)?;
-        for obstacle in self.arena.obstacles() {
+        for obstacle in &self.arena.obstacles {
             let outline = circle(obstacle.center, obstacle.radius);
             ctx.draw_series(std::iter::once(Polygon::new(
                 outline.clone(),
@@ -136,16 +188,16 @@ impl ArenaPicture<'_> {
             )))?;
         }
 
-        let start = self.arena.start();
-        let body = closed(circle([start.x, start.y], BODY_RADIUS));
+        let (start, body_radius) = (self.arena.start, self.arena.body_radius);
+        let body = closed(circle([start.x, start.y], body_radius));
         ctx.draw_series(std::iter::once(PathElement::new(
             body,
             START_GREEN.stroke_width(1),
         )))?;
         let (c, s) = (start.theta.cos(), start.theta.sin());
-        let length = 3.0 * BODY_RADIUS;
+        let length = 3.0 * body_radius;
         let tip = (start.x + c * length, start.y + s * length);
-        let head = BODY_RADIUS * 0.9;
+        let head = body_radius * 0.9;
         let back = (tip.0 - c * head, tip.1 - s * head);
         let (nx, ny) = (-s * head * 0.5, c * head * 0.5);
         ctx.draw_series(std::iter::once(PathElement::new(
@@ -201,7 +253,8 @@ impl ArenaPicture<'_> {
             .robot
             .filter(|p| p.x.is_finite() && p.y.is_finite() && p.theta.is_finite())
         {
-            let body = circle([pose.x, pose.y], BODY_RADIUS);
+            let body_radius = self.arena.body_radius;
+            let body = circle([pose.x, pose.y], body_radius);
             ctx.draw_series(std::iter::once(Polygon::new(
                 body.clone(),
                 WHITE.mix(0.75).filled(),
@@ -211,8 +264,8 @@ impl ArenaPicture<'_> {
                 BLACK.stroke_width(sizes.line()),
             )))?;
             let rim = (
-                pose.x + pose.theta.cos() * BODY_RADIUS,
-                pose.y + pose.theta.sin() * BODY_RADIUS,
+                pose.x + pose.theta.cos() * body_radius,
+                pose.y + pose.theta.sin() * body_radius,
             );
             ctx.draw_series(std::iter::once(PathElement::new(
                 [(pose.x, pose.y), rim],

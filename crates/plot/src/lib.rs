@@ -21,8 +21,8 @@
 //!   whiskers (dodged within the row if asked), an optional shaded band and dashed reference lines;
 //!   the legend below the frame. Drawn by [`interval_chart`]; a series without one entry per
 //!   category is [`PlotError::SeriesLength`].
-//! * [`ArenaPicture`]: a [`khepera::Arena`] to scale (walls as capsules of their thickness, obstacles
-//!   as discs, the start pose as an arrow) with a trajectory, labelled markers, the robot and its
+//! * [`ArenaPicture`]: a [`FloorPlan`] to scale (walls as capsules of their thickness, obstacles
+//!   as discs, the start pose as an arrow: plain geometry, so that this crate knows no simulator) with a trajectory, labelled markers, the robot and its
 //!   sensor rays laid over it. Drawn by [`arena`], or into RGB bytes in memory by [`arena_rgb`] (a
 //!   simulation's live view).
 //! * [`Diagram`]: boxes and arrows the caller has laid out (a program's graph), drawn by
@@ -49,7 +49,7 @@
 //! - `chart`: [`LineChart`], [`line_chart`], [`panels`]; clipping, bands, legend placement; and in
 //!   `chart::interval` [`IntervalChart`], [`interval_chart`] (sharing the marker labels and the
 //!   data window's helpers).
-//! - `arena`: [`ArenaPicture`], [`arena`]; capsules, discs, the equal-aspect frame.
+//! - `arena`: [`ArenaPicture`], [`FloorPlan`], [`arena`]; capsules, discs, the equal-aspect frame.
 //! - `diagram`: [`Diagram`], [`diagram`], [`diagram_svg`], [`text_width`]; its own SVG writer.
 //! - `style`: [`PALETTE`], text sizes that scale with the picture, tick labels.
 //! - `output`: extension to format, in-memory rendering (and RGB bytes), the atomic write.
@@ -69,7 +69,7 @@ mod font;
 mod output;
 mod style;
 
-pub use arena::{ArenaPicture, arena, arena_rgb};
+pub use arena::{ArenaPicture, Disc, FloorPlan, Placement, WallSegment, arena, arena_rgb};
 pub use chart::{
     Interval, IntervalChart, IntervalSeries, LineChart, Series, interval_chart, line_chart, panels,
 };

@@ -6,11 +6,11 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use gnprl_plot::{
-    Anchor, ArenaPicture, Arrow, Diagram, DiagramBox, Interval, IntervalChart, IntervalSeries,
-    Label, LineChart, PALETTE, PlotError, Series, Stripe, arena, arena_rgb, diagram, diagram_svg,
-    interval_chart, line_chart, panels, text_width, write_atomically,
+    Anchor, ArenaPicture, Arrow, Diagram, DiagramBox, Disc, FloorPlan, Interval, IntervalChart,
+    IntervalSeries, Label, LineChart, PALETTE, Placement, PlotError, Series, Stripe, WallSegment,
+    arena, arena_rgb, diagram, diagram_svg, interval_chart, line_chart, panels, text_width,
+    write_atomically,
 };
-use khepera::{Arena, Obstacle, Pose, Wall};
 
 const PNG_MAGIC: &[u8] = b"\x89PNG\r\n\x1a\n";
 
@@ -113,37 +113,36 @@ fn fitness_chart(title: &str) -> LineChart {
     }
 }
 
-fn small_arena() -> Arena {
-    let wall = |a: [f64; 2], b: [f64; 2]| Wall {
+/// A 1 m × 0.6 m box with one round obstacle, the robot starting near a corner.
+fn small_arena() -> FloorPlan {
+    let wall = |a: [f64; 2], b: [f64; 2]| WallSegment {
         a,
         b,
         thickness: 0.02,
     };
-    let walls = [
-        wall([0.0, 0.0], [1.0, 0.0]),
-        wall([1.0, 0.0], [1.0, 0.6]),
-        wall([1.0, 0.6], [0.0, 0.6]),
-        wall([0.0, 0.6], [0.0, 0.0]),
-    ];
-    let obstacles = [Obstacle {
-        center: [0.6, 0.3],
-        radius: 0.08,
-    }];
-    Arena::new(
-        "box",
-        "a test box",
-        Pose {
+    FloorPlan {
+        name: "box".to_string(),
+        walls: vec![
+            wall([0.0, 0.0], [1.0, 0.0]),
+            wall([1.0, 0.0], [1.0, 0.6]),
+            wall([1.0, 0.6], [0.0, 0.6]),
+            wall([0.0, 0.6], [0.0, 0.0]),
+        ],
+        obstacles: vec![Disc {
+            center: [0.6, 0.3],
+            radius: 0.08,
+        }],
+        start: Placement {
             x: 0.15,
             y: 0.15,
             theta: 0.0,
         },
-        &walls,
-        &obstacles,
-    )
-    .unwrap()
+        body_radius: 0.0275,
+        bounds: ([-0.01, -0.01], [1.01, 0.61]),
+    }
 }
 
-fn picture(arena: &Arena) -> ArenaPicture<'_> {
+fn picture(arena: &FloorPlan) -> ArenaPicture<'_> {
     let trajectory: Vec<[f64; 2]> = (0..200)
         .map(|i| f64::from(i) / 200.0 * std::f64::consts::TAU)
         .map(|t| [0.5 + 0.35 * t.cos(), 0.3 + 0.2 * t.sin()])
@@ -152,7 +151,7 @@ fn picture(arena: &Arena) -> ArenaPicture<'_> {
         arena,
         title: "wall following in box".to_string(),
         markers: vec![(trajectory[60], "sensor 2 fails".to_string())],
-        robot: Some(Pose {
+        robot: Some(Placement {
             x: 0.85,
             y: 0.3,
             theta: 1.5,
@@ -241,24 +240,6 @@ fn arena_without_title_is_titled_by_its_name() {
     check("arena_untitled", &["box"], |path| {
         arena(path, &picture, (400, 300))
     });
-}
-
-#[test]
-fn builtin_arenas_draw() {
-    for name in Arena::builtin_names() {
-        let arena_ = Arena::builtin(name).unwrap();
-        let picture = ArenaPicture {
-            arena: &arena_,
-            title: String::new(),
-            trajectory: vec![],
-            markers: vec![],
-            robot: None,
-            rays: vec![],
-        };
-        check(&format!("builtin_{name}"), &[name], |path| {
-            arena(path, &picture, (500, 500))
-        });
-    }
 }
 
 #[test]

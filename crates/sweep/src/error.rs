@@ -2,6 +2,9 @@
 //! that the plan does not have, a scheduler's environment that makes no sense. A task's errors
 //! are its own type ([`crate::Task::Error`]), which every sweep error converts into.
 //!
+//! [`Invalid`] is what a task's [`crate::Task::validate`] and a report's
+//! [`crate::Report::check`] return: a rule a configuration or a plan breaks.
+//!
 //! Invariant: every message names the file, variable or value at fault.
 
 use thiserror::Error;
@@ -43,6 +46,42 @@ impl Error {
         Error::InFile {
             path: path.display().to_string(),
             message: message.into(),
+        }
+    }
+}
+
+/// A configuration or a plan that breaks one of its rules; the message names the key and the
+/// value (`subnodes = 0: expected at least 1`).
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("{message}")]
+pub struct Invalid {
+    /// What is wrong, naming the key and the value.
+    pub message: String,
+}
+
+impl From<String> for Invalid {
+    fn from(message: String) -> Invalid {
+        Invalid { message }
+    }
+}
+
+/// A name that is none of the ones a setting takes (`fault mode "blur": expected zero, freeze or
+/// noise`): what the `FromStr` of a named choice returns.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("{what} {value:?}: expected {expected}")]
+pub struct UnknownName {
+    /// What the name names (`fault mode`, `size`).
+    pub what: &'static str,
+    /// The name given.
+    pub value: String,
+    /// The names it may be, in words.
+    pub expected: &'static str,
+}
+
+impl From<&str> for Invalid {
+    fn from(message: &str) -> Invalid {
+        Invalid {
+            message: message.to_string(),
         }
     }
 }

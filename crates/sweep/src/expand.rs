@@ -67,7 +67,8 @@ impl SweepSpec {
         if self.runs == 0 {
             return Err(PlanError::NoRuns);
         }
-        let tests = task.tests(&self.section.to_table()).map_err(|message| {
+        let tests = task.tests(&self.section.to_table()).map_err(|e| {
+            let message = e.message;
             // A key the task does not know either may be a misspelt key of the spec's own.
             PlanError::Spec(if message.contains("unknown field") {
                 format!(
@@ -116,8 +117,10 @@ impl SweepSpec {
             tests,
             points,
         };
-        plan.check_report(task).map_err(PlanError::Spec)?;
-        plan.check_columns(task).map_err(PlanError::Spec)?;
+        plan.check_report(task)
+            .map_err(|e| PlanError::Spec(e.message))?;
+        plan.check_columns(task)
+            .map_err(|e| PlanError::Spec(e.message))?;
         Ok(plan)
     }
 
@@ -226,7 +229,7 @@ fn point<T: Task>(
         KeyError::Overridden(message) => invalid(message),
         other => PlanError::Spec(in_section(&other, "grid", &shown(&keys))),
     })?;
-    task.validate(&config).map_err(invalid)?;
+    task.validate(&config).map_err(|e| invalid(e.message))?;
     let name = if axes.is_empty() {
         "base".to_string()
     } else {

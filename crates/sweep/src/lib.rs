@@ -54,7 +54,7 @@ mod status;
 mod task;
 
 pub use claim::{DEFAULT_LEASE, Found, Holder};
-pub use error::Error;
+pub use error::{Error, Invalid, UnknownName};
 pub use expand::{KeyPathError, PlanError, flatten, set_key};
 pub use merge::{Merged, merge};
 pub use plan::{PLAN_FILE, SPEC_FILE};

@@ -11,7 +11,7 @@
 //! * Every point's configuration was validated when the plan was made; a plan read from a file
 //!   is checked again ([`SweepPlan::load`]).
 
-use crate::error::Error;
+use crate::error::{Error, Invalid};
 use crate::task::{Job, SweepPlan, Task};
 use std::path::{Path, PathBuf};
 
@@ -106,13 +106,14 @@ impl<T: Task> SweepPlan<T> {
             ))
             .into());
         }
-        plan.check(task).map_err(|m| T::Error::from(in_file(m)))?;
+        plan.check(task)
+            .map_err(|e| T::Error::from(in_file(e.message)))?;
         Ok(plan)
     }
 
     /// The invariants `plan` establishes, checked again on a plan read from a file (it may have
     /// been edited, or written by another version). The tests were checked as they were read.
-    fn check(&self, task: &T) -> Result<(), String> {
+    fn check(&self, task: &T) -> Result<(), Invalid> {
         if self.points.is_empty() || self.runs_per_point == 0 {
             return Err("the plan has no runs".into());
         }
@@ -121,7 +122,8 @@ impl<T: Task> SweepPlan<T> {
             return Err(format!(
                 "{} points for axes of {expected} combinations",
                 self.points.len()
-            ));
+            )
+            .into());
         }
         for (p, point) in self.points.iter().enumerate() {
             if point.coordinates.len() != self.axes.len()
@@ -131,7 +133,7 @@ impl<T: Task> SweepPlan<T> {
                     .zip(&self.axes)
                     .any(|(&c, a)| c >= a.labels.len())
             {
-                return Err(format!("point {p} ({}): bad coordinates", point.name));
+                return Err(format!("point {p} ({}): bad coordinates", point.name).into());
             }
             if point.name.is_empty()
                 || point.name.len() > MAX_NAME
@@ -139,7 +141,7 @@ impl<T: Task> SweepPlan<T> {
                 || point.name.starts_with('.')
                 || self.points[..p].iter().any(|q| q.name == point.name)
             {
-                return Err(format!("point {p}: bad or repeated name {:?}", point.name));
+                return Err(format!("point {p}: bad or repeated name {:?}", point.name).into());
             }
         }
         self.check_report(task)?;
@@ -148,7 +150,7 @@ impl<T: Task> SweepPlan<T> {
 
     /// No two of the merged files' columns share a name: the training metrics' and each test's
     /// (`{test}_{letter}{i}`, `{test}_mean`).
-    pub(crate) fn check_columns(&self, task: &T) -> Result<(), String> {
+    pub(crate) fn check_columns(&self, task: &T) -> Result<(), Invalid> {
         let mut seen: Vec<(String, String)> = task
             .training_metrics()
             .into_iter()
@@ -164,7 +166,8 @@ impl<T: Task> SweepPlan<T> {
                 if let Some((_, owner)) = seen.iter().find(|(c, _)| *c == column) {
                     return Err(format!(
                         "test {name:?}: its column {column} is also {owner}'s; name the test otherwise"
-                    ));
+                    )
+                    .into());
                 }
                 seen.push((column, format!("test {name:?}")));
             }
@@ -174,7 +177,7 @@ impl<T: Task> SweepPlan<T> {
 
     /// The plan's report is one the task's layer registered, and the plan has the shape it
     /// reads.
-    pub(crate) fn check_report(&self, task: &T) -> Result<(), String> {
+    pub(crate) fn check_report(&self, task: &T) -> Result<(), Invalid> {
         let Some(name) = &self.report else {
             return Ok(());
         };
@@ -188,7 +191,8 @@ impl<T: Task> SweepPlan<T> {
                 } else {
                     known.join(" or ")
                 }
-            ));
+            )
+            .into());
         };
         report.check(self)
     }

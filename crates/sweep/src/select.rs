@@ -21,7 +21,7 @@ impl Selection {
     pub const ALL: Selection = Selection::Shard { shard: 0, count: 1 };
 
     /// Parses `K/N` (`--shard`).
-    pub fn parse_shard(text: &str) -> Result<Selection, String> {
+    pub fn parse_shard(text: &str) -> Result<Selection, crate::Invalid> {
         let (k, n) = text
             .split_once('/')
             .ok_or_else(|| format!("{text:?}: expected K/N, e.g. 0/4"))?;
@@ -34,7 +34,7 @@ impl Selection {
             .parse()
             .map_err(|_| format!("{text:?}: N is not a number"))?;
         if n == 0 || k >= n {
-            return Err(format!("{text:?}: expected 0 <= K < N"));
+            return Err(format!("{text:?}: expected 0 <= K < N").into());
         }
         Ok(Selection::Shard { shard: k, count: n })
     }

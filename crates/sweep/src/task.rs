@@ -221,7 +221,7 @@ pub trait Task: Sync + Sized {
 
     /// The spec's tests, read from its task section (what the spec has beside the sweep's own
     /// keys); the message of an error names the key.
-    fn tests(&self, section: &toml::Table) -> Result<Vec<Self::Test>, String>;
+    fn tests(&self, section: &toml::Table) -> Result<Vec<Self::Test>, crate::Invalid>;
     /// The configuration a spec starts from (its `preset`, then its `base` file relative to
     /// `spec_dir`); not validated yet.
     fn base_config(
@@ -233,7 +233,7 @@ pub trait Task: Sync + Sized {
     fn with_keys(&self, config: &Self::Config, keys: &[KeyValue])
     -> Result<Self::Config, KeyError>;
     /// Checks a configuration; the message names the key and the value.
-    fn validate(&self, config: &Self::Config) -> Result<(), String>;
+    fn validate(&self, config: &Self::Config) -> Result<(), crate::Invalid>;
     /// Makes a configuration independent of the directory it was planned from (a relative file
     /// it names becomes absolute) and checks that what it names exists.
     fn resolve(&self, config: &mut Self::Config, spec_dir: &Path) -> Result<(), Self::Error>;
@@ -282,8 +282,8 @@ pub trait Task: Sync + Sized {
         text: &str,
         _job: &Job<Self::Config>,
         _tests: &[Self::Test],
-    ) -> Result<RunResult<Self>, String> {
-        serde_json::from_str(text).map_err(|e| e.to_string())
+    ) -> Result<RunResult<Self>, crate::Invalid> {
+        serde_json::from_str(text).map_err(|e| e.to_string().into())
     }
 
     // ----- status -----
@@ -311,5 +311,5 @@ pub trait Task: Sync + Sized {
 pub trait Report<T: Task>: Sync {
     fn name(&self) -> &'static str;
     /// Whether `plan` is one this report can be written for; the message says what it needs.
-    fn check(&self, plan: &SweepPlan<T>) -> Result<(), String>;
+    fn check(&self, plan: &SweepPlan<T>) -> Result<(), crate::Invalid>;
 }

@@ -4,7 +4,7 @@
 //! claims, status, merge and the scheduler environment are tested on it.
 
 use gnprl_sweep::{
-    Column, Control, Error, Job, KeyError, KeyValue, Metric, Outcome, Report, RunOptions,
+    Column, Control, Error, Invalid, Job, KeyError, KeyValue, Metric, Outcome, Report, RunOptions,
     RunResult, RunState, Selection, SweepPlan, SweepSpec, Task,
 };
 use serde::{Deserialize, Serialize};
@@ -57,7 +57,7 @@ impl Report<Counter> for EvenGrid {
     fn name(&self) -> &'static str {
         "even"
     }
-    fn check(&self, plan: &SweepPlan<Counter>) -> Result<(), String> {
+    fn check(&self, plan: &SweepPlan<Counter>) -> Result<(), Invalid> {
         if plan.points.len().is_multiple_of(2) {
             Ok(())
         } else {
@@ -78,7 +78,7 @@ impl Task for Counter {
     const NAME: &'static str = "counter";
     const SEED_KEY: &'static str = "seed";
 
-    fn tests(&self, section: &toml::Table) -> Result<Vec<Scale>, String> {
+    fn tests(&self, section: &toml::Table) -> Result<Vec<Scale>, Invalid> {
         #[derive(Deserialize)]
         #[serde(deny_unknown_fields)]
         struct Keys {
@@ -124,11 +124,11 @@ impl Task for Counter {
         Ok(c)
     }
 
-    fn validate(&self, config: &CounterConfig) -> Result<(), String> {
+    fn validate(&self, config: &CounterConfig) -> Result<(), Invalid> {
         if config.gain > 0.0 {
             Ok(())
         } else {
-            Err(format!("gain = {}: expected more than 0", config.gain))
+            Err(format!("gain = {}: expected more than 0", config.gain).into())
         }
     }
 

@@ -73,13 +73,17 @@ impl ExperimentSize {
 }
 
 impl FromStr for ExperimentSize {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = gnprl_sweep::UnknownName;
+    fn from_str(s: &str) -> Result<Self, gnprl_sweep::UnknownName> {
         match s {
             "tiny" => Ok(ExperimentSize::Tiny),
             "quick" => Ok(ExperimentSize::Quick),
             "full" => Ok(ExperimentSize::Full),
-            other => Err(format!("size {other:?}: expected one of tiny, quick, full")),
+            other => Err(gnprl_sweep::UnknownName {
+                what: "size",
+                value: other.to_string(),
+                expected: "one of tiny, quick, full",
+            }),
         }
     }
 }

@@ -16,7 +16,7 @@ use crate::{TEST_OBSTACLES, TEST_SIDE};
 use gnp::evolution::Run;
 use gnp::seed::derive;
 use gnp::{GnpConfig, Subnodes};
-use gnprl_sweep::{Control, Job, KeyError, KeyValue, Metric, Outcome, RunResult};
+use gnprl_sweep::{Control, Invalid, Job, KeyError, KeyValue, Metric, Outcome, RunResult};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::atomic::Ordering;
@@ -95,9 +95,9 @@ impl gnprl_sweep::Task for TileSweep {
     const NAME: &'static str = "tileworld";
     const SEED_KEY: &'static str = "seed";
 
-    fn tests(&self, section: &toml::Table) -> Result<Vec<TileTest>, String> {
+    fn tests(&self, section: &toml::Table) -> Result<Vec<TileTest>, Invalid> {
         if let Some(key) = section.keys().next() {
-            return Err(format!("{key}: not a key of a tileworld sweep"));
+            return Err(format!("{key}: not a key of a tileworld sweep").into());
         }
         Ok(vec![TileTest::Test, TileTest::Train])
     }
@@ -117,9 +117,9 @@ impl gnprl_sweep::Task for TileSweep {
             preset
                 .unwrap_or("quick")
                 .parse()
-                .map_err(|message: String| SweepError::Config {
+                .map_err(|e: gnprl_sweep::UnknownName| SweepError::Config {
                     origin: "preset".into(),
-                    message,
+                    message: e.to_string(),
                 })?;
         Ok(TileSweep::base(&size.params()))
     }
@@ -142,8 +142,8 @@ impl gnprl_sweep::Task for TileSweep {
             .map_err(|e: toml::de::Error| KeyError::Type(e.message().to_string()))
     }
 
-    fn validate(&self, config: &TileConfig) -> Result<(), String> {
-        config.gnp.validate().map_err(|e| e.to_string())
+    fn validate(&self, config: &TileConfig) -> Result<(), Invalid> {
+        config.gnp.validate().map_err(|e| e.to_string().into())
     }
 
     fn resolve(&self, _config: &mut TileConfig, _spec_dir: &Path) -> Result<(), SweepError> {
@@ -207,7 +207,7 @@ impl gnprl_sweep::Task for TileSweep {
         let mut history = Vec::new();
         let mut last = None;
         while !evolution.is_finished() {
-            if control.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            if control.stop.is_some_and(|s| s.load(Ordering::SeqCst)) {
                 return Err(SweepError::Interrupted);
             }
             let report = evolution.advance(&training);

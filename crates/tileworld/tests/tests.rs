@@ -700,7 +700,7 @@ mod experiment {
     }
 
     /// The committed quick experiment (`docs/results/tileworld/`) is what the code writes: every
-    /// file, byte for byte (the README's "Checking the committed results").
+    /// file, byte for byte (docs/guide/results.md, "Checking the committed results").
     #[test]
     fn the_committed_quick_results_are_what_the_code_writes() {
         let committed =
@@ -735,6 +735,7 @@ mod experiment {
             "huge"
                 .parse::<ExperimentSize>()
                 .unwrap_err()
+                .to_string()
                 .contains("tiny, quick, full")
         );
     }

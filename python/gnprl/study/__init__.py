@@ -17,8 +17,9 @@ What lives where:
   ``runs-seconds/...`` for equal wall-clock seconds: the champion, its training curve,
   episodes, seconds, the settings), so an interrupted study resumes where it stopped.
 * :mod:`gnprl.study.tune` — ``python -m gnprl.study tune``: Optuna over each method's own
-  settings, the same trials for every method; its ``tuning/tuned.json`` gives the settings the
-  runs train with.
+  settings, the same trials for every method, each budget track tuned at its own budget; its
+  ``tuning/tuned.json`` (``tuning/seconds/tuned.json``) gives the settings the episodes
+  (seconds) track's runs train with.
 * :func:`evaluate_all` — every champion's tests (:mod:`gnprl.study.evaluate`).
 * :mod:`gnprl.study.report` — the statistics, tables, figures and ``report.md``.
 * one module per method behind the interface of ``INTERFACE.md``: :mod:`.gnprl_method`,
@@ -209,10 +210,14 @@ def run_path(out: str, env: str, method: str, seed: int, track: str = "episodes"
     return os.path.join(runs_dir(out, track), env, method, f"seed-{seed}.json")
 
 
-def tuned_settings(out: str) -> dict:
-    """``{(env, method): params}`` from ``out/tuning/tuned.json`` (``python -m gnprl.study
-    tune``); empty without it: every method then runs its own documented settings."""
-    path = os.path.join(out, "tuning", "tuned.json")
+def tuned_settings(out: str, track: str = "episodes") -> dict:
+    """``{(env, method): params}`` from ``track``'s ``tuned.json`` (``python -m gnprl.study
+    tune``: ``out/tuning/tuned.json`` for the episodes track, ``out/tuning/seconds/tuned.json``
+    for the seconds track); empty without it: every method then runs its own documented
+    settings on that track."""
+    from .tune import tuned_path
+
+    path = tuned_path(out, track)
     if not os.path.exists(path):
         return {}
     try:
@@ -348,20 +353,23 @@ def _cost(env: str) -> int:
 def train_all(out: str, size: str = "full", workers: int = 2, methods: Optional[list] = None,
               log: Callable[[str], Any] = print, tracks: tuple = TRACKS) -> None:
     """Trains every run of ``size`` on ``tracks`` that ``out`` does not already hold, each with
-    its tuned settings (:func:`tuned_settings`; a method without any runs its own). Refuses to
-    add runs beside stored ones of the same method and environment trained with other settings."""
+    the settings tuned on its track (:func:`tuned_settings`; a method without any runs its
+    own). Refuses to add runs beside stored ones of the same method, environment and track
+    trained with other settings."""
+    from .tune import tuned_path
+
     plan = SIZES[size]
     keys = methods or [m.key for m in METHODS]
-    tuned = tuned_settings(out)
+    tuned = {track: tuned_settings(out, track) for track in tracks}
     jobs = []
     for track in tracks:
         stored = read_runs(out, size, track)  # refuses stored runs of another plan
         for r in stored:
-            want = tuned.get((r["env"], r["method"]), {})
+            want = tuned[track].get((r["env"], r["method"]), {})
             if r.get("params", {}) != want and r["method"] in keys:
                 raise StudyError(
                     f"{run_path(out, r['env'], r['method'], r['seed'], track)}: trained with the "
-                    f"settings {r.get('params', {})}, and {out}/tuning/tuned.json now gives {want}: "
+                    f"settings {r.get('params', {})}, and {tuned_path(out, track)} now gives {want}: "
                     "the runs of one method must share their settings; move the old runs away "
                     "(or use another --out) and train them again"
                 )
@@ -379,7 +387,7 @@ def train_all(out: str, size: str = "full", workers: int = 2, methods: Optional[
     started = time.perf_counter()
     with _pool(workers) as pool:
         futures = {
-            pool.submit(_train_job, env, key, seed, out, track, tuned.get((env.env, key), {})):
+            pool.submit(_train_job, env, key, seed, out, track, tuned[track].get((env.env, key), {})):
             (env.env, key, seed, track)
             for env, key, seed, track in jobs
         }

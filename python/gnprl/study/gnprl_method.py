@@ -46,7 +46,7 @@ _FILES = ("best.json", "config.toml", "layout.json")
 
 #: The study's selection and exploration: the last generation's best, no re-scoring, no
 #: validation, ε = 0.1 (the paper's), as the committed runs were trained. The library's
-#: defaults for Gymnasium tasks differ (ε 0, re-scoring, a validated champion: README,
+#: defaults for Gymnasium tasks differ (ε 0, re-scoring, a validated champion: docs/guide/gym.md,
 #: "Selection that generalises"); ``python -m gnprl.study tune`` searches them.
 SELECTION = {
     "gnp": {"episode": {"rescore_top": 0, "rescore_episodes": 0}, "learning": {"epsilon": 0.1}},
@@ -65,7 +65,7 @@ RESCORE_EPISODES = 10
 def space(trial: Any, env_id: str) -> dict:
     """One trial's settings (Optuna's define-by-run API). The selection keys (re-scoring, a
     validated champion) only where the environment is native: the Python-stepped path has no
-    selection yet (README, "Selection that generalises")."""
+    selection yet (docs/guide/gym.md, "Selection that generalises")."""
     params = {
         "population": trial.suggest_int("population", 20, 300, log=True),
         "episodes": trial.suggest_categorical("episodes", [1, 3, 5]),

@@ -5,23 +5,26 @@ For each environment and method of the study: an Optuna study (TPE, sampler seed
 the method's ``space(trial, env_id)`` (its own settings: GNP-RL's population, episodes per
 evaluation, seeds, ε, α, γ, thresholds, mutation rate and selection; NEAT's population,
 speciation and mutation; CMA-ES' σ0, population and episodes; fracnetics' population and
-operators). Each trial is one training run at the study's budget (the episodes track) on the
-tuning seed ``TUNING_SEED + trial``, never a study seed, and its score is the champion's mean
+operators). Each budget track is tuned on its own: a trial is one training run at the
+study's budget of that track (its episodes, or its seconds) on the tuning seed
+``TUNING_SEED + trial``, never a study seed, and its score is the champion's mean
 return over ``tune_episodes`` episodes on seeds ``TUNING_TEST_SEED + i``, through Gymnasium's
 own environment: disjoint from the seeds of training (below 1,000,000), of the study's test
 (1,000,000 on), of validation (2,000,000 on) and of confirmation (3,000,000 on). Nothing is
 tuned on a test seed.
 
-What it writes, under ``OUT/tuning/``: ``ENV/METHOD.csv``, one row per trial (its seed, score,
-seconds, settings, and the error of a trial that could not run), written when the method's
-study ends; ``tuned.json``, the best trial's
-settings of every (environment, method) done so far, which :func:`gnprl.study.train_all`
-trains with. An interrupted tuning starts again at the first (environment, method) without a
-log; a finished one is never run again.
+What it writes, under ``OUT/tuning/`` for the episodes track and ``OUT/tuning/seconds/`` for
+the seconds track: ``ENV/METHOD.csv``, one row per trial (its seed, score, seconds, settings,
+and the error of a trial that could not run), written when the method's study ends;
+``tuned.json``, the best trial's settings of every (environment, method) done so far, which
+:func:`gnprl.study.train_all` trains that track's runs with. An interrupted tuning starts again
+at the first (track, environment, method) without a log; a finished one is never run again.
 
-Invariant: every number is deterministic for the plan (TPE is seeded and its trials run one
-after another; each trial's run depends only on its settings and seed), whatever the number of
-workers; the seconds are measured and are not.
+Invariant: on the episodes track every number is deterministic for the plan (TPE is seeded and
+its trials run one after another; each trial's run depends only on its settings and seed),
+whatever the number of workers; the seconds are measured and are not. On the seconds track a
+trial trains for as many generations as its seconds buy on the machine, so its score, and
+therefore which settings win, reproduce only on the same machine under the same load.
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ from . import (
     METHOD_BY_KEY,
     METHODS,
     SIZES,
+    TRACKS,
     StudyError,
     _cost,
     _pool,
@@ -53,12 +57,16 @@ TUNING_TEST_SEED = 5_000_000
 CSV_FIELDS = ["trial", "seed", "score", "seconds", "params", "error"]
 
 
-def tuning_dir(out: str) -> str:
-    return os.path.join(out, "tuning")
+def tuning_dir(out: str, track: str = "episodes") -> str:
+    """``OUT/tuning`` for the episodes track, ``OUT/tuning/seconds`` for the seconds track."""
+    if track not in TRACKS:
+        raise ValueError(f"track: {track!r} is not one of {', '.join(TRACKS)}")
+    root = os.path.join(out, "tuning")
+    return root if track == "episodes" else os.path.join(root, track)
 
 
-def log_path(out: str, env: str, method: str) -> str:
-    return os.path.join(tuning_dir(out), env, f"{method}.csv")
+def log_path(out: str, env: str, method: str, track: str = "episodes") -> str:
+    return os.path.join(tuning_dir(out, track), env, f"{method}.csv")
 
 
 def score(record: dict, env_id: str, episodes: int) -> float:
@@ -75,8 +83,9 @@ def score(record: dict, env_id: str, episodes: int) -> float:
     return float(sum(returns) / len(returns))
 
 
-def _tune_job(size: str, env_id: str, method_key: str, out: str) -> dict:
-    """One (environment, method)'s Optuna study; writes its log and returns its best trial."""
+def _tune_job(size: str, env_id: str, method_key: str, out: str, track: str = "episodes") -> dict:
+    """One (environment, method)'s Optuna study on ``track``'s budget; writes its log and
+    returns its best trial."""
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
@@ -93,7 +102,7 @@ def _tune_job(size: str, env_id: str, method_key: str, out: str) -> dict:
         started = time.perf_counter()
         record, error = None, ""
         try:
-            record = train_one(env, method_key, seed, "episodes", params)
+            record = train_one(env, method_key, seed, track, params)
         except (ValueError, RuntimeError) as e:
             # Settings whose first generation does not fit in the budget (ValueError "budget:
             # ..."), or that the method's own library cannot run (neat-python 2.0.0 raises
@@ -117,7 +126,7 @@ def _tune_job(size: str, env_id: str, method_key: str, out: str) -> dict:
     writer.writeheader()
     for row in rows:
         writer.writerow({k: repr(v) if isinstance(v, float) else v for k, v in row.items()})
-    write_atomic(log_path(out, env_id, method_key), buf.getvalue())
+    write_atomic(log_path(out, env_id, method_key, track), buf.getvalue())
     return best_of(rows)
 
 
@@ -132,57 +141,65 @@ def best_of(rows: list) -> Optional[dict]:
             "trial": int(best["trial"]), "trials": len(rows)}
 
 
-def read_log(out: str, env: str, method: str) -> Optional[list]:
-    path = log_path(out, env, method)
+def read_log(out: str, env: str, method: str, track: str = "episodes") -> Optional[list]:
+    path = log_path(out, env, method, track)
     if not os.path.exists(path):
         return None
     with open(path, newline="", encoding="utf-8") as f:
         return list(csv.DictReader(f))
 
 
-def write_tuned(out: str, size: str) -> dict:
-    """``tuned.json`` from the logs: the best trial of every (environment, method) tuned."""
+def write_tuned(out: str, size: str, track: str = "episodes") -> dict:
+    """``track``'s ``tuned.json`` from its logs: the best trial of every (environment, method)
+    tuned."""
     table: dict = {}
     for env in SIZES[size].envs:
         for m in METHODS:
-            rows = read_log(out, env.env, m.key)
+            rows = read_log(out, env.env, m.key, track)
             best = best_of(rows) if rows else None
             if best is not None:
                 table.setdefault(env.env, {})[m.key] = best
-    write_atomic(os.path.join(tuning_dir(out), "tuned.json"), json.dumps(table, indent=1, sort_keys=True) + "\n")
+    write_atomic(tuned_path(out, track), json.dumps(table, indent=1, sort_keys=True) + "\n")
     return table
 
 
+def tuned_path(out: str, track: str = "episodes") -> str:
+    return os.path.join(tuning_dir(out, track), "tuned.json")
+
+
 def tune_all(out: str, size: str = "full", workers: int = 2, methods: Optional[list] = None,
-             envs: Optional[list] = None, log: Callable[[str], Any] = print) -> dict:
-    """Tunes every (environment, method) of ``size`` without a log under ``out/tuning``."""
+             envs: Optional[list] = None, log: Callable[[str], Any] = print,
+             tracks: tuple = TRACKS) -> dict:
+    """Tunes every (track, environment, method) of ``size`` without a log under
+    ``out/tuning``; returns ``{track: tuned.json's table}``."""
     plan = SIZES[size]
     keys = methods or [m.key for m in METHODS]
     chosen = [e for e in plan.envs if envs is None or e.env in envs]
     jobs = [
-        (e.env, key)
+        (track, e.env, key)
+        for track in tracks
         for e in sorted(chosen, key=lambda e: _cost(e.env))
         for key in keys
-        if read_log(out, e.env, key) is None
+        if read_log(out, e.env, key, track) is None
     ]
     if not jobs:
         log("tuning: every method is tuned already")
-        return write_tuned(out, size)
-    log(f"tuning: {len(jobs)} (environment, method) studies of {plan.tune_trials} trials on {workers} workers")
+        return {t: write_tuned(out, size, t) for t in tracks}
+    log(f"tuning: {len(jobs)} (track, environment, method) studies of {plan.tune_trials} trials on {workers} workers")
     started = time.perf_counter()
     from concurrent.futures import as_completed
 
     with _pool(workers) as pool:
-        futures = {pool.submit(_tune_job, size, env, key, out): (env, key) for env, key in jobs}
+        futures = {pool.submit(_tune_job, size, env, key, out, track): (track, env, key) for track, env, key in jobs}
         for done, future in enumerate(as_completed(futures), 1):
-            env, key = futures[future]
+            track, env, key = futures[future]
             try:
                 best = future.result()
             except Exception as e:
                 pool.shutdown(wait=False, cancel_futures=True)
-                raise StudyError(f"tuning {env} {key}: {type(e).__name__}: {e}") from e
-            write_tuned(out, size)
+                raise StudyError(f"tuning {env} {key} ({track} track): {type(e).__name__}: {e}") from e
+            write_tuned(out, size, track)
             found = "no trial fitted the budget" if best is None else (
                 f"best score {best['score']:.2f} (trial {best['trial']}) with {best['params']}")
-            log(f"[{done}/{len(jobs)}, {time.perf_counter() - started:.0f} s] {env} {key}: {found}")
-    return write_tuned(out, size)
+            log(f"[{done}/{len(jobs)}, {time.perf_counter() - started:.0f} s] {env} {key} ({track}): {found}")
+    return {t: write_tuned(out, size, t) for t in tracks}

@@ -49,7 +49,7 @@ impl Settings {
         let arena = gnprl::load_arena(arena).map_err(|e| bad("arena", e))?;
         let schedule = match faults {
             None => FaultSchedule::none(),
-            Some(text) => schedule_for(text, max_steps).map_err(|e| bad("faults", e))?,
+            Some(text) => schedule_for(text, max_steps)?,
         };
         let sim = SimConfig {
             sensor_noise: noise,
@@ -70,27 +70,31 @@ impl Settings {
 /// segment, so that the episode has six segments with 0 to 5 faulty sensors (`max_steps = 6000`
 /// is Simulation I itself). A failure at or after the episode's end is refused: it would never
 /// show.
-fn schedule_for(text: &str, max_steps: u32) -> Result<FaultSchedule, String> {
+/// Errors are Python's `ValueError`, naming the argument `faults`.
+fn schedule_for(text: &str, max_steps: u32) -> PyResult<FaultSchedule> {
     let trimmed = text.trim();
     let schedule = match trimmed.parse::<FaultOrder>() {
         Ok(order) => {
             let sensors = order.fixed().ok_or_else(|| {
-                format!(
+                bad("faults", format!(
                     "{trimmed:?} is a fault order chosen from a program's own fault-free episode, so an environment cannot use it; give \"paper\", \"mirror\" or a schedule such as \"1000:2,2000:5+6\""
-                )
+                ))
             })?;
             FaultSchedule::simulation_one_in(&sensors, (max_steps / 6).max(1))
         }
         Err(_) => trimmed.parse::<FaultSchedule>().map_err(|e| {
-            format!(
+            bad("faults", format!(
                 "{text:?}: {e} (a schedule is STEP:SENSORS[+SENSORS],... such as \"1000:2,2000:5+6\", or a fault order: \"paper\", \"mirror\")"
-            )
+            ))
         })?,
     };
     if let Some(&(step, sensors)) = schedule.entries().iter().find(|&&(s, _)| s >= max_steps) {
-        return Err(format!(
-            "{text:?}: the failure {step}:{} is outside the episode of max_steps = {max_steps} steps (a failure after s steps needs max_steps above s)",
-            plus(sensors)
+        return Err(bad(
+            "faults",
+            format!(
+                "{text:?}: the failure {step}:{} is outside the episode of max_steps = {max_steps} steps (a failure after s steps needs max_steps above s)",
+                plus(sensors)
+            ),
         ));
     }
     Ok(schedule)

@@ -275,12 +275,13 @@ impl Simulator {
             } else {
                 format!("{}: step {steps}, faulty {}", arena.name(), plus(faults))
             };
+            let plan = gnprl::floor_plan(arena);
             let picture = gnprl_plot::ArenaPicture {
-                arena,
+                arena: &plan,
                 title,
                 trajectory: path,
                 markers: failures,
-                robot: Some(pose),
+                robot: Some(gnprl::placement(pose)),
                 rays,
             };
             gnprl_plot::arena_rgb(&picture, (w, h))

@@ -4,9 +4,31 @@
 //! after the end, unseeded resets).
 
 use gnprl_envs::{
-    Acrobot, Action, CartPole, EnvError, IDS, MountainCar, MountainCarContinuous, Pendulum, Space,
-    make,
+    Acrobot, Action, CartPole, EnvError, IDS, MountainCar, MountainCarContinuous, Pendulum, SPECS,
+    Space, make, spec,
 };
+
+/// The registry describes exactly the ids `make` builds, in order, each with the episode limit
+/// its environment truncates at; an unknown id is refused as `make` refuses it.
+#[test]
+fn every_spec_is_its_environment_s_registration() {
+    let ids: Vec<&str> = SPECS.iter().map(|s| s.id).collect();
+    assert_eq!(ids, IDS);
+    for id in IDS {
+        let spec = spec(id).unwrap();
+        assert_eq!(spec.id, id);
+        assert_eq!(
+            spec.max_episode_steps,
+            make(id).unwrap().max_episode_steps()
+        );
+    }
+    assert_eq!(spec("CartPole-v1").unwrap().reward_threshold, Some(475.0));
+    assert_eq!(spec("Pendulum-v1").unwrap().reward_threshold, None);
+    assert_eq!(
+        spec("CartPole-v0").unwrap_err(),
+        make("CartPole-v0").err().unwrap()
+    );
+}
 
 #[test]
 fn make_builds_every_id_and_names_an_unknown_one() {

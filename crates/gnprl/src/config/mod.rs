@@ -165,9 +165,9 @@ impl ExperimentConfig {
 
     /// Parses TOML text (`origin` names the file in errors) and validates it.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, Error> {
-        let config = parse(text).map_err(|message| Error::Toml {
+        let config = parse(text).map_err(|e| Error::Toml {
             path: origin.to_string(),
-            message,
+            message: e.message,
         })?;
         config.validate().map_err(|e| e.in_file(origin))?;
         Ok(config)
@@ -216,17 +216,17 @@ impl ExperimentConfig {
         let shown = path.display().to_string();
         // Read the file on its own first, so that syntax errors and unknown keys point at its
         // lines rather than at the merged text.
-        parse(&text).map_err(|message| Error::Toml {
+        parse(&text).map_err(|e| Error::Toml {
             path: shown.clone(),
-            message,
+            message: e.message,
         })?;
         let mut overlay: toml::Table = toml::from_str(&text).map_err(|e| Error::Toml {
             path: shown.clone(),
             message: e.to_string(),
         })?;
-        upgrade_legacy(&mut overlay).map_err(|message| Error::Toml {
+        upgrade_legacy(&mut overlay).map_err(|e| Error::Toml {
             path: shown.clone(),
-            message,
+            message: e.message,
         })?;
         self.merged(overlay, &shown)
     }
@@ -246,20 +246,20 @@ impl ExperimentConfig {
 
 /// Reads a configuration's TOML text, in this version's form or an earlier one's
 /// ([`upgrade_legacy`]); the error is the TOML reader's message for the text as given.
-pub(crate) fn parse(text: &str) -> std::result::Result<ExperimentConfig, String> {
+pub(crate) fn parse(text: &str) -> std::result::Result<ExperimentConfig, gnprl_sweep::Invalid> {
     let error = match toml::from_str::<ExperimentConfig>(text) {
         Ok(config) => return Ok(config),
         Err(e) => e.to_string(),
     };
     let Ok(mut table) = toml::from_str::<toml::Table>(text) else {
-        return Err(error);
+        return Err(error.into());
     };
     if !upgrade_legacy(&mut table)? {
-        return Err(error);
+        return Err(error.into());
     }
     toml::Value::Table(table)
         .try_into()
-        .map_err(|e: toml::de::Error| e.message().to_string())
+        .map_err(|e: toml::de::Error| e.message().into())
 }
 
 /// Rewrites the form earlier versions wrote into this version's: they marked an adaptive program
@@ -267,7 +267,7 @@ pub(crate) fn parse(text: &str) -> std::result::Result<ExperimentConfig, String>
 /// `program.subnodes = "adaptive"`. `enabled = false` (their default) is dropped. Returns
 /// whether anything changed; an `enabled = true` beside another number of subnodes is an error
 /// naming both keys.
-fn upgrade_legacy(table: &mut toml::Table) -> std::result::Result<bool, String> {
+fn upgrade_legacy(table: &mut toml::Table) -> std::result::Result<bool, gnprl_sweep::Invalid> {
     let Some(toml::Value::Table(adaptive)) = table.get_mut("adaptive") else {
         return Ok(false);
     };
@@ -291,7 +291,7 @@ fn upgrade_legacy(table: &mut toml::Table) -> std::result::Result<bool, String> 
                 Some(other) => {
                     return Err(format!(
                         "adaptive.enabled = true with program.subnodes = {other}: an adaptive program has {per_node} subnodes per node; write program.subnodes = \"adaptive\" (adaptive.enabled is gone)"
-                    ));
+                    ).into());
                 }
             }
             program.insert("subnodes".into(), toml::Value::String("adaptive".into()));
@@ -299,7 +299,7 @@ fn upgrade_legacy(table: &mut toml::Table) -> std::result::Result<bool, String> 
         }
         other => Err(format!(
             "adaptive.enabled = {other}: expected true or false (better: program.subnodes = \"adaptive\" for an adaptive program, adaptive.enabled is gone)"
-        )),
+        ).into()),
     }
 }
 

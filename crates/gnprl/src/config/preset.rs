@@ -11,7 +11,7 @@ use super::ExperimentConfig;
 pub enum Preset {
     /// Seconds: for the test suite.
     Tiny,
-    /// The README's main command: the shape of the results in minutes.
+    /// The README's first command: the shape of the results in minutes.
     Quick,
     /// The paper's scale: N = 600, 500 generations, 30 runs, T = 1000.
     Paper,

@@ -43,7 +43,7 @@ impl Report<WallSweep> for PaperReport {
         "paper"
     }
 
-    fn check(&self, plan: &SweepPlan) -> std::result::Result<(), String> {
+    fn check(&self, plan: &SweepPlan) -> std::result::Result<(), gnprl_sweep::Invalid> {
         use crate::scenario::Scenario;
         let has = |s: Scenario| {
             plan.tests
@@ -192,12 +192,13 @@ fn write_unseen_arenas(dir: &Path, arenas: &[khepera::Arena]) -> Result<()> {
             &dir.join(format!("{}.toml", arena.name())),
             arena.to_toml_string().as_bytes(),
         )?;
+        let plan = crate::trajectory::floor_plan(arena);
         let picture = gnprl_plot::ArenaPicture {
-            arena,
+            arena: &plan,
             title: format!("unseen arena {}", arena.name()),
             trajectory: Vec::new(),
             markers: Vec::new(),
-            robot: Some(arena.start()),
+            robot: Some(plan.start),
             rays: Vec::new(),
         };
         gnprl_plot::arena(

@@ -29,7 +29,7 @@ use crate::scenario::{Probe, Row, Scenario, ScenarioResult, rewards_csv, run_sce
 use crate::seeds;
 use crate::train::{GenerationRow, TrainOptions, train};
 use gnp::seed::derive;
-use gnprl_sweep::{Column, Control, KeyError, KeyValue, Metric, Outcome, Report};
+use gnprl_sweep::{Column, Control, Invalid, KeyError, KeyValue, Metric, Outcome, Report};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -125,7 +125,7 @@ impl gnprl_sweep::Task for WallSweep {
     const UNNAMED_PLANS: bool = true;
     const SEED_KEY: &'static str = "run.seed";
 
-    fn tests(&self, section: &toml::Table) -> std::result::Result<Vec<Test>, String> {
+    fn tests(&self, section: &toml::Table) -> std::result::Result<Vec<Test>, Invalid> {
         let keys: WallTests = toml::Value::Table(section.clone())
             .try_into()
             .map_err(|e: toml::de::Error| e.message().to_string())?;
@@ -154,8 +154,8 @@ impl gnprl_sweep::Task for WallSweep {
         })
     }
 
-    fn validate(&self, config: &ExperimentConfig) -> std::result::Result<(), String> {
-        config.validate().map_err(|e| e.to_string())
+    fn validate(&self, config: &ExperimentConfig) -> std::result::Result<(), Invalid> {
+        config.validate().map_err(|e| e.to_string().into())
     }
 
     fn resolve(&self, config: &mut ExperimentConfig, spec_dir: &Path) -> Result<()> {
@@ -269,12 +269,12 @@ impl gnprl_sweep::Task for WallSweep {
         text: &str,
         job: &Job,
         tests: &[Test],
-    ) -> std::result::Result<RunResult, String> {
+    ) -> std::result::Result<RunResult, Invalid> {
         match serde_json::from_str::<RunResult>(text) {
             Ok(result) => Ok(result),
             Err(e) => match serde_json::from_str::<LegacyResult>(text) {
                 Ok(legacy) => Ok(legacy.upgraded(job, tests)),
-                Err(_) => Err(e.to_string()),
+                Err(_) => Err(e.to_string().into()),
             },
         }
     }

@@ -7,6 +7,7 @@
 
 use crate::faults::{FaultOrder, FaultSchedule};
 use crate::scenario::{Scenario, TestMode, TestOptions};
+use gnprl_sweep::Invalid;
 use serde::{Deserialize, Serialize};
 
 /// The wall task's keys of a sweep spec.
@@ -93,9 +94,9 @@ enum TestFile {
 }
 
 impl TryFrom<TestFile> for Test {
-    type Error = String;
+    type Error = Invalid;
 
-    fn try_from(file: TestFile) -> Result<Test, String> {
+    fn try_from(file: TestFile) -> Result<Test, Invalid> {
         Ok(match file {
             TestFile::Sim1 { order } => Test::builtin(Scenario::Sim1, order),
             TestFile::Sim2 { order } => Test::builtin(Scenario::Sim2, order),
@@ -174,7 +175,7 @@ impl WallTests {
 
     /// The tests: each of `tests` in each of `fault_orders` (the paper's order first, as
     /// listed), then the custom ones. An error names the spec's key.
-    pub fn resolve(&self) -> Result<Vec<Test>, String> {
+    pub fn resolve(&self) -> Result<Vec<Test>, Invalid> {
         let mut scenarios: Vec<Scenario> = Vec::new();
         for name in &self.tests {
             let scenario: Scenario = name.parse().map_err(|_| {
@@ -183,7 +184,7 @@ impl WallTests {
                 )
             })?;
             if scenarios.contains(&scenario) {
-                return Err(format!("tests lists {name:?} twice"));
+                return Err(format!("tests lists {name:?} twice").into());
             }
             scenarios.push(scenario);
         }
@@ -191,7 +192,7 @@ impl WallTests {
         for name in &self.fault_orders {
             let order: FaultOrder = name.parse().map_err(|e| format!("fault_orders: {e}"))?;
             if orders.contains(&order) {
-                return Err(format!("fault_orders lists {name:?} twice"));
+                return Err(format!("fault_orders lists {name:?} twice").into());
             }
             orders.push(order);
         }
@@ -209,16 +210,14 @@ impl WallTests {
 }
 
 /// The `i`th `[[custom]]` test, checked against the ones before it.
-fn custom_test(i: usize, c: &CustomTest, before: &[CustomTest]) -> Result<Test, String> {
+fn custom_test(i: usize, c: &CustomTest, before: &[CustomTest]) -> Result<Test, Invalid> {
     let name = &c.name;
     if name.is_empty()
         || !name
             .chars()
             .all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
     {
-        return Err(format!(
-            "custom[{i}].name = {name:?}: expected letters, digits and _"
-        ));
+        return Err(format!("custom[{i}].name = {name:?}: expected letters, digits and _").into());
     }
     if ["train", "sim1", "sim2"].contains(&name.as_str())
         || name.starts_with("sim1_")
@@ -226,10 +225,11 @@ fn custom_test(i: usize, c: &CustomTest, before: &[CustomTest]) -> Result<Test, 
     {
         return Err(format!(
             "custom[{i}].name = {name:?}: reserved for the built-in columns; choose another name"
-        ));
+        )
+        .into());
     }
     if before.iter().any(|o| &o.name == name) {
-        return Err(format!("custom[{i}].name = {name:?}: used twice"));
+        return Err(format!("custom[{i}].name = {name:?}: used twice").into());
     }
     let faults: FaultSchedule = c
         .faults

@@ -330,7 +330,7 @@ fn the_import_reader_finds_what_it_should() {
 
 /// The crate graph ARCHITECTURE.md gives, as `crate → dependency, ...` lines in its
 /// "Crate graph" block.
-fn documented_graph() -> BTreeMap<String, BTreeSet<String>> {
+pub(super) fn documented_graph() -> Vec<(String, BTreeSet<String>)> {
     let text = architecture();
     let start = text
         .find("```crate-graph\n")
@@ -353,7 +353,7 @@ fn documented_graph() -> BTreeMap<String, BTreeSet<String>> {
 }
 
 /// The workspace's crates and the workspace crates each depends on, from the manifests.
-fn manifest_graph() -> BTreeMap<String, BTreeSet<String>> {
+pub(super) fn manifest_graph() -> BTreeMap<String, BTreeSet<String>> {
     let root = root();
     let workspace: toml::Table =
         toml::from_str(&std::fs::read_to_string(root.join("Cargo.toml")).unwrap()).unwrap();
@@ -388,7 +388,8 @@ fn manifest_graph() -> BTreeMap<String, BTreeSet<String>> {
 
 #[test]
 fn the_documented_crate_graph_is_the_manifests() {
-    assert_eq!(documented_graph(), manifest_graph());
+    let documented: BTreeMap<String, BTreeSet<String>> = documented_graph().into_iter().collect();
+    assert_eq!(documented, manifest_graph());
 }
 
 /// Every path ARCHITECTURE.md names in backticks exists: from the repository's root, or, under a

@@ -146,100 +146,75 @@ fn no_module_uses_a_layer_above_its_own() {
     );
 }
 
-/// Each crate depends only on the workspace crates its role allows (ARCHITECTURE.md).
+/// The crate graph (ARCHITECTURE.md's block, which `the_documented_crate_graph_is_the_manifests`
+/// keeps equal to the manifests) has no arrow back up: the block lists the crates bottom-up, and
+/// each depends only on crates listed before it.
 #[test]
 fn the_crate_graph_has_no_arrow_back_up() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let allowed: &[(&str, &[&str])] = &[
-        ("crates/io", &[]),
-        ("crates/stats", &[]),
-        // Gymnasium's environments stand alone: no workspace crate.
-        ("crates/envs", &[]),
-        ("crates/gnp", &[]),
-        ("crates/khepera", &[]),
-        ("crates/plot", &["khepera", "gnprl-io"]),
-        ("crates/graph", &["gnp", "gnprl-plot"]),
-        (
-            "crates/sweep",
-            &["gnp", "gnprl-io", "gnprl-plot", "gnprl-stats"],
-        ),
-        (
-            "crates/tileworld",
-            &[
-                "gnp",
-                "gnprl-plot",
-                "gnprl-io",
-                "gnprl-stats",
-                "gnprl-sweep",
-            ],
-        ),
-        // The third task joins the environments to the algorithm; no robot.
-        (
-            "crates/gym",
-            &[
-                "gnp",
-                "gnp-graph",
-                "gnprl-envs",
-                "gnprl-io",
-                "gnprl-stats",
-                "gnprl-sweep",
-            ],
-        ),
-        (
-            "crates/gnprl",
-            &[
-                "gnp",
-                "khepera",
-                "gnprl-plot",
-                "gnp-graph",
-                "gnprl-io",
-                "gnprl-stats",
-                "gnprl-sweep",
-            ],
-        ),
-        // The Python package's extension: bindings over the library, the simulator, the
-        // pictures and the statistics (for studies written in Python); nothing depends on it.
-        (
-            "python",
-            &[
-                "gnp",
-                "khepera",
-                "gnprl-plot",
-                "gnprl",
-                "gnprl-gym",
-                "gnprl-envs",
-                "gnprl-io",
-                "gnprl-stats",
-            ],
-        ),
-    ];
-    let workspace = [
-        "gnprl-io",
-        "gnprl-stats",
-        "gnprl-envs",
-        "gnp",
-        "khepera",
-        "gnprl-plot",
-        "gnp-graph",
-        "gnprl-sweep",
-        "tileworld",
-        "gnprl-gym",
-        "gnprl",
-        "gnprl-cli",
-        "gnprl-python",
-    ];
-    for (dir, may) in allowed {
-        let manifest = std::fs::read_to_string(root.join(dir).join("Cargo.toml")).unwrap();
-        let table: toml::Table = toml::from_str(&manifest).unwrap();
-        let deps = table
-            .get("dependencies")
-            .and_then(|d| d.as_table())
-            .cloned()
-            .unwrap_or_default();
-        for name in deps.keys() {
-            if workspace.contains(&name.as_str()) {
-                assert!(may.contains(&name.as_str()), "{dir} depends on {name}");
+    let graph = super::architecture::documented_graph();
+    let mut below = BTreeSet::new();
+    for (name, deps) in &graph {
+        for dep in deps {
+            assert!(
+                below.contains(dep),
+                "{name} depends on {dep}, which is not below it in ARCHITECTURE.md's crate graph"
+            );
+        }
+        below.insert(name.clone());
+    }
+}
+
+/// What each crate reaches, however indirectly, from the manifests.
+fn reached_from(start: &str) -> BTreeSet<String> {
+    let graph = super::architecture::manifest_graph();
+    let mut reached = BTreeSet::new();
+    let mut stack = vec![start.to_string()];
+    while let Some(name) = stack.pop() {
+        for dep in &graph[&name] {
+            if reached.insert(dep.clone()) {
+                stack.push(dep.clone());
             }
+        }
+    }
+    reached
+}
+
+/// The roles of ARCHITECTURE.md: the chart crate, the graph of a program and the task-free sweep
+/// reach no task (not the simulator, not a task crate, not Gymnasium's environments); the
+/// algorithm, the simulator and Gymnasium's environments stand alone; the Gymnasium task knows no
+/// robot; nothing depends on a front end.
+#[test]
+fn each_crate_reaches_only_what_its_role_allows() {
+    let tasks = ["khepera", "gnprl", "tileworld", "gnprl-gym", "gnprl-envs"];
+    for start in ["gnprl-plot", "gnp-graph", "gnprl-sweep"] {
+        let reached = reached_from(start);
+        for task in tasks {
+            assert!(
+                !reached.contains(task),
+                "{start} depends on {task} (it reaches {reached:?})"
+            );
+        }
+    }
+    for alone in ["gnp", "khepera", "gnprl-envs", "gnprl-io", "gnprl-stats"] {
+        assert!(
+            reached_from(alone).is_empty(),
+            "{alone} uses a workspace crate"
+        );
+    }
+    for gym in ["gnprl-gym", "tileworld"] {
+        let reached = reached_from(gym);
+        assert!(
+            !reached.contains("khepera") && !reached.contains("gnprl"),
+            "{gym} reaches the robot"
+        );
+    }
+    let graph = super::architecture::manifest_graph();
+    for (name, deps) in &graph {
+        for front in ["gnprl-cli", "gnprl-python"] {
+            assert!(
+                !deps.contains(front),
+                "{name} depends on the front end {front}"
+            );
         }
     }
 }

@@ -298,3 +298,55 @@ fn the_rewards_shortcuts_agree_with_eq_1_on_all_eight_readings() {
         }
     }
 }
+
+/// Every built-in arena as the chart crate's floor plan: the same walls, obstacles, start and
+/// bounds, and a picture of it that names it.
+#[test]
+fn every_builtin_arena_draws_as_its_floor_plan() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in Arena::builtin_names() {
+        let arena = Arena::builtin(name).unwrap();
+        let plan = gnprl::floor_plan(&arena);
+        assert_eq!(plan.name, *name);
+        assert_eq!(plan.walls.len(), arena.walls().len());
+        for (drawn, wall) in plan.walls.iter().zip(arena.walls()) {
+            assert_eq!(
+                (drawn.a, drawn.b, drawn.thickness),
+                (wall.a, wall.b, wall.thickness)
+            );
+        }
+        let discs: Vec<_> = plan
+            .obstacles
+            .iter()
+            .map(|d| (d.center, d.radius))
+            .collect();
+        let obstacles: Vec<_> = arena
+            .obstacles()
+            .iter()
+            .map(|o| (o.center, o.radius))
+            .collect();
+        assert_eq!(discs, obstacles);
+        let start = arena.start();
+        assert_eq!(
+            (plan.start.x, plan.start.y, plan.start.theta),
+            (start.x, start.y, start.theta)
+        );
+        assert_eq!(plan.bounds, arena.bounds());
+        assert_eq!(plan.body_radius, khepera::BODY_RADIUS);
+        let picture = gnprl_plot::ArenaPicture {
+            arena: &plan,
+            title: String::new(),
+            trajectory: vec![],
+            markers: vec![],
+            robot: Some(plan.start),
+            rays: vec![],
+        };
+        let path = dir.path().join(format!("{name}.svg"));
+        gnprl_plot::arena(&path, &picture, (500, 500)).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            svg.contains(name),
+            "{name}: the picture is titled by the arena's name"
+        );
+    }
+}

@@ -107,7 +107,7 @@ fn test_modes_have_the_names_the_cli_and_python_use() {
     }
     let names: Vec<&str> = TestMode::NAMED.iter().map(|m| m.name()).collect();
     assert_eq!(names, ["adapting", "adapting-greedy", "frozen-greedy"]);
-    let error = "greedy".parse::<TestMode>().unwrap_err();
+    let error = "greedy".parse::<TestMode>().unwrap_err().to_string();
     assert!(
         error.contains("\"greedy\"") && error.contains("frozen-greedy"),
         "{error}"

@@ -350,3 +350,95 @@ fn a_deadline_ends_the_run_after_the_generation_it_falls_in_as_a_finished_run() 
     train(&short, plain.path(), &quiet(false)).unwrap();
     assert_eq!(files(far.path()), files(plain.path()));
 }
+
+/// A run directory tells its own run from another by the configuration's values, as the wall
+/// task's does: a `config.toml` reformatted by hand (its keys reordered, comments added) still
+/// resumes, and one whose values changed is another run's.
+#[test]
+fn a_run_is_known_by_its_configuration_s_values_not_its_text() {
+    let config = small_config("CartPole-v1", 10, 4);
+    assert!(config.same_as_toml(&config.to_toml()));
+    let dir = tempfile::tempdir().unwrap();
+    let stop = AtomicBool::new(false);
+    let seen = std::sync::atomic::AtomicU32::new(0);
+    let progress = |_: &gnprl_gym::Progress| {
+        if seen.fetch_add(1, Ordering::SeqCst) == 1 {
+            stop.store(true, Ordering::SeqCst);
+        }
+    };
+    let options = TrainOptions {
+        resume: false,
+        progress: &progress,
+        stop: Some(&stop),
+        deadline: None,
+    };
+    assert!(matches!(
+        train(&config, dir.path(), &options),
+        Err(Error::Interrupted)
+    ));
+    // The same values, another text: a comment first, the top-level keys in reverse order,
+    // no spaces around `=`.
+    let text = config.to_toml();
+    let first_table = text.find("\n[").unwrap();
+    let mut top: Vec<&str> = text[..first_table].lines().collect();
+    top.reverse();
+    let reformatted = format!(
+        "# edited by hand\n{}\n{}",
+        top.join("\n"),
+        &text[first_table..]
+    )
+    .replace(" = ", "=");
+    assert_ne!(reformatted, text);
+    assert!(config.same_as_toml(&reformatted));
+    std::fs::write(dir.path().join("config.toml"), &reformatted).unwrap();
+    train(&config, dir.path(), &quiet(true)).unwrap();
+
+    let mut other = config.clone();
+    other.gnp.learning.alpha /= 2.0;
+    assert!(!other.same_as_toml(&reformatted));
+    let refused = train(&other, dir.path(), &quiet(true)).unwrap_err();
+    assert!(matches!(refused, Error::OtherRun { .. }), "{refused}");
+}
+
+/// The front ends' one overlay: no option leaves the configuration as it was; each option sets
+/// its value (the population in the paper's shares); TOML keys lay over the tables key by key,
+/// and a key no configuration has is an error naming its origin.
+#[test]
+fn options_and_toml_keys_lay_over_a_configuration_one_way() {
+    let config = GymConfig::new("CartPole-v1", gnp::Subnodes::Fixed(2)).unwrap();
+    let mut same = config.clone();
+    gnprl_gym::Overrides::default().apply(&mut same);
+    assert_eq!(same, config);
+
+    let mut set = config.clone();
+    gnprl_gym::Overrides {
+        population: Some(100),
+        epsilon: Some(0.05),
+        stop_at: Some(None),
+        seed: Some(9),
+        ..Default::default()
+    }
+    .apply(&mut set);
+    let e = &set.gnp.evolution;
+    assert_eq!(
+        (e.population, e.elite, e.crossover, e.mutation),
+        (100, 1, 40, 59)
+    );
+    assert_eq!(set.gnp.learning.epsilon, 0.05);
+    assert_eq!((set.run.stop_at, set.seed), (None, 9));
+    set.validate().unwrap();
+
+    let overlaid = config
+        .overlaid("[gnp.learning]\nepsilon = 0.2\n", "config")
+        .unwrap();
+    assert_eq!(overlaid.gnp.learning.epsilon, 0.2);
+    assert_eq!(overlaid.gnp.learning.alpha, config.gnp.learning.alpha);
+    let error = config
+        .overlaid("[gnp.learning]\ntresholds = 3\n", "config")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.starts_with("config: ") && error.contains("tresholds"),
+        "{error}"
+    );
+}

@@ -25,12 +25,12 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
 use crate::PlotError;
-use crate::font::advance;
 use crate::output::{DrawResult, Picture, render};
 use crate::style::{
     MARKER_GREY, MIN_FONT_PX, Sizes, anchored, series_color, text, tick_label, ticks,
 };
 
+use super::labels::{fit_label, width_of, wrap};
 use super::markers::{draw_marker_labels, layout_marker_labels, marker_row_height};
 use super::window::{span, widen};
 
@@ -176,56 +176,6 @@ fn slots(series: usize, dodge: bool) -> (Vec<f64>, f64) {
     let middle = (series - 1) as f64 / 2.0;
     let offsets = (0..series).map(|i| (middle - i as f64) * slot).collect();
     (offsets, slot)
-}
-
-/// The width plotters lays `text` out in at a text size of `size` pixels.
-fn width_of(text: &str, size: f64) -> f64 {
-    advance(text, size).unwrap_or(text.chars().count() as f64 * size * 0.65)
-}
-
-/// `text`, or as much of it as fits in `room` pixels at `size` followed by "…".
-fn fit_label(text: &str, size: f64, room: f64) -> String {
-    if width_of(text, size) <= room {
-        return text.to_string();
-    }
-    let chars: Vec<char> = text.chars().collect();
-    let cut = |n: usize| {
-        let mut s: String = chars[..n].iter().collect();
-        s.truncate(s.trim_end().len());
-        s.push('…');
-        s
-    };
-    // The longest prefix that fits (widths grow with the prefix).
-    let (mut lo, mut hi) = (0, chars.len());
-    while lo < hi {
-        let mid = (lo + hi).div_ceil(2);
-        if width_of(&cut(mid), size) <= room {
-            lo = mid;
-        } else {
-            hi = mid - 1;
-        }
-    }
-    cut(lo)
-}
-
-/// Entries of `widths` pixels wrapped into rows at most `room` wide with `gap` between entries
-/// (an entry wider than `room` gets a row of its own): the indices of each row's entries.
-fn wrap(widths: &[f64], room: f64, gap: f64) -> Vec<Vec<usize>> {
-    let mut rows: Vec<Vec<usize>> = Vec::new();
-    let mut used = 0.0;
-    for (i, &w) in widths.iter().enumerate() {
-        match rows.last_mut() {
-            Some(row) if used + gap + w <= room => {
-                row.push(i);
-                used += gap + w;
-            }
-            _ => {
-                rows.push(vec![i]);
-                used = w;
-            }
-        }
-    }
-    rows
 }
 
 /// A legend entry: a series or the band.
@@ -610,93 +560,5 @@ fn draw_forest<DB: DrawingBackend>(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn chart(points: Vec<Option<Interval>>) -> IntervalChart {
-        IntervalChart {
-            categories: (0..points.len()).map(|i| format!("c{i}")).collect(),
-            series: vec![IntervalSeries {
-                name: "s".into(),
-                points,
-            }],
-            ..IntervalChart::default()
-        }
-    }
-
-    fn at(value: f64, low: f64, high: f64) -> Option<Interval> {
-        Some(Interval { value, low, high })
-    }
-
-    #[test]
-    fn window_fits_whiskers_lines_and_band_and_skips_non_finite() {
-        let mut c = chart(vec![
-            at(0.5, 0.4, 0.6),
-            at(f64::NAN, -100.0, 100.0), // no value: its whisker counts for nothing
-            at(0.7, f64::INFINITY, 0.8),
-            None,
-        ]);
-        let (lo, hi) = x_window(&c);
-        assert!(
-            (lo - 0.38).abs() < 1e-12 && (hi - 0.82).abs() < 1e-12,
-            "{lo} {hi}"
-        );
-        c.reference_lines = vec![(0.0, String::new()), (f64::NAN, "x".into())];
-        c.band = Some((0.3, 1.0, "band".into()));
-        let (lo, hi) = x_window(&c);
-        assert!(
-            (lo + 0.05).abs() < 1e-12 && (hi - 1.05).abs() < 1e-12,
-            "{lo} {hi}"
-        );
-        c.x_range = Some((0.0, 1.0));
-        assert_eq!(x_window(&c), (0.0, 1.0));
-        c.x_range = Some((1.0, 1.0)); // empty: ignored
-        assert_ne!(x_window(&c), (1.0, 1.0));
-        assert_eq!(x_window(&IntervalChart::default()), (0.0, 1.0));
-        let huge = chart(vec![
-            at(f64::MAX, f64::MAX, f64::MAX),
-            at(-f64::MAX, 0.0, 0.0),
-        ]);
-        let (lo, hi) = x_window(&huge);
-        assert!(lo.is_finite() && hi.is_finite() && lo < hi);
-    }
-
-    #[test]
-    fn dodged_series_spread_over_the_row_from_the_top() {
-        assert_eq!(slots(3, false), (vec![0.0; 3], 1.0));
-        assert_eq!(slots(1, true), (vec![0.0], 1.0));
-        let (offsets, slot) = slots(4, true);
-        assert!((slot - 0.2).abs() < 1e-12);
-        assert!(
-            offsets
-                .windows(2)
-                .all(|w| (w[0] - w[1] - slot).abs() < 1e-12)
-        );
-        assert!((offsets[0] + offsets[3]).abs() < 1e-12 && offsets[0] > 0.0);
-    }
-
-    #[test]
-    fn long_labels_are_cut_to_fit_with_an_ellipsis() {
-        let long = "a claim whose statement runs on and on past any reasonable column";
-        assert_eq!(fit_label("short", 14.0, 1000.0), "short");
-        let cut = fit_label(long, 14.0, 150.0);
-        assert!(cut.ends_with('…') && !cut.ends_with(" …"), "{cut}");
-        assert!(width_of(&cut, 14.0) <= 150.0);
-        assert!(long.starts_with(cut.trim_end_matches('…')));
-        // One more character would not fit.
-        let n = cut.chars().count() - 1;
-        let longer: String = long.chars().take(n + 1).collect();
-        assert!(width_of(&fit_label(&longer, 14.0, 1e9), 14.0) + width_of("…", 14.0) > 150.0);
-        assert_eq!(fit_label(long, 14.0, 1.0), "…");
-    }
-
-    #[test]
-    fn legend_entries_wrap_into_rows() {
-        assert_eq!(
-            wrap(&[40.0, 40.0, 40.0], 100.0, 10.0),
-            vec![vec![0, 1], vec![2]]
-        );
-        assert_eq!(wrap(&[200.0, 10.0], 100.0, 10.0), vec![vec![0], vec![1]]);
-        assert!(wrap(&[], 100.0, 10.0).is_empty());
-    }
-}
+#[path = "interval_tests.rs"]
+mod tests;

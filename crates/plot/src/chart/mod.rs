@@ -11,7 +11,9 @@
 //!   render (one chart filling the picture, a grid of charts under a title).
 //! - `draw.rs`: one chart drawn into an area: title, axes, bands, marker lines, curves, legend.
 //! - `interval.rs`: [`IntervalChart`] and [`interval_chart`]: rows of points with whiskers, its
-//!   own layout (label column, legend below the frame) and drawing.
+//!   own layout (label column, legend below the frame) and drawing; `interval_tests.rs` its
+//!   unit tests.
+//! - `labels.rs`: text that must fit (a label's width, a label cut with "…", legend rows).
 //! - `markers.rs`: the labels of the vertical markers, stacked in rows above the frame.
 //! - `window.rs`: the data window and what is cut to it: finite points, bands, the legend's
 //!   corner, polyline and polygon clipping.
@@ -28,6 +30,7 @@ use crate::style::{Sizes, anchored, text};
 
 mod draw;
 mod interval;
+mod labels;
 mod markers;
 mod window;
 
