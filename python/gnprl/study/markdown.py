@@ -285,7 +285,10 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
             "track's runs with the best trial of that track's tuning (and refuses to mix them with "
             "runs of other settings); the trials are in `tuning/ENV/METHOD.csv` (equal episodes) "
             "and `tuning/seconds/ENV/METHOD.csv` (equal seconds). A seconds-track trial trains for "
-            "what its seconds buy on this machine, so that tuning reproduces only here.",
+            "what its seconds buy on this machine, so that tuning reproduces only here. A trial is "
+            "one run on one seed, so the best of a few is a lucky draw: 'the study's test with it' "
+            "(the mean test return of the study's runs with those settings, unseen seeds) says how "
+            "much of its score held.",
         ]
         for track in TRACKS:
             if not tuned.get(track):
@@ -295,9 +298,10 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
                 "",
                 f"### Equal {track}",
                 "",
-                "| env | method | trials | best score (trial) | median score | runs trained with it | the best trial's settings |",
-                "|---|---|---|---|---|---|---|",
+                "| env | method | trials | best score (trial) | median score | the study's test with it | runs trained with it | the best trial's settings |",
+                "|---|---|---|---|---|---|---|---|",
             ]
+            tested = {(s["env"], s["method"]): s["test_mean"] for s in summary if s["budget_track"] == track}
             for (env, key), (rows, best) in tuned[track].items():
                 scores = [float(r["score"]) for r in rows if r["score"] != ""]
                 shown = ", ".join(f"{k} = {_setting(val)}" for k, val in sorted(best["params"].items()))
@@ -307,7 +311,7 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
                 trials = f"{best['trials']} ({failed} could not run)" if failed else str(best["trials"])
                 lines.append(
                     f"| {env} | {label(key)} | {trials} | {_n(best['score'])} ({best['trial']}) | "
-                    f"{_n(float(np.median(scores)))} | {with_it}/{len(runs)} | {shown} |"
+                    f"{_n(float(np.median(scores)))} | {_n(tested.get((env, key)))} | {with_it}/{len(runs)} | {shown} |"
                 )
     else:
         lines += [
