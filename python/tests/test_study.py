@@ -184,6 +184,32 @@ def test_tiny_study_is_complete_and_regenerable(tmp_path):
     assert not mismatch and not errors, (mismatch, errors)
 
 
+def test_a_trial_scored_on_several_runs_is_their_mean(tmp_path):
+    # --runs-per-trial: each trial trains that many runs on its own seeds and scores their mean,
+    # so that the best trial is less of a lucky draw.
+    import json
+
+    from gnprl.study import train_one
+    from gnprl.study.tune import read_log, score, trial_seeds, tune_all
+
+    plan = SIZES["tiny"]
+    tune_all(str(tmp_path), "tiny", 1, methods=["sgnp"], envs=["CartPole-v1"], tracks=("episodes",),
+             runs_per_trial=2, log=lambda _: None)
+    rows = read_log(str(tmp_path), "CartPole-v1", "sgnp")
+    assert len(rows) == plan.tune_trials
+    env = next(e for e in plan.envs if e.env == "CartPole-v1")
+    for row in rows:
+        seeds = trial_seeds(int(row["trial"]), 2)
+        assert row["seed"] == "+".join(map(str, seeds)) and seeds[0] == trial_seeds(int(row["trial"]), 1)[0]
+        assert all(s > plan.runs for s in seeds), "never a study seed"
+        params = json.loads(row["params"])
+        scores = [score(train_one(env, "sgnp", s, "episodes", params), "CartPole-v1", plan.tune_episodes)
+                  for s in seeds]
+        assert float(row["score"]) == pytest.approx(sum(scores) / 2)
+    with pytest.raises(ValueError, match="runs_per_trial"):
+        tune_all(str(tmp_path / "other"), "tiny", 1, runs_per_trial=0)
+
+
 def test_study_command_line_refuses_bad_input(capsys):
     with pytest.raises(SystemExit) as exit_:
         main(["run", "--methods", "sgnp,nope", "--size", "tiny"])
@@ -191,6 +217,12 @@ def test_study_command_line_refuses_bad_input(capsys):
     assert "--methods: unknown nope" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["run", "--size", "huge"])
+    with pytest.raises(SystemExit) as exit_:
+        main(["tune", "--runs-per-trial", "0", "--size", "tiny"])
+    assert exit_.value.code == 2
+    assert "--runs-per-trial: 0" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["run", "--envs", "Pong-v5", "--size", "tiny"])
     with pytest.raises(SystemExit):
         main(["report", "--workers", "0"])
 

@@ -351,7 +351,8 @@ def _cost(env: str) -> int:
 
 
 def train_all(out: str, size: str = "full", workers: int = 2, methods: Optional[list] = None,
-              log: Callable[[str], Any] = print, tracks: tuple = TRACKS) -> None:
+              log: Callable[[str], Any] = print, tracks: tuple = TRACKS,
+              envs: Optional[list] = None) -> None:
     """Trains every run of ``size`` on ``tracks`` that ``out`` does not already hold, each with
     the settings tuned on its track (:func:`tuned_settings`; a method without any runs its
     own). Refuses to add runs beside stored ones of the same method, environment and track
@@ -376,6 +377,7 @@ def train_all(out: str, size: str = "full", workers: int = 2, methods: Optional[
         jobs += [
             (env, key, seed, track)
             for env in sorted(plan.envs, key=lambda e: _cost(e.env))
+            if envs is None or env.env in envs
             for key in keys
             for seed in range(1, plan.runs + 1)
             if not os.path.exists(run_path(out, env.env, key, seed, track))

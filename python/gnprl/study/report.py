@@ -424,9 +424,14 @@ def main(argv: list) -> int:
             p.add_argument("--tracks", default=",".join(TRACKS),
                            help=f"comma-separated budget tracks to {name.replace('run', 'train')}, each at "
                            "its own budget (default: %(default)s)")
-        if name == "tune":
+        if name in ("run", "tune"):
             p.add_argument("--envs", default=None,
-                           help="comma-separated environments to tune (default: all of the size's)")
+                           help=f"comma-separated environments to {name.replace('run', 'train')} "
+                           "(default: all of the size's)")
+        if name == "tune":
+            p.add_argument("--runs-per-trial", type=int, default=1,
+                           help="training runs (on their own seeds) whose mean score is a trial's score "
+                           "(default: %(default)s)")
     args = parser.parse_args(argv)
     if args.workers < 1:
         parser.error(f"--workers: {args.workers} is not a number of processes >= 1")
@@ -444,7 +449,9 @@ def main(argv: list) -> int:
         if unknown or not tracks:
             parser.error(f"--tracks: unknown {', '.join(unknown) or 'none given'} (known: {', '.join(TRACKS)})")
     envs = None
-    if args.command == "tune" and args.envs:
+    if args.command == "tune" and args.runs_per_trial < 1:
+        parser.error(f"--runs-per-trial: {args.runs_per_trial} is not a number of runs >= 1")
+    if args.command in ("run", "tune") and args.envs:
         envs = [e.strip() for e in args.envs.split(",") if e.strip()]
         known = [e.env for e in SIZES[args.size].envs]
         unknown = [e for e in envs if e not in known]
@@ -457,12 +464,13 @@ def main(argv: list) -> int:
 
             from .tune import tuned_path
 
-            tune_all(args.out, args.size, args.workers, methods, envs, log=log, tracks=tracks)
+            tune_all(args.out, args.size, args.workers, methods, envs, log=log, tracks=tracks,
+                     runs_per_trial=args.runs_per_trial)
             for track in tracks:
                 print(f"wrote {tuned_path(args.out, track)}", flush=True)
             return 0
         if args.command == "run":
-            train_all(args.out, args.size, args.workers, methods, log=log, tracks=tracks)
+            train_all(args.out, args.size, args.workers, methods, log=log, tracks=tracks, envs=envs)
         write_report(args.out, args.size, args.workers)
     except StudyError as e:
         print(f"python -m gnprl.study: {e}", file=sys.stderr)

@@ -11,7 +11,9 @@ study's budget of that track (its episodes, or its seconds) on the tuning seed
 return over ``tune_episodes`` episodes on seeds ``TUNING_TEST_SEED + i``, through Gymnasium's
 own environment: disjoint from the seeds of training (below 1,000,000), of the study's test
 (1,000,000 on), of validation (2,000,000 on) and of confirmation (3,000,000 on). Nothing is
-tuned on a test seed.
+tuned on a test seed. With ``--runs-per-trial K`` (default 1, what the committed tuning used) a
+trial's score is the mean of K such runs on seeds ``TUNING_SEED + trial + 1000 j``, so that
+the best trial is less of a lucky draw (the winner's curse the report's tuning tables show).
 
 What it writes, under ``OUT/tuning/`` for the episodes track and ``OUT/tuning/seconds/`` for
 the seconds track: ``ENV/METHOD.csv``, one row per trial (its seed, score, seconds, settings,
@@ -83,9 +85,21 @@ def score(record: dict, env_id: str, episodes: int) -> float:
     return float(sum(returns) / len(returns))
 
 
-def _tune_job(size: str, env_id: str, method_key: str, out: str, track: str = "episodes") -> dict:
-    """One (environment, method)'s Optuna study on ``track``'s budget; writes its log and
-    returns its best trial."""
+#: Seed ``j`` of a trial scored on several runs: ``TUNING_SEED + trial + TRIAL_SEED_STRIDE * j``
+#: (``j = 0`` is the one-run trial's seed).
+TRIAL_SEED_STRIDE = 1000
+
+
+def trial_seeds(trial: int, runs: int) -> list:
+    """The training seeds of trial ``trial`` scored on ``runs`` runs."""
+    return [TUNING_SEED + trial + TRIAL_SEED_STRIDE * j for j in range(runs)]
+
+
+def _tune_job(size: str, env_id: str, method_key: str, out: str, track: str = "episodes",
+              runs_per_trial: int = 1) -> dict:
+    """One (environment, method)'s Optuna study on ``track``'s budget, each trial the mean
+    score of ``runs_per_trial`` runs on their own seeds; writes its log and returns its best
+    trial."""
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
@@ -98,11 +112,11 @@ def _tune_job(size: str, env_id: str, method_key: str, out: str, track: str = "e
 
     def objective(trial: Any) -> float:
         params = module.space(trial, env_id)
-        seed = TUNING_SEED + trial.number
+        seeds = trial_seeds(trial.number, runs_per_trial)
         started = time.perf_counter()
-        record, error = None, ""
+        records, error = [], ""
         try:
-            record = train_one(env, method_key, seed, track, params)
+            records = [train_one(env, method_key, seed, track, params) for seed in seeds]
         except (ValueError, RuntimeError) as e:
             # Settings whose first generation does not fit in the budget (ValueError "budget:
             # ..."), or that the method's own library cannot run (neat-python 2.0.0 raises
@@ -112,7 +126,11 @@ def _tune_job(size: str, env_id: str, method_key: str, out: str, track: str = "e
             if isinstance(e, ValueError) and not str(e).startswith("budget:"):
                 raise
             error = f"{type(e).__name__}: {e}"
-        value = "" if record is None else score(record, env_id, plan.tune_episodes)
+            records = []
+        value = "" if not records else (
+            sum(score(r, env_id, plan.tune_episodes) for r in records) / len(records))
+        # One run: its seed; several: their seeds joined by "+".
+        seed = seeds[0] if runs_per_trial == 1 else "+".join(map(str, seeds))
         rows.append({"trial": trial.number, "seed": seed, "score": value,
                      "seconds": round(time.perf_counter() - started, 3),
                      "params": json.dumps(params, sort_keys=True), "error": error})
@@ -169,9 +187,12 @@ def tuned_path(out: str, track: str = "episodes") -> str:
 
 def tune_all(out: str, size: str = "full", workers: int = 2, methods: Optional[list] = None,
              envs: Optional[list] = None, log: Callable[[str], Any] = print,
-             tracks: tuple = TRACKS) -> dict:
+             tracks: tuple = TRACKS, runs_per_trial: int = 1) -> dict:
     """Tunes every (track, environment, method) of ``size`` without a log under
-    ``out/tuning``; returns ``{track: tuned.json's table}``."""
+    ``out/tuning``, each trial scored on ``runs_per_trial`` runs; returns ``{track:
+    tuned.json's table}``."""
+    if isinstance(runs_per_trial, bool) or not isinstance(runs_per_trial, int) or runs_per_trial < 1:
+        raise ValueError(f"runs_per_trial: {runs_per_trial!r} is not a number of runs >= 1")
     plan = SIZES[size]
     keys = methods or [m.key for m in METHODS]
     chosen = [e for e in plan.envs if envs is None or e.env in envs]
@@ -190,7 +211,8 @@ def tune_all(out: str, size: str = "full", workers: int = 2, methods: Optional[l
     from concurrent.futures import as_completed
 
     with _pool(workers) as pool:
-        futures = {pool.submit(_tune_job, size, env, key, out, track): (track, env, key) for track, env, key in jobs}
+        futures = {pool.submit(_tune_job, size, env, key, out, track, runs_per_trial): (track, env, key)
+                   for track, env, key in jobs}
         for done, future in enumerate(as_completed(futures), 1):
             track, env, key = futures[future]
             try:
