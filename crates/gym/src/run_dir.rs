@@ -1,6 +1,6 @@
 //! A gym run directory's files, read and written: `generations.csv` ([`GenerationRow`],
-//! [`generations_csv`]), `checkpoint.json` ([`write_checkpoint`], [`read_checkpoint`],
-//! [`checkpoint_generation`]), a program file and what it carries ([`load_program`],
+//! [`generations_csv`]), `checkpoint.json` ([`write_checkpoint`], [`read_checkpoint`]), a
+//! program file and what it carries ([`load_program`],
 //! [`held_out_records`]) and the configuration beside it ([`config_beside`]). The native
 //! trainer (`train.rs`) and the run whose environments Python steps (`external.rs`) both
 //! write through here.
@@ -231,16 +231,4 @@ pub fn config_beside(program: &Path) -> Result<Option<GymConfig>, Error> {
         return Ok(None);
     }
     GymConfig::from_toml(&text, &path.display().to_string()).map(Some)
-}
-
-/// The generation a stopped run in `dir` resumes from, if it left a checkpoint.
-pub fn checkpoint_generation(dir: &Path) -> Option<u32> {
-    #[derive(Deserialize)]
-    struct Head {
-        generation: u32,
-    }
-    let text = std::fs::read_to_string(dir.join("checkpoint.json")).ok()?;
-    serde_json::from_str::<Head>(&text)
-        .ok()
-        .map(|h| h.generation)
 }

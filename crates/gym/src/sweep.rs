@@ -411,10 +411,6 @@ impl gnprl_sweep::Task for GymSweep {
         dir.join("summary.json").is_file()
     }
 
-    fn checkpoint_generation(&self, dir: &Path) -> Option<u32> {
-        crate::run_dir::checkpoint_generation(dir)
-    }
-
     fn training_metrics(&self) -> Vec<Metric<Self>> {
         let last =
             |r: &RunResult<GymSweep>, i: usize| r.trained.history.last().map_or(0.0, |h| h[i]);

@@ -290,8 +290,18 @@ pub trait Task: Sync + Sized {
 
     /// Whether the run in `dir` finished training (its committed form), tests or not.
     fn is_trained(&self, dir: &Path) -> bool;
-    /// The generation a stopped run in `dir` resumes from, if it left a checkpoint.
-    fn checkpoint_generation(&self, dir: &Path) -> Option<u32>;
+    /// The generation a stopped run in `dir` resumes from, if it left a checkpoint: by default
+    /// the `generation` of its `checkpoint.json`, where the workspace's trainers keep it.
+    fn checkpoint_generation(&self, dir: &Path) -> Option<u32> {
+        #[derive(Deserialize)]
+        struct Head {
+            generation: u32,
+        }
+        let text = std::fs::read_to_string(dir.join("checkpoint.json")).ok()?;
+        serde_json::from_str::<Head>(&text)
+            .ok()
+            .map(|h| h.generation)
+    }
 
     // ----- merging -----
 

@@ -217,10 +217,6 @@ impl Task for Counter {
         dir.join("trained").is_file()
     }
 
-    fn checkpoint_generation(&self, _dir: &Path) -> Option<u32> {
-        None
-    }
-
     fn training_metrics(&self) -> Vec<Metric<Self>> {
         vec![Metric {
             name: "train_score".into(),
@@ -401,6 +397,21 @@ fn a_failing_run_is_reported_and_an_interrupt_stops_at_once() {
     assert!(matches!(stopped, Err(CounterError::Stopped)));
     let (_, states) = gnprl_sweep::status(&task, other.path(), gnprl_sweep::DEFAULT_LEASE).unwrap();
     assert!(states.iter().all(|s| *s == RunState::Missing), "{states:?}");
+    // A run that left a checkpoint is part-way, at the generation the task's default reads from
+    // its checkpoint.json (the convention of the workspace's trainers).
+    let job = plan.job(&task, other.path(), 0).unwrap();
+    std::fs::create_dir_all(&job.dir).unwrap();
+    std::fs::write(
+        job.dir.join("checkpoint.json"),
+        r#"{"format": "any", "generation": 3, "population": []}"#,
+    )
+    .unwrap();
+    let (_, states) = gnprl_sweep::status(&task, other.path(), gnprl_sweep::DEFAULT_LEASE).unwrap();
+    assert_eq!(states[0], RunState::Partial(3));
+    assert!(
+        states[1..].iter().all(|s| *s == RunState::Missing),
+        "{states:?}"
+    );
 }
 
 #[test]

@@ -126,7 +126,6 @@ def _tune_job(size: str, env_id: str, method_key: str, out: str, track: str = "e
             if isinstance(e, ValueError) and not str(e).startswith("budget:"):
                 raise
             error = f"{type(e).__name__}: {e}"
-            records = []
         value = "" if not records else (
             sum(score(r, env_id, plan.tune_episodes) for r in records) / len(records))
         # One run: its seed; several: their seeds joined by "+".

@@ -283,17 +283,6 @@ impl gnprl_sweep::Task for WallSweep {
         dir.join("summary.json").is_file()
     }
 
-    fn checkpoint_generation(&self, dir: &Path) -> Option<u32> {
-        #[derive(Deserialize)]
-        struct Head {
-            generation: u32,
-        }
-        let text = std::fs::read_to_string(dir.join("checkpoint.json")).ok()?;
-        serde_json::from_str::<Head>(&text)
-            .ok()
-            .map(|h| h.generation)
-    }
-
     fn training_metrics(&self) -> Vec<Metric<Self>> {
         vec![
             Metric {

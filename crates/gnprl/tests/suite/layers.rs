@@ -164,9 +164,11 @@ fn the_crate_graph_has_no_arrow_back_up() {
     }
 }
 
-/// What each crate reaches, however indirectly, from the manifests.
-fn reached_from(start: &str) -> BTreeSet<String> {
-    let graph = super::architecture::manifest_graph();
+/// What `start` reaches in `graph` (the manifests'), however indirectly.
+fn reached_from(
+    graph: &std::collections::BTreeMap<String, BTreeSet<String>>,
+    start: &str,
+) -> BTreeSet<String> {
     let mut reached = BTreeSet::new();
     let mut stack = vec![start.to_string()];
     while let Some(name) = stack.pop() {
@@ -185,9 +187,10 @@ fn reached_from(start: &str) -> BTreeSet<String> {
 /// robot; nothing depends on a front end.
 #[test]
 fn each_crate_reaches_only_what_its_role_allows() {
+    let graph = super::architecture::manifest_graph();
     let tasks = ["khepera", "gnprl", "tileworld", "gnprl-gym", "gnprl-envs"];
     for start in ["gnprl-plot", "gnp-graph", "gnprl-sweep"] {
-        let reached = reached_from(start);
+        let reached = reached_from(&graph, start);
         for task in tasks {
             assert!(
                 !reached.contains(task),
@@ -197,18 +200,17 @@ fn each_crate_reaches_only_what_its_role_allows() {
     }
     for alone in ["gnp", "khepera", "gnprl-envs", "gnprl-io", "gnprl-stats"] {
         assert!(
-            reached_from(alone).is_empty(),
+            reached_from(&graph, alone).is_empty(),
             "{alone} uses a workspace crate"
         );
     }
     for gym in ["gnprl-gym", "tileworld"] {
-        let reached = reached_from(gym);
+        let reached = reached_from(&graph, gym);
         assert!(
             !reached.contains("khepera") && !reached.contains("gnprl"),
             "{gym} reaches the robot"
         );
     }
-    let graph = super::architecture::manifest_graph();
     for (name, deps) in &graph {
         for front in ["gnprl-cli", "gnprl-python"] {
             assert!(
