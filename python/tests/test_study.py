@@ -208,6 +208,47 @@ def test_a_trial_scored_on_several_runs_is_their_mean(tmp_path):
         assert float(row["score"]) == pytest.approx(sum(scores) / 2)
     with pytest.raises(ValueError, match="runs_per_trial"):
         tune_all(str(tmp_path / "other"), "tiny", 1, runs_per_trial=0)
+    # Trial 0 is the method's own settings, and tuned.json says how many runs scored a trial.
+    from gnprl.study import gnprl_method
+    from gnprl.study.tune import tuned_path
+
+    assert json.loads(rows[0]["params"]) == gnprl_method.documented("CartPole-v1")
+    tuned = json.load(open(tuned_path(str(tmp_path))))
+    assert tuned["CartPole-v1"]["sgnp"]["runs_per_trial"] == 2
+
+
+@pytest.mark.parametrize("env_id", [e.env for e in SIZES["full"].envs])
+def test_trial_0_of_the_tuning_is_what_each_method_runs_untuned(env_id):
+    # Every method's documented settings are a point of its search space (Optuna takes them as
+    # trial 0), and laid over the method they change nothing: trial 0 is the untuned method.
+    import optuna
+
+    from gnprl.study import cma_peer, fracnetics_peer, gnprl_method, neat_peer
+
+    for module in (gnprl_method, cma_peer, neat_peer, fracnetics_peer):
+        documented = module.documented(env_id)
+        study = optuna.create_study()
+        study.enqueue_trial(documented)
+        assert module.space(study.ask(), env_id) == documented, module.__name__
+    neat_text = neat_peer._CONFIG
+    assert neat_peer._with_params(neat_text, neat_peer.documented(env_id)) == neat_text
+    assert neat_peer.documented(env_id)["runs_per_net"] == neat_peer.RUNS_PER_NET
+    recipe = fracnetics_peer._EXAMPLES.get(env_id, fracnetics_peer._EXAMPLES[fracnetics_peer._DEFAULT_EXAMPLE])
+    assert fracnetics_peer._with_params(dict(recipe), fracnetics_peer.documented(env_id))["ops"] == [
+        (name, dict(kwargs)) for name, kwargs in recipe["ops"]]
+    assert cma_peer.documented(env_id) == {"sigma0": cma_peer.SIGMA0, "popsize_factor": 1,
+                                            "episodes": cma_peer.EPISODES}
+
+
+@pytest.mark.parametrize("method", ["gnp-rl-2", "cma-es"])
+def test_a_run_on_trial_0_s_settings_is_the_untuned_run(method):
+    from gnprl.study import METHOD_BY_KEY, method_module, train_one
+
+    env = next(e for e in SIZES["tiny"].envs if e.env == "CartPole-v1")
+    documented = method_module(METHOD_BY_KEY[method]).documented(env.env)
+    untuned, tuned = (train_one(env, method, 3, "episodes", p) for p in ({}, documented))
+    assert tuned["champion"] == untuned["champion"]
+    assert [p["best"] for p in tuned["curve"]] == [p["best"] for p in untuned["curve"]]
 
 
 def test_study_command_line_refuses_bad_input(capsys):

@@ -142,6 +142,9 @@ class Size:
     #: (seeds ``TUNING_TEST_SEED`` on) that score a trial's champion.
     tune_trials: int = 12
     tune_episodes: int = 30
+    #: Training runs (on their own seeds) whose mean score is a tuning trial's score: more
+    #: than one, so that the best trial is less of a lucky draw (docs/guide/study.md).
+    tune_runs_per_trial: int = 1
 
 
 SIZES = {
@@ -162,6 +165,9 @@ SIZES = {
         ),
         tune_trials=8,
         tune_episodes=30,
+        # A pilot on the seconds track (CartPole-v1, Acrobot-v1; docs/guide/study.md): with 3
+        # runs per trial every method's tuned test mean rose, GNP-RL's most.
+        tune_runs_per_trial=3,
     ),
     # What CI runs: every method, environment and test, a few episodes each; 800 episodes
     # buy NEAT's example one generation (150 genomes x 5 episodes).
@@ -175,6 +181,7 @@ SIZES = {
         ),
         tune_trials=2,
         tune_episodes=2,
+        tune_runs_per_trial=1,
     ),
 }
 

@@ -117,6 +117,11 @@ def space(trial, env_id):
     }
 
 
+def documented(env_id):
+    """The settings a run has untuned, in :func:`space`'s keys: the tuning's trial 0."""
+    return {"sigma0": SIGMA0, "popsize_factor": 1, "episodes": EPISODES}
+
+
 def train(env_id, make_env, budget, seed, solved, stop_at_solved=False, params=None, seconds=None):
     """IPOP-CMA-ES until the budget (or, ``stop_at_solved``, ftarget = -solved is reached; or,
     with ``seconds``, the first generation to end after that many seconds)."""

@@ -275,6 +275,20 @@ def space(trial: Any, env_id: str) -> dict:
     }
 
 
+def documented(env_id: str) -> dict:
+    """The settings a run has untuned (its example's recipe; an environment without one gets
+    the CartPole recipe, as :func:`_recipe` gives it), in :func:`space`'s keys: the tuning's
+    trial 0."""
+    recipe = _EXAMPLES.get(env_id, _EXAMPLES[_DEFAULT_EXAMPLE])
+    ops = dict(recipe["ops"])
+    return {
+        "ni": recipe["population"]["ni"],
+        "crossover_probability": ops["crossover"]["probability"],
+        "edge_probInnerNodes": ops["callEdgeMutation"]["probInnerNodes"],
+        "edge_probStartNode": ops["callEdgeMutation"]["probStartNode"],
+    }
+
+
 def _with_params(recipe: dict, params: dict) -> dict:
     unknown = sorted(set(params) - set(PARAMS))
     if unknown:

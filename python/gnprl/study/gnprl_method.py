@@ -83,6 +83,27 @@ def space(trial: Any, env_id: str) -> dict:
     return params
 
 
+#: gnprl's own values of the settings :func:`space` searches that ``SELECTION`` and the
+#: study's constants leave to the library (docs/MODEL.md: the paper's Table 2).
+LIBRARY_DEFAULTS = {"alpha": 0.9, "gamma": 0.3, "thresholds": 1024, "mutation_rate": 0.01}
+
+
+def documented(env_id: str) -> dict:
+    """The settings a run has untuned (``train`` without ``params``), in :func:`space`'s keys:
+    the tuning's trial 0."""
+    params = {
+        "population": POPULATION,
+        "episodes": EPISODES,
+        "shared_seeds": True,
+        "epsilon": SELECTION["gnp"]["learning"]["epsilon"],
+        **LIBRARY_DEFAULTS,
+    }
+    if env_id in GYM_ENVIRONMENTS:
+        params["rescore_top"] = SELECTION["gnp"]["episode"]["rescore_top"]
+        params["validation_episodes"] = 0  # the last generation's best: no validation
+    return params
+
+
 def _config(params: dict) -> tuple:
     """The ``evolve`` overlay, population and episodes of ``params`` (module docs)."""
     unknown = sorted(set(params) - set(PARAMS))

@@ -14,7 +14,7 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import GNP_RL, METHOD_BY_KEY, METHODS, SIZES, TRACKS, variant, variant_label
+from . import GNP_RL, METHOD_BY_KEY, METHODS, SIZES, TRACKS, method_module, variant, variant_label
 from .common import A12_RESAMPLES, label, versions
 
 
@@ -279,14 +279,16 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
         lines += [
             f"`python -m gnprl.study tune --size {size}`: Optuna's TPE (sampler seed {SAMPLER_SEED}), "
             f"{' or '.join(map(str, counts))} trials per method, environment and budget track, each "
-            f"one run at that track's budget on its own seed ({TUNING_SEED} on, never a study seed), "
-            f"scored by its champion's mean over {plan.tune_episodes} episodes on seeds "
-            f"{TUNING_TEST_SEED:,} on (never a test seed). `python -m gnprl.study run` trains each "
+            f"the mean score of one or more runs at that track's budget on their own seeds ({TUNING_SEED} "
+            f"on, never a study seed), a run scored by its champion's mean over {plan.tune_episodes} "
+            f"episodes on seeds {TUNING_TEST_SEED:,} on (never a test seed). Where a track's table "
+            "says so, trial 0 was the method's own settings (those it runs with untuned) and the "
+            "others Optuna's. `python -m gnprl.study run` trains each "
             "track's runs with the best trial of that track's tuning (and refuses to mix them with "
             "runs of other settings); the trials are in `tuning/ENV/METHOD.csv` (equal episodes) "
             "and `tuning/seconds/ENV/METHOD.csv` (equal seconds). A seconds-track trial trains for "
-            "what its seconds buy on this machine, so that tuning reproduces only here. A trial is "
-            "one run on one seed, so the best of a few is a lucky draw: 'the study's test with it' "
+            "what its seconds buy on this machine, so that tuning reproduces only here. The best of "
+            "a few noisy trials is partly a lucky draw: 'the study's test with it' "
             "(the mean test return of the study's runs with those settings, unseen seeds) says how "
             "much of its score held.",
         ]
@@ -294,9 +296,17 @@ def markdown(size: str, plans: dict, records: list, summary: list, claims: list,
             if not tuned.get(track):
                 lines += ["", f"### Equal {track}", "", "Not tuned: the runs train with each method's own settings."]
                 continue
+            runs_per = sorted({best.get("runs_per_trial", 1) for _, best in tuned[track].values()})
+            first = sum(1 for (env, key), (rows, _) in tuned[track].items()
+                        if json.loads(rows[0]["params"]) == method_module(METHOD_BY_KEY[key]).documented(env))
             lines += [
                 "",
                 f"### Equal {track}",
+                "",
+                "A trial's score: "
+                + " or ".join("one run's" if k == 1 else f"the mean of {k} runs" for k in runs_per)
+                + f". Trial 0 was "
+                f"the method's own settings in {first} of the {len(tuned[track])} studies.",
                 "",
                 "| env | method | trials | best score (trial) | median score | the study's test with it | runs trained with it | the best trial's settings |",
                 "|---|---|---|---|---|---|---|---|",

@@ -203,6 +203,18 @@ def space(trial, env_id):
     }
 
 
+def documented(env_id):
+    """The settings a run has untuned (the example's configuration file and ``RUNS_PER_NET``),
+    in :func:`space`'s keys: the tuning's trial 0."""
+    values = {}
+    for key in TUNED_KEYS:
+        match = re.search(rf"^{re.escape(key)} = (.*)$", _CONFIG, re.MULTILINE)
+        text = match.group(1).strip()
+        values[key] = int(text) if key == "pop_size" else float(text)
+    values["runs_per_net"] = RUNS_PER_NET
+    return values
+
+
 def _with_params(text, params):
     """The configuration text with each ``key = value`` of ``params`` replaced."""
     for key, value in params.items():

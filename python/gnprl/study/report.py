@@ -429,9 +429,10 @@ def main(argv: list) -> int:
                            help=f"comma-separated environments to {name.replace('run', 'train')} "
                            "(default: all of the size's)")
         if name == "tune":
-            p.add_argument("--runs-per-trial", type=int, default=1,
+            p.add_argument("--runs-per-trial", type=int, default=None,
                            help="training runs (on their own seeds) whose mean score is a trial's score "
-                           "(default: %(default)s)")
+                           "(default: the size's: "
+                           + ", ".join(f"{k} {v.tune_runs_per_trial}" for k, v in sorted(SIZES.items())) + ")")
     args = parser.parse_args(argv)
     if args.workers < 1:
         parser.error(f"--workers: {args.workers} is not a number of processes >= 1")
@@ -449,7 +450,7 @@ def main(argv: list) -> int:
         if unknown or not tracks:
             parser.error(f"--tracks: unknown {', '.join(unknown) or 'none given'} (known: {', '.join(TRACKS)})")
     envs = None
-    if args.command == "tune" and args.runs_per_trial < 1:
+    if args.command == "tune" and args.runs_per_trial is not None and args.runs_per_trial < 1:
         parser.error(f"--runs-per-trial: {args.runs_per_trial} is not a number of runs >= 1")
     if args.command in ("run", "tune") and args.envs:
         envs = [e.strip() for e in args.envs.split(",") if e.strip()]

@@ -11,9 +11,13 @@ study's budget of that track (its episodes, or its seconds) on the tuning seed
 return over ``tune_episodes`` episodes on seeds ``TUNING_TEST_SEED + i``, through Gymnasium's
 own environment: disjoint from the seeds of training (below 1,000,000), of the study's test
 (1,000,000 on), of validation (2,000,000 on) and of confirmation (3,000,000 on). Nothing is
-tuned on a test seed. With ``--runs-per-trial K`` (default 1, what the committed tuning used) a
-trial's score is the mean of K such runs on seeds ``TUNING_SEED + trial + 1000 j``, so that
-the best trial is less of a lucky draw (the winner's curse the report's tuning tables show).
+tuned on a test seed. With ``--runs-per-trial K`` (default: the size's
+:data:`Size.tune_runs_per_trial`, 3 at full size) a trial's score is the mean of K such runs
+on seeds ``TUNING_SEED + trial + 1000 j``, so that the best trial is less of a lucky draw (the
+winner's curse the report's tuning tables show). Trial 0 of every study is the method's own
+settings, those it runs with untuned (each module's ``documented(env_id)``, enqueued in
+Optuna): the tuning can only keep them or find a trial that scored better, for every method
+alike.
 
 What it writes, under ``OUT/tuning/`` for the episodes track and ``OUT/tuning/seconds/`` for
 the seconds track: ``ENV/METHOD.csv``, one row per trial (its seed, score, seconds, settings,
@@ -96,7 +100,7 @@ def trial_seeds(trial: int, runs: int) -> list:
 
 
 def _tune_job(size: str, env_id: str, method_key: str, out: str, track: str = "episodes",
-              runs_per_trial: int = 1) -> dict:
+              runs_per_trial: int = 1) -> Optional[dict]:
     """One (environment, method)'s Optuna study on ``track``'s budget, each trial the mean
     score of ``runs_per_trial`` runs on their own seeds; writes its log and returns its best
     trial."""
@@ -108,6 +112,8 @@ def _tune_job(size: str, env_id: str, method_key: str, out: str, track: str = "e
     module = method_module(METHOD_BY_KEY[method_key])
     sampler = optuna.samplers.TPESampler(seed=SAMPLER_SEED, n_startup_trials=max(1, plan.tune_trials // 3))
     study = optuna.create_study(direction="maximize", sampler=sampler)
+    # Trial 0: the method's own settings (module docs), a starting point every method gets.
+    study.enqueue_trial(module.documented(env_id))
     rows = []
 
     def objective(trial: Any) -> float:
@@ -154,8 +160,10 @@ def best_of(rows: list) -> Optional[dict]:
     if not scored:
         return None
     best = max(scored, key=lambda r: (float(r["score"]), -int(r["trial"])))
+    # A several-run trial's seed field is its seeds joined by "+".
+    runs = len(str(best["seed"]).split("+"))
     return {"params": json.loads(best["params"]), "score": float(best["score"]),
-            "trial": int(best["trial"]), "trials": len(rows)}
+            "trial": int(best["trial"]), "trials": len(rows), "runs_per_trial": runs}
 
 
 def read_log(out: str, env: str, method: str, track: str = "episodes") -> Optional[list]:
@@ -186,10 +194,12 @@ def tuned_path(out: str, track: str = "episodes") -> str:
 
 def tune_all(out: str, size: str = "full", workers: int = 2, methods: Optional[list] = None,
              envs: Optional[list] = None, log: Callable[[str], Any] = print,
-             tracks: tuple = TRACKS, runs_per_trial: int = 1) -> dict:
+             tracks: tuple = TRACKS, runs_per_trial: Optional[int] = None) -> dict:
     """Tunes every (track, environment, method) of ``size`` without a log under
-    ``out/tuning``, each trial scored on ``runs_per_trial`` runs; returns ``{track:
-    tuned.json's table}``."""
+    ``out/tuning``, each trial scored on ``runs_per_trial`` runs (None: the size's); returns
+    ``{track: tuned.json's table}``."""
+    if runs_per_trial is None:
+        runs_per_trial = SIZES[size].tune_runs_per_trial
     if isinstance(runs_per_trial, bool) or not isinstance(runs_per_trial, int) or runs_per_trial < 1:
         raise ValueError(f"runs_per_trial: {runs_per_trial!r} is not a number of runs >= 1")
     plan = SIZES[size]
