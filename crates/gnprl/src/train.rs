@@ -15,6 +15,8 @@
 //! bytes as a run that was never interrupted. A finished run is whole without its checkpoint:
 //! `config.toml`, `generations.csv`, `best.json` and `summary.json` (written last) are its
 //! committed form, and resuming such a directory returns the run without training again.
+//! Whether a directory starts a run or resumes the one it holds is gnprl-io's one rule for
+//! every trainer ([`gnprl_io::run_dir::claim`]).
 
 use crate::config::{ExperimentConfig, Subnodes};
 use crate::error::{Error, Result};
@@ -23,6 +25,7 @@ pub(crate) use crate::wall::load_individual;
 use crate::wall::{self, WallTask};
 use gnp::evolution::Run;
 use gnp::{Program, ProgramDocument};
+use gnprl_io::run_dir::{Claim, RunDirError};
 use khepera::Arena;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -135,8 +138,14 @@ fn load_checkpoint(out: &Path, config: &ExperimentConfig) -> Result<Option<Check
 /// [`ExperimentConfig::same_as_toml`]), allowing an arena path relative to this directory, as
 /// runs written before arena paths were made absolute hold.
 fn made_with(config: &ExperimentConfig, checkpoint: &Checkpoint) -> bool {
+    made_with_text(config, &checkpoint.config)
+}
+
+/// Whether the configuration `text` (a `config.toml`, or a checkpoint's copy of it) is
+/// `config`, by the rule of [`made_with`].
+fn made_with_text(config: &ExperimentConfig, text: &str) -> bool {
     // Read as every configuration is, so that a checkpoint of an earlier version resumes.
-    let Ok(mut old) = crate::config::parse(&checkpoint.config) else {
+    let Ok(mut old) = crate::config::parse(text) else {
         return false;
     };
     if &old == config {
@@ -280,30 +289,34 @@ pub fn train(
     options: &TrainOptions,
 ) -> Result<TrainOutcome> {
     config.validate()?;
-    gnprl_io::create_dir(out)?;
-    gnprl_io::remove_stale_temps(out)?;
+    let claim = gnprl_io::run_dir::claim(out, options.resume, |text| {
+        made_with_text(config, text)
+    })
+    .map_err(|e| match e {
+        RunDirError::Exists { dir } => Error::RunExists {
+            finished: dir.join("summary.json").is_file() && !checkpoint_path(&dir).exists(),
+            dir,
+        },
+        RunDirError::OtherRun { dir } => Error::InFile {
+            path: dir.join(gnprl_io::run_dir::CONFIG_FILE).display().to_string(),
+            message: "this run was made with a different configuration; resume with the same settings or choose another output directory".into(),
+        },
+        RunDirError::Io(e) => e.into(),
+    })?;
     let config_toml = config.to_toml();
     let gnp_config = config.gnp();
     let library = wall::library().clone();
-    if !checkpoint_path(out).exists()
+    if claim == Claim::Resume
+        && !checkpoint_path(out).exists()
         && let Some(outcome) = finished_without_checkpoint(out, config)?
     {
-        if !options.resume {
-            return Err(Error::RunExists {
-                dir: out.to_path_buf(),
-                finished: true,
-            });
-        }
         return Ok(outcome);
     }
-    let existing = load_checkpoint(out, config)?;
+    let existing = match claim {
+        Claim::Resume => load_checkpoint(out, config)?,
+        Claim::New => None,
+    };
     let mut state = match existing {
-        Some(_) if !options.resume => {
-            return Err(Error::RunExists {
-                dir: out.to_path_buf(),
-                finished: false,
-            });
-        }
         Some(checkpoint) => {
             let origin = checkpoint_path(out).display().to_string();
             let population = load_programs(checkpoint.population, &origin)?;

@@ -125,3 +125,15 @@ pub fn steps_text(steps: u32) -> String {
         format!("{steps} steps")
     }
 }
+
+/// The run directory's refusals (gnprl_io::run_dir), in this crate's words.
+impl From<gnprl_io::run_dir::RunDirError> for Error {
+    fn from(e: gnprl_io::run_dir::RunDirError) -> Error {
+        use gnprl_io::run_dir::RunDirError;
+        match e {
+            RunDirError::Exists { dir } => Error::Exists { dir },
+            RunDirError::OtherRun { dir } => Error::OtherRun { dir },
+            RunDirError::Io(e) => Error::Io(e),
+        }
+    }
+}

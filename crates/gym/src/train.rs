@@ -26,6 +26,7 @@ use crate::space::Layout;
 use crate::task::GymTask;
 use gnp::evolution::Run;
 use gnp::{Program, ProgramDocument, Subnodes, ValidationDocument};
+use gnprl_io::run_dir::Claim;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -236,27 +237,13 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
     let template = task_of(config)?;
     let library = template.layout().library();
     let config_toml = config.to_toml();
-    gnprl_io::create_dir(out)?;
-    // What a writer killed mid-write left (a hidden `*.tmp`), never a result: gone before the run
-    // goes on, so that a resumed run's directory is an uninterrupted one's.
-    gnprl_io::remove_stale_temps(out)?;
-    let config_path = out.join("config.toml");
-    if config_path.is_file() {
-        let existing = gnprl_io::read_text(&config_path)?;
-        if !options.resume {
-            return Err(Error::Exists {
-                dir: out.to_path_buf(),
-            });
-        }
-        if !config.same_as_toml(&existing) {
-            return Err(Error::OtherRun {
-                dir: out.to_path_buf(),
-            });
-        }
-    }
+    // The one rule of every trainer (gnprl_io::run_dir): a run is never overwritten, and is
+    // resumed only with its own configuration.
+    let claim = gnprl_io::run_dir::claim(out, options.resume, |text| config.same_as_toml(text))?;
+    let config_path = out.join(gnprl_io::run_dir::CONFIG_FILE);
     let checkpoint_path = out.join("checkpoint.json");
     let (mut run, mut history, mut steps, mut last_best, mut last_records, mut champion) =
-        if options.resume && checkpoint_path.is_file() {
+        if claim == Claim::Resume && checkpoint_path.is_file() {
             let restored = read_checkpoint(out, config, &library)?;
             (
                 Run::resume(

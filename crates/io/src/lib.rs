@@ -21,6 +21,10 @@
 //! * [`IoError`] — every function's error; [`IoError::is_bad_input`] tells the caller's mistake
 //!   from the machine's.
 //! * [`remove_stale_temps`] — what killed writers left in a directory.
+//! * [`run_dir::claim`] — the one rule by which a trainer starts or resumes the run a directory
+//!   holds.
+
+pub mod run_dir;
 
 use std::fs;
 use std::io::Write;

@@ -218,6 +218,26 @@ fn an_existing_run_is_not_overwritten_without_resume() {
     assert!(err.to_string().contains("different configuration"), "{err}");
 }
 
+/// A run killed before its first checkpoint leaves `config.toml` alone: the directory holds a
+/// run (gnprl-io's one rule for every trainer), so it takes `--resume`, which trains it again
+/// into the files of an uninterrupted run.
+#[test]
+fn a_run_killed_before_its_first_checkpoint_resumes_into_an_uninterrupted_one() {
+    let c = small();
+    let straight = snapshot(train_with_stops(&c, &[]).path(), &is_timing);
+    let arena = load_arena("default").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("config.toml"), c.to_toml()).unwrap();
+    let err = train(&c, &arena, dir.path(), &TrainOptions::default()).unwrap_err();
+    assert!(err.to_string().contains("pass --resume"), "{err}");
+    let resume = TrainOptions {
+        resume: true,
+        ..TrainOptions::default()
+    };
+    train(&c, &arena, dir.path(), &resume).unwrap();
+    assert_eq!(straight, snapshot(dir.path(), &is_timing));
+}
+
 /// A checkpoint edited into an impossible state is refused with the file named, never a panic:
 /// a finished run without its best, or a population of another size than the configuration's.
 #[test]
