@@ -24,9 +24,6 @@ import numpy as np
 from . import _gnprl, _orphans
 
 
-_UNBOUNDED = 1e30
-
-
 def observation_spec(space: Any, name: str):
     """The observation as the task judges it: ``("box", names, low, high, measured)`` (the
     measured flags filled later) or ``("discrete", n)``, and a function flattening an
@@ -75,21 +72,17 @@ def action_spec(space: Any, name: str):
 
 def _measure(make_env, low, high, rollouts: int, max_steps: int, name: str):
     """The smallest and largest value random-action episodes (reset seeds 0..rollouts-1) reach
-    in each feature the space leaves unbounded."""
-    unbounded = ~(np.isfinite(low) & np.isfinite(high) & (np.abs(low) < _UNBOUNDED) & (np.abs(high) < _UNBOUNDED))
-    measured = unbounded.copy()
-    if not unbounded.any():
-        return low, high, measured.tolist()
+    in each feature the space leaves unbounded: the native task's rule and measurement
+    (``gnprl_gym::RangeMeter``), Python only stepping the environment."""
+    measured = _gnprl.gym_unbounded(low.tolist(), high.tolist())
+    if not any(measured):
+        return low, high, measured
     env = make_env()
     env.action_space.seed(0)
-    lo = np.full(low.shape, np.inf)
-    hi = np.full(low.shape, -np.inf)
+    meter = _gnprl.GymRangeMeter(low.shape[0])
 
     def seen(obs):
-        x = np.asarray(obs, dtype=np.float64).reshape(-1)
-        ok = np.isfinite(x)
-        lo[ok] = np.minimum(lo[ok], x[ok])
-        hi[ok] = np.maximum(hi[ok], x[ok])
+        meter.see(np.asarray(obs, dtype=np.float64).reshape(-1).tolist())
 
     for episode in range(rollouts):
         obs, _ = env.reset(seed=episode)
@@ -101,12 +94,10 @@ def _measure(make_env, low, high, rollouts: int, max_steps: int, name: str):
                 break
     env.close()
     low, high = low.copy(), high.copy()
-    for k in np.flatnonzero(unbounded):
-        if lo[k] <= hi[k]:
-            low[k], high[k] = lo[k], hi[k]
-        else:
-            low[k], high[k] = 0.0, 1.0
-    return low, high, measured.tolist()
+    for k, (lo, hi) in enumerate(meter.ranges()):
+        if measured[k]:
+            low[k], high[k] = lo, hi
+    return low, high, measured
 
 
 def _step(env, action, name: str, slot: int, seed: int, t: int):
@@ -197,8 +188,11 @@ def evolve_external(
             and first.action_space == reference.action_space
         )
         reference.close()
+    # The one rule of every trainer, in Rust: a directory holding a run is resumed only when
+    # asked and only with its own configuration (ValueError otherwise).
+    resuming = checkpoint_dir is not None and _gnprl.gym_claim(checkpoint_dir, config_toml, bool(resume))
     saved = None if checkpoint_dir is None else os.path.join(checkpoint_dir, "layout.json")
-    if resume and saved is not None and os.path.isfile(saved):
+    if resuming and os.path.isfile(saved):
         # The run's own layout: a resumed run's functions mean what they meant.
         with open(saved, encoding="utf-8") as f:
             layout = f.read()
@@ -211,11 +205,6 @@ def evolve_external(
         else:
             observation = tuple(observation)
         layout = _gnprl.gym_external_layout(name, observation, action, thresholds, action_grid)
-    if checkpoint_dir is not None and not resume and os.path.isfile(os.path.join(checkpoint_dir, "config.toml")):
-        raise ValueError(
-            f"checkpoint_dir: {checkpoint_dir} already holds a run (config.toml); pass resume=True "
-            "to continue it, or choose another directory"
-        )
     count = min(slots, _setting(settings, "gnp.evolution.population"))
     if vectorization == "async":
         # One process per copy (gymnasium.vector.AsyncVectorEnv), for environments whose own
@@ -228,7 +217,7 @@ def evolve_external(
     else:
         envs = [first] + [make_env() for _ in range(count - 1)]
         evaluate = _evaluate
-    evolution = _gnprl.GymEvolution(config_toml, layout, count, checkpoint_dir if resume else None)
+    evolution = _gnprl.GymEvolution(config_toml, layout, count, checkpoint_dir if resuming else None)
     total = _setting(settings, "gnp.evolution.generations")
     episode_steps = _setting(settings, "gnp.episode.steps")
     validation_seeds = [2_000_000 + i for i in range(_setting(settings, "run.validation_episodes"))]

@@ -79,5 +79,8 @@ fn _gnprl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gym::external::gym_external_layout, m)?)?;
     m.add_function(wrap_pyfunction!(gym::external::gym_check_space, m)?)?;
     m.add_function(wrap_pyfunction!(gym::external::gym_external_config, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::external::gym_claim, m)?)?;
+    m.add_function(wrap_pyfunction!(gym::external::gym_unbounded, m)?)?;
+    m.add_class::<gym::external::GymRangeMeter>()?;
     Ok(())
 }

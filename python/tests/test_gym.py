@@ -438,6 +438,11 @@ def test_an_environment_that_fails_is_an_error_naming_it_and_the_checkpoint_stay
     assert {p.name: p.read_bytes() for p in run.iterdir()} == before
     with pytest.raises(ValueError, match="already holds a run"):
         gnprl.evolve(Reach, 2, **args)
+    # The one rule of every trainer (Rust's): another configuration is refused, resume or not,
+    # and the run's files stay as they were.
+    with pytest.raises(ValueError, match="another configuration"):
+        gnprl.evolve(Reach, 2, resume=True, **{**args, "seed": 2})
+    assert {p.name: p.read_bytes() for p in run.iterdir()} == before
     with pytest.raises(ValueError, match=r"env Reach: observation\[0\] is NaN, after 2 steps of the episode with seed \d+"):
         gnprl.evolve(lambda: Reach(nan_at=2), 2, population=10, generations=1, episodes=1, seed=1, stop_at=None)
     with pytest.raises(ValueError, match=r"env: Blackjack-v1: the observation space Tuple"):

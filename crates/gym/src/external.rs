@@ -436,6 +436,14 @@ pub fn save_external(
     Ok(())
 }
 
+/// Claims `out` for the external run of `config` by the one rule of every trainer
+/// (`gnprl_io::run_dir::claim`): whether to resume the run it holds ([`resume_external`]),
+/// or an error when it holds one and `resume` is false, or one of another configuration.
+pub fn claim_external(out: &Path, config: &GymConfig, resume: bool) -> Result<bool, Error> {
+    let claim = gnprl_io::run_dir::claim(out, resume, |text| config.same_as_toml(text))?;
+    Ok(claim == gnprl_io::run_dir::Claim::Resume)
+}
+
 /// An external run continued from the checkpoint in `out`, if there is one for `config`.
 pub fn resume_external(
     out: &Path,

@@ -73,7 +73,7 @@ pub use diagnose::{
     report as diagnosis_report, to_csv as diagnosis_csv, write_report as write_diagnosis,
 };
 pub use error::Error;
-pub use external::{Evolution, SlotStatus, resume_external, save_external};
+pub use external::{Evolution, SlotStatus, claim_external, resume_external, save_external};
 pub use faults::{
     FaultMode, FaultedView, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, NoiseStream,
     Protocol,
@@ -88,7 +88,7 @@ pub use policy::{Policy, PolicyAction};
 pub use run_dir::{GenerationRow, config_beside, held_out_records, load_program};
 pub use space::{
     Actions, Feature, Layout, LayoutOptions, MAX_ACTION_DIMENSIONS, MAX_DISCRETE_VALUES, MAX_GRID,
-    MAX_OBSERVATION_FEATURES, RangeSource, measure_ranges, short,
+    MAX_OBSERVATION_FEATURES, RangeMeter, RangeSource, is_unbounded, measure_ranges, short,
 };
 pub use sweep::{GymRow, GymSweep, GymSweepError, GymTest, GymTestKind, GymTrained};
 pub use task::GymTask;

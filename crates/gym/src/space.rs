@@ -235,10 +235,10 @@ impl Layout {
                     low,
                     high,
                     levels: options.thresholds,
-                    source: if low.abs() < UNBOUNDED && high.abs() < UNBOUNDED {
-                        RangeSource::Space
-                    } else {
+                    source: if is_unbounded(low, high) {
                         RangeSource::Rollouts
+                    } else {
+                        RangeSource::Space
                     },
                 })
                 .collect::<Vec<_>>(),
@@ -274,7 +274,7 @@ impl Layout {
             Space::Box { low, high } => {
                 let mut grid = Vec::new();
                 for (d, (&lo, &hi)) in low.iter().zip(&high).enumerate() {
-                    if !(lo.abs() < UNBOUNDED && hi.abs() < UNBOUNDED) {
+                    if is_unbounded(lo, hi) {
                         return Err(Error::UnboundedAction {
                             env: env.id().to_string(),
                             dimension: d,
@@ -421,23 +421,12 @@ impl gnp_graph::Labels for Layout {
 /// episodes up to the time limit. Deterministic: the same numbers for every run.
 pub fn measure_ranges(env: &dyn Env, episodes: u32) -> Result<Vec<(f64, f64)>, Error> {
     let mut env = env.clone_box();
-    let dim = env.observation_space().dim();
-    let mut ranges = vec![(f64::INFINITY, f64::NEG_INFINITY); dim];
-    let seen = |obs: &[f32], ranges: &mut Vec<(f64, f64)>| {
-        for (r, &x) in ranges.iter_mut().zip(obs) {
-            let x = f64::from(x);
-            if x.is_finite() {
-                r.0 = r.0.min(x);
-                r.1 = r.1.max(x);
-            }
-        }
-    };
+    let mut meter = RangeMeter::new(env.observation_space().dim());
     let mut rng = gnp::seed::rng(crate::purpose::RANGE_ROLLOUTS);
     let space = env.action_space();
     let mut values = vec![0.0; space.dim()];
     for episode in 0..episodes {
-        let obs = env.reset(u64::from(episode));
-        seen(obs, &mut ranges);
+        meter.see(env.reset(u64::from(episode)).iter().map(|&x| f64::from(x)));
         loop {
             let action = match &space {
                 Space::Discrete { n } => Action::Discrete(rng.random_range(0..*n)),
@@ -452,16 +441,55 @@ pub fn measure_ranges(env: &dyn Env, episodes: u32) -> Result<Vec<(f64, f64)>, E
                 env: env.id().to_string(),
                 source,
             })?;
-            seen(env.observation(), &mut ranges);
+            meter.see(env.observation().iter().map(|&x| f64::from(x)));
             if step.terminated || step.truncated {
                 break;
             }
         }
     }
-    Ok(ranges
-        .into_iter()
-        .map(|(lo, hi)| if lo <= hi { (lo, hi) } else { (0.0, 1.0) })
-        .collect())
+    Ok(meter.ranges())
+}
+
+/// Whether a feature whose space gives it `[low, high]` has no usable bounds, so that its range
+/// is measured on rollouts instead (Gymnasium writes `np.inf` or float32's largest value).
+pub fn is_unbounded(low: f64, high: f64) -> bool {
+    !(low.abs() < UNBOUNDED && high.abs() < UNBOUNDED)
+}
+
+/// The smallest and largest finite value each feature took over the observations it has seen:
+/// the one measurement of an unbounded feature's range, for a native environment's rollouts
+/// ([`measure_ranges`]) and for one stepped in Python (`gnprl.evolve`'s outside path), so that
+/// both measure alike.
+#[derive(Clone, Debug)]
+pub struct RangeMeter {
+    seen: Vec<(f64, f64)>,
+}
+
+impl RangeMeter {
+    /// A meter of `features` features that has seen nothing.
+    pub fn new(features: usize) -> RangeMeter {
+        RangeMeter {
+            seen: vec![(f64::INFINITY, f64::NEG_INFINITY); features],
+        }
+    }
+
+    /// Takes in one observation; a NaN or infinite value is not a range's end.
+    pub fn see(&mut self, observation: impl IntoIterator<Item = f64>) {
+        for (r, x) in self.seen.iter_mut().zip(observation) {
+            if x.is_finite() {
+                r.0 = r.0.min(x);
+                r.1 = r.1.max(x);
+            }
+        }
+    }
+
+    /// Each feature's `(smallest, largest)` seen; `(0, 1)` for one that never had a finite value.
+    pub fn ranges(&self) -> Vec<(f64, f64)> {
+        self.seen
+            .iter()
+            .map(|&(lo, hi)| if lo <= hi { (lo, hi) } else { (0.0, 1.0) })
+            .collect()
+    }
 }
 
 /// The environment action of processing parameters `params` (one per dimension), into `values`

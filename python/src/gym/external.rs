@@ -39,6 +39,48 @@ pub fn gym_check_space(
     gnprl_gym::check_declared(env, action, declared).map_err(|e| from_gym("env", e))
 }
 
+/// Which features of a `Box` whose bounds are `low`, `high` are unbounded, so that their
+/// ranges are measured on rollouts (`gnprl_gym::is_unbounded`, the native task's rule).
+#[pyfunction]
+pub fn gym_unbounded(low: Vec<f64>, high: Vec<f64>) -> Vec<bool> {
+    low.iter()
+        .zip(&high)
+        .map(|(&lo, &hi)| gnprl_gym::is_unbounded(lo, hi))
+        .collect()
+}
+
+/// The native task's measurement of unbounded features' ranges (`gnprl_gym::RangeMeter`), fed
+/// the observations of rollouts that Python steps.
+#[pyclass(module = "gnprl._gnprl")]
+pub struct GymRangeMeter(gnprl_gym::RangeMeter);
+
+#[pymethods]
+impl GymRangeMeter {
+    #[new]
+    fn new(features: usize) -> GymRangeMeter {
+        GymRangeMeter(gnprl_gym::RangeMeter::new(features))
+    }
+
+    /// Takes in one observation (a flat list of floats).
+    fn see(&mut self, observation: Vec<f64>) {
+        self.0.see(observation);
+    }
+
+    /// Each feature's `(smallest, largest)` seen; `(0, 1)` for one never finite.
+    fn ranges(&self) -> Vec<(f64, f64)> {
+        self.0.ranges()
+    }
+}
+
+/// Claims `dir` for the external run of `config_toml` by the one rule of every trainer
+/// (`gnprl_gym::claim_external`): True to resume the run it holds, False for a new run; a
+/// ValueError when it holds a run and `resume` is False, or a run of another configuration.
+#[pyfunction]
+pub fn gym_claim(dir: PathBuf, config_toml: &str, resume: bool) -> PyResult<bool> {
+    let config = GymConfig::from_toml(config_toml, "config").map_err(|e| from_gym("config", e))?;
+    gnprl_gym::claim_external(&dir, &config, resume).map_err(|e| from_gym("checkpoint_dir", e))
+}
+
 /// The layout of an environment outside gnprl from its spaces, as JSON: the observation is
 /// `("box", names, low, high, measured)` or `("discrete", n)`, the action `("discrete", n)`,
 /// `("multi_discrete", nvec)` or `("box", low, high)`.

@@ -108,3 +108,19 @@ fn a_bad_option_is_an_error_naming_it() {
     let message = Layout::of(env.as_ref(), &options).unwrap_err().to_string();
     assert!(message.contains("task.thresholds = 1"), "{message}");
 }
+
+/// The one measurement of an unbounded feature's range (native rollouts and Python's alike):
+/// the smallest and largest finite value seen, NaN and infinities ignored, `(0, 1)` for a
+/// feature never finite; and the one rule for which bounds are no bounds.
+#[test]
+fn a_range_meter_keeps_the_finite_extremes_it_saw() {
+    let mut meter = gnprl_gym::RangeMeter::new(3);
+    meter.see([1.0, f64::NAN, f64::INFINITY]);
+    meter.see([-2.5, 4.0, f64::NAN]);
+    meter.see([0.5, f64::NEG_INFINITY, f64::NAN]);
+    assert_eq!(meter.ranges(), vec![(-2.5, 1.0), (4.0, 4.0), (0.0, 1.0)]);
+    assert!(gnprl_gym::is_unbounded(f64::NEG_INFINITY, 1.0));
+    assert!(gnprl_gym::is_unbounded(-3.4e38, 3.4e38));
+    assert!(gnprl_gym::is_unbounded(f64::NAN, 1.0));
+    assert!(!gnprl_gym::is_unbounded(-4.8, 4.8));
+}
