@@ -45,11 +45,12 @@ SETTINGS_SOURCE = (
 _FILES = ("best.json", "config.toml", "layout.json")
 
 #: The study's selection and exploration: the last generation's best, no re-scoring, no
-#: validation, ε = 0.1 (the paper's), as the committed runs were trained. The library's
-#: defaults for Gymnasium tasks differ (ε 0, re-scoring, a validated champion: docs/guide/gym.md,
-#: "Selection that generalises"); ``python -m gnprl.study tune`` searches them.
+#: validation, ε = 0. ε is the library's default for Gymnasium tasks (docs/MODEL.md,
+#: "Gymnasium environments"), which does not depend on the budget; the library's re-scoring
+#: and validated champion spend episodes a 20,000-episode budget cannot spare (the CartPole
+#: pilot above). ``python -m gnprl.study tune`` searches all of them; these are its trial 0.
 SELECTION = {
-    "gnp": {"episode": {"rescore_top": 0, "rescore_episodes": 0}, "learning": {"epsilon": 0.1}},
+    "gnp": {"episode": {"rescore_top": 0, "rescore_episodes": 0}, "learning": {"epsilon": 0.0}},
     "run": {"champion": "last-best", "confirmation_episodes": 0},
 }
 

@@ -146,10 +146,13 @@ def _goals(summary: list, records: list, by_track: dict, plans: dict) -> list:
     for r in records:
         if METHOD_BY_KEY[r["method"]].module == "gnprl_method" and r.get("track", "episodes") == "episodes":
             settings[(r["env"], r["method"])] = r.get("params", {})
-    epsilons = sorted({p.get("epsilon", 0.1) for p in settings.values() if p.get("epsilon", 0.1) > 0})
+    from .gnprl_method import SELECTION
+
+    untuned = SELECTION["gnp"]["learning"]["epsilon"]
+    epsilons = sorted({p.get("epsilon", untuned) for p in settings.values() if p.get("epsilon", untuned) > 0})
     sizes = sorted({p["validation_episodes"] for p in settings.values() if p.get("validation_episodes")})
     text = GOALS_TEXT.format(
-        explore=sum(1 for p in settings.values() if p.get("epsilon", 0.1) > 0), cells=len(settings),
+        explore=sum(1 for p in settings.values() if p.get("epsilon", untuned) > 0), cells=len(settings),
         eps=", ".join(f"{e:g}" for e in epsilons) or "–",
         validation=" or ".join(map(str, sizes)) or "no")
     lines = [text, "", "| goal | measured | met |", "|---|---|---|"]
