@@ -3,7 +3,8 @@
 //! holds.
 //!
 //! The rule ([`claim`]): a directory holds a run once it holds `config.toml`, which a trainer
-//! writes before its first generation. A run is never overwritten: without `resume` a
+//! writes before its first generation, or a checkpoint (`checkpoint.json`, which the trainer
+//! then checks against its configuration). A run is never overwritten: without `resume` a
 //! directory that holds one is refused ([`RunDirError::Exists`]); with `resume`, the run it
 //! holds must be of the same configuration (the trainer says what "same" is, by values, never
 //! by text) or it is refused ([`RunDirError::OtherRun`]), and is then continued from its
@@ -16,8 +17,10 @@ use std::path::{Path, PathBuf};
 
 use crate::{IoError, create_dir, read_text, remove_stale_temps};
 
-/// The file whose presence makes a directory hold a run.
+/// The file whose presence makes a directory hold a run, and whose configuration is asked.
 pub const CONFIG_FILE: &str = "config.toml";
+/// A trainer's checkpoint: a directory that holds one holds a run, even without `config.toml`.
+pub const CHECKPOINT_FILE: &str = "checkpoint.json";
 
 /// What a trainer does in a directory it claimed.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -53,7 +56,8 @@ pub fn claim(
     create_dir(dir)?;
     remove_stale_temps(dir)?;
     let config = dir.join(CONFIG_FILE);
-    if !config.is_file() {
+    let holds_config = config.is_file();
+    if !holds_config && !dir.join(CHECKPOINT_FILE).exists() {
         return Ok(Claim::New);
     }
     if !resume {
@@ -61,7 +65,7 @@ pub fn claim(
             dir: dir.to_path_buf(),
         });
     }
-    if !same_config(&read_text(&config)?) {
+    if holds_config && !same_config(&read_text(&config)?) {
         return Err(RunDirError::OtherRun {
             dir: dir.to_path_buf(),
         });
@@ -93,6 +97,18 @@ mod tests {
         ));
         assert_eq!(
             claim(&dir, true, |text| text == "seed = 1\n").unwrap(),
+            Claim::Resume
+        );
+        // A checkpoint alone holds a run too (its configuration is the trainer's to check).
+        let other = root.path().join("other");
+        std::fs::create_dir_all(&other).unwrap();
+        std::fs::write(other.join(CHECKPOINT_FILE), "{}").unwrap();
+        assert!(matches!(
+            claim(&other, false, |_| unreachable!()),
+            Err(RunDirError::Exists { .. })
+        ));
+        assert_eq!(
+            claim(&other, true, |_| unreachable!()).unwrap(),
             Claim::Resume
         );
         // The killed writer's temporary file is gone.
