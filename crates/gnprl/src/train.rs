@@ -113,7 +113,7 @@ pub struct TrainOutcome {
 }
 
 fn checkpoint_path(out: &Path) -> std::path::PathBuf {
-    out.join("checkpoint.json")
+    out.join(gnprl_io::run_dir::CHECKPOINT_FILE)
 }
 
 /// Loads `checkpoint.json` of `out` if it exists, checking it belongs to `config`.

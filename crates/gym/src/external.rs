@@ -452,7 +452,7 @@ pub fn resume_external(
     slots: usize,
 ) -> Result<Option<Evolution>, Error> {
     gnprl_io::remove_stale_temps(out)?;
-    let path = out.join("checkpoint.json");
+    let path = out.join(gnprl_io::run_dir::CHECKPOINT_FILE);
     if !path.is_file() {
         return Ok(None);
     }

@@ -76,7 +76,7 @@ pub(crate) fn read_checkpoint(
     config: &GymConfig,
     library: &Library,
 ) -> Result<Restored, Error> {
-    let path = out.join("checkpoint.json");
+    let path = out.join(gnprl_io::run_dir::CHECKPOINT_FILE);
     let text = gnprl_io::read_text(&path)?;
     let bad = |message: String| Error::Checkpoint {
         path: path.clone(),
@@ -148,7 +148,10 @@ pub(crate) fn write_checkpoint(
         population: population.iter().map(Program::to_document).collect(),
         champion: champion.cloned(),
     };
-    write(out.join("checkpoint.json"), &json(&checkpoint))
+    write(
+        out.join(gnprl_io::run_dir::CHECKPOINT_FILE),
+        &json(&checkpoint),
+    )
 }
 
 /// `generations.csv`; the `confirmation` column only when the run confirms, so that the files

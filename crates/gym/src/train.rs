@@ -241,7 +241,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
     // resumed only with its own configuration.
     let claim = gnprl_io::run_dir::claim(out, options.resume, |text| config.same_as_toml(text))?;
     let config_path = out.join(gnprl_io::run_dir::CONFIG_FILE);
-    let checkpoint_path = out.join("checkpoint.json");
+    let checkpoint_path = out.join(gnprl_io::run_dir::CHECKPOINT_FILE);
     let (mut run, mut history, mut steps, mut last_best, mut last_records, mut champion) =
         if claim == Claim::Resume && checkpoint_path.is_file() {
             let restored = read_checkpoint(out, config, &library)?;

@@ -9,8 +9,8 @@
 //! holds must be of the same configuration (the trainer says what "same" is, by values, never
 //! by text) or it is refused ([`RunDirError::OtherRun`]), and is then continued from its
 //! checkpoint, or started again when it was killed before its first one (nothing is lost:
-//! the trainer's generations are deterministic). A directory without `config.toml` gets a
-//! new run, with or without `resume`. What a killed writer left (`*.tmp`) is removed first,
+//! the trainer's generations are deterministic). A directory with neither file gets a new
+//! run, with or without `resume`. What a killed writer left (`*.tmp`) is removed first,
 //! so that a resumed run's directory is an uninterrupted one's.
 
 use std::path::{Path, PathBuf};
@@ -47,7 +47,7 @@ pub enum RunDirError {
 
 /// Claims `dir` for a run (module docs): creates it, removes stale temporary files, and says
 /// whether to start or resume. `same_config` is asked, with the text of the directory's
-/// `config.toml`, whether it is the caller's configuration.
+/// `config.toml` (when it has one), whether it is the caller's configuration.
 pub fn claim(
     dir: &Path,
     resume: bool,
@@ -81,7 +81,8 @@ mod tests {
     fn a_directory_is_claimed_by_one_rule() {
         let root = tempfile::tempdir().unwrap();
         let dir = root.path().join("run");
-        // No directory, or one without config.toml: a new run, resume or not.
+        // No directory, or one with neither config.toml nor a checkpoint: a new run, resume
+        // or not.
         assert_eq!(claim(&dir, false, |_| unreachable!()).unwrap(), Claim::New);
         assert_eq!(claim(&dir, true, |_| unreachable!()).unwrap(), Claim::New);
         std::fs::write(dir.join(".best.json.abc123.tmp"), "half").unwrap();

@@ -297,7 +297,7 @@ pub trait Task: Sync + Sized {
         struct Head {
             generation: u32,
         }
-        let text = std::fs::read_to_string(dir.join("checkpoint.json")).ok()?;
+        let text = std::fs::read_to_string(dir.join(gnprl_io::run_dir::CHECKPOINT_FILE)).ok()?;
         serde_json::from_str::<Head>(&text)
             .ok()
             .map(|h| h.generation)
