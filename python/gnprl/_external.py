@@ -1,7 +1,9 @@
 """GNP-RL for an environment that runs in Python (any Gymnasium id that is not native, or a
-user's own environment): Rust evolves the programs and steps them, and :func:`evolve_external`
-steps the environments, ``slots`` copies side by side (or a ``gymnasium.vector.AsyncVectorEnv``
-of them). :func:`gnprl.evolve` calls it.
+user's own environment): Rust trains (the trainer of ``gnprl gym train``, with its selection,
+checkpoints and stop) and steps the programs; :func:`evolve_external` hands it a pool of the
+environment's copies, ``slots`` of them stepped side by side (:class:`_Copies`, or a
+``gymnasium.vector.AsyncVectorEnv`` of them: :class:`_Vector`), which Rust resets and steps.
+:func:`gnprl.evolve` calls it.
 
 Invariant: whatever an environment does (raises, returns NaN, a reward that is not a number,
 an observation of the wrong shape), the run ends with a ``ValueError`` naming the environment,
@@ -10,10 +12,12 @@ the episode's seed, the step and the copy, and every copy and worker process is 
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
 import os
 import reprlib
+import tempfile
 import time
 import tomllib
 from typing import Any
@@ -160,19 +164,26 @@ def evolve_external(
     make_env, *, subnodes, population, generations, episodes, seed, stop_at, progress,
     checkpoint_dir, resume, keys, slots, vectorization, seconds=None,
 ):
-    """Evolves GNP-RL for the environments ``make_env`` makes (Rust evolves and steps the
-    programs; this loop steps the environments); returns the best program's policy and the
-    functions between the environment's observations and actions and the program's:
-    ``(policy, flatten, unflatten)``."""
-    deadline = None if seconds is None else time.perf_counter() + seconds
+    """Evolves GNP-RL for the environments ``make_env`` makes: Rust runs the whole training
+    (``gnprl gym train``'s trainer: its budget, validation, confirmation, champion, checkpoints
+    and stop), and this module only steps the environment's copies when asked. Returns the
+    champion's policy and the functions between the environment's observations and actions and
+    the program's: ``(policy, flatten, unflatten)``."""
+    # A budget of seconds counts from here, the making and measuring of the copies included, as
+    # a native run's counts its environment's layout.
+    started = time.perf_counter()
     first = make_env()
-    spec = getattr(first, "spec", None)
-    name = spec.id if spec is not None and spec.id else type(first.unwrapped).__name__
-    max_steps = int(spec.max_episode_steps) if spec is not None and spec.max_episode_steps else 1000
-    solved = spec.reward_threshold if spec is not None else None
-    target = solved if stop_at == "solved" else stop_at
-    observation, flatten = observation_spec(first.observation_space, name)
-    action, unflatten = action_spec(first.action_space, name)
+    try:
+        spec = getattr(first, "spec", None)
+        name = spec.id if spec is not None and spec.id else type(first.unwrapped).__name__
+        max_steps = int(spec.max_episode_steps) if spec is not None and spec.max_episode_steps else 1000
+        solved = spec.reward_threshold if spec is not None else None
+        target = solved if stop_at == "solved" else stop_at
+        observation, flatten = observation_spec(first.observation_space, name)
+        action, unflatten = action_spec(first.action_space, name)
+    except BaseException:
+        first.close()
+        raise
     config_toml = _gnprl.gym_external_config(
         name, subnodes, max_steps, solved, population, generations, episodes, seed, target, keys
     )
@@ -180,80 +191,63 @@ def evolve_external(
     thresholds, action_grid, rollouts = (
         _setting(settings, f"task.{key}") for key in ("thresholds", "action_grid", "range_rollouts")
     )
-    native = False
-    if name in dict(_gnprl.gym_environments()):
-        reference = gym.make(name)
-        native = (
-            first.observation_space == reference.observation_space
-            and first.action_space == reference.action_space
-        )
-        reference.close()
-    # The one rule of every trainer, in Rust: a directory holding a run is resumed only when
-    # asked and only with its own configuration (ValueError otherwise).
-    resuming = checkpoint_dir is not None and _gnprl.gym_claim(checkpoint_dir, config_toml, bool(resume))
-    saved = None if checkpoint_dir is None else os.path.join(checkpoint_dir, "layout.json")
-    if resuming and os.path.isfile(saved):
-        # The run's own layout: a resumed run's functions mean what they meant.
-        with open(saved, encoding="utf-8") as f:
-            layout = f.read()
-    elif native:
-        layout = _gnprl.gym_native_layout(name, config_toml)
-    else:
-        if observation[0] == "box":
-            low, high, measured = _measure(make_env, observation[2], observation[3], rollouts, max_steps, name)
-            observation = ("box", observation[1], low.tolist(), high.tolist(), measured)
+    with contextlib.ExitStack() as stack:
+        stack.callback(first.close)
+        if checkpoint_dir is None:
+            out = stack.enter_context(tempfile.TemporaryDirectory(prefix="gnprl-evolve-"))
+            resume = False
         else:
-            observation = tuple(observation)
-        layout = _gnprl.gym_external_layout(name, observation, action, thresholds, action_grid)
-    count = min(slots, _setting(settings, "gnp.evolution.population"))
-    if vectorization == "async":
-        # One process per copy (gymnasium.vector.AsyncVectorEnv), for environments whose own
-        # step is the cost; resets are ours, with the seeds evaluation needs.
-        envs = gym.vector.AsyncVectorEnv(
-            [functools.partial(_watched, make_env, os.getpid())] * count,
-            autoreset_mode=gym.vector.AutoresetMode.DISABLED,
-        )
-        evaluate = _evaluate_async
-    else:
-        envs = [first] + [make_env() for _ in range(count - 1)]
-        evaluate = _evaluate
-    evolution = _gnprl.GymEvolution(config_toml, layout, count, checkpoint_dir if resuming else None)
-    total = _setting(settings, "gnp.evolution.generations")
-    episode_steps = _setting(settings, "gnp.episode.steps")
-    validation_seeds = [2_000_000 + i for i in range(_setting(settings, "run.validation_episodes"))]
-    solved = target is not None and any(
-        h["validation"] is not None and h["validation"] >= target for h in evolution.history
-    )
-    try:
-        while evolution.generation < total and not solved:
-            evaluate(evolution, envs, flatten, unflatten, name)
-            row = evolution.advance()
-            validation = None
-            if target is not None:
-                validation = _validate(
-                    evolution, first, flatten, unflatten, name, validation_seeds, episode_steps
-                )
-                evolution.set_validation(validation)
-            done = (
-                evolution.generation >= total
-                or (validation is not None and validation >= target)
-                or (deadline is not None and time.perf_counter() >= deadline)
-            )
-            if checkpoint_dir is not None:
-                evolution.save(checkpoint_dir, done)
-            if progress is not None:
-                progress({**row, "generations": total, "validation": validation})
-            if done:
-                break
-    finally:
-        # Worker processes and copies end with the run, whatever ended it.
+            out = checkpoint_dir
+        # The one rule of every trainer, in Rust: a directory holding a run is resumed only when
+        # asked and only with its own configuration (ValueError otherwise).
+        resuming = _gnprl.gym_claim(out, config_toml, bool(resume))
+        saved = os.path.join(out, "layout.json")
+        if resuming and os.path.isfile(saved):
+            # The run's own layout: a resumed run's functions mean what they meant.
+            with open(saved, encoding="utf-8") as f:
+                layout = f.read()
+        elif _native_spaces(first, name):
+            layout = _gnprl.gym_native_layout(name, config_toml)
+        else:
+            if observation[0] == "box":
+                low, high, measured = _measure(make_env, observation[2], observation[3], rollouts, max_steps, name)
+                observation = ("box", observation[1], low.tolist(), high.tolist(), measured)
+            else:
+                observation = tuple(observation)
+            layout = _gnprl.gym_external_layout(name, observation, action, thresholds, action_grid)
+        count = min(slots, _setting(settings, "gnp.evolution.population"))
         if vectorization == "async":
-            envs.close()
+            # One process per copy (gymnasium.vector.AsyncVectorEnv), for environments whose own
+            # step is the cost; resets are ours, with the seeds the trainer gives.
+            venv = gym.vector.AsyncVectorEnv(
+                [functools.partial(_watched, make_env, os.getpid())] * count,
+                autoreset_mode=gym.vector.AutoresetMode.DISABLED,
+            )
+            # Worker processes end with the run, whatever ended it.
+            stack.callback(venv.close)
+            pool = _Vector(venv, flatten, unflatten, name)
         else:
-            for e in envs[1:]:
-                e.close()
-        first.close()
-    return evolution.best_policy(), flatten, unflatten
+            envs = [first]
+            for _ in range(count - 1):
+                envs.append(make_env())
+                stack.callback(envs[-1].close)
+            pool = _Copies(envs, flatten, unflatten, name)
+        left = None if seconds is None else max(seconds - (time.perf_counter() - started), 1e-9)
+        _gnprl.gym_train_external(out, config_toml, layout, pool, bool(resume), progress, left)
+        policy = _gnprl.GymPolicy.load(os.path.join(out, "best.json"))
+    return policy, flatten, unflatten
+
+
+def _native_spaces(env, name: str) -> bool:
+    """Whether ``env`` is a native environment's id with that environment's own spaces (then it
+    gets the native layout, and the native run's program bit for bit)."""
+    if name not in dict(_gnprl.gym_environments()):
+        return False
+    reference = gym.make(name)
+    try:
+        return env.observation_space == reference.observation_space and env.action_space == reference.action_space
+    finally:
+        reference.close()
 
 
 def _watched(make_env, parent: int):
@@ -263,128 +257,119 @@ def _watched(make_env, parent: int):
     return make_env()
 
 
-def _evaluate(evolution, envs, flatten, unflatten, name):
-    """One generation: every individual's episodes over the environment copies."""
-    n = len(envs)
-    busy = [False] * n
-    obs: list = [None] * n
-    seeds = [0] * n
-    steps = [0] * n
-    while True:
-        for s in range(n):
-            if not busy[s]:
-                seed = evolution.start(s)
-                if seed is not None:
-                    obs[s], _ = _reset(envs[s], seed, name, s)
-                    seeds[s], steps[s], busy[s] = seed, 0, True
-        if not any(busy):
-            return
-        for s in range(n):
-            if not busy[s]:
+class _Copies:
+    """The trainer's pool (``gnprl_gym::EnvPool``): ``len(envs)`` copies stepped one after
+    another in this process. ``reset`` and ``step`` take one entry per copy (``None``: leave
+    that copy alone) and give one back; every value an environment gives is checked here first,
+    so that an error names the copy, the episode's seed and its steps."""
+
+    def __init__(self, envs, flatten, unflatten, name: str) -> None:
+        self.envs, self.flatten, self.unflatten, self.name = envs, flatten, unflatten, name
+        self.slots = len(envs)
+        self.seeds = [0] * self.slots
+        self.steps = [0] * self.slots
+
+    def reset(self, seeds: list) -> list:
+        out: list = [None] * self.slots
+        for s, seed in enumerate(seeds):
+            if seed is not None:
+                obs, _ = _reset(self.envs[s], seed, self.name, s)
+                self.seeds[s], self.steps[s] = seed, 0
+                out[s] = _observe(self.flatten, obs, self.name, seed, 0, s)
+        return out
+
+    def step(self, actions: list) -> list:
+        out: list = [None] * self.slots
+        for s, action in enumerate(actions):
+            if action is None:
                 continue
-            action = unflatten(evolution.act(s, _observe(flatten, obs[s], name, seeds[s], steps[s], s)))
-            obs[s], reward, terminated, truncated, _ = _step(envs[s], action, name, s, seeds[s], steps[s])
-            steps[s] += 1
-            reward = _reward_of(reward, name, seeds[s], steps[s], s)
-            status, seed = evolution.reward(s, reward, bool(terminated), bool(truncated))
-            if status == "next":
-                obs[s], _ = _reset(envs[s], seed, name, s)
-                seeds[s], steps[s] = seed, 0
-            elif status == "finished":
-                busy[s] = False
+            seed = self.seeds[s]
+            obs, reward, terminated, truncated, _ = _step(
+                self.envs[s], self.unflatten(action), self.name, s, seed, self.steps[s]
+            )
+            self.steps[s] += 1
+            t = self.steps[s]
+            reward = _reward_of(reward, self.name, seed, t, s)
+            out[s] = (_observe(self.flatten, obs, self.name, seed, t, s), reward, bool(terminated), bool(truncated))
+        return out
 
 
-def _evaluate_async(evolution, venv, flatten, unflatten, name):
-    """One generation over a ``gymnasium.vector.AsyncVectorEnv`` (autoreset disabled): every
-    copy steps at once; a copy whose episode ended is reset with the seed evaluation gives it,
-    or (no individual left) kept alive with seed 0 and a sampled action, its results unused."""
-    n = venv.num_envs
-    busy = [False] * n
-    seeds = [0] * n
-    steps = [0] * n
-    idle = venv.single_action_space
-    idle.seed(0)
+class _Vector:
+    """The trainer's pool over a ``gymnasium.vector.AsyncVectorEnv`` (autoreset disabled):
+    every copy steps at once. A copy the trainer leaves alone steps with a sampled action, and
+    is reset with seed 0 once its episode ends, its results unused."""
 
-    def reset(mask: list, wanted: list):
+    def __init__(self, venv, flatten, unflatten, name: str) -> None:
+        self.venv, self.flatten, self.unflatten, self.name = venv, flatten, unflatten, name
+        self.slots = venv.num_envs
+        self.seeds = [0] * self.slots
+        self.steps = [0] * self.slots
+        self.obs: list = [None] * self.slots
+        self.ended = [True] * self.slots  # never reset yet
+        self.idle = venv.single_action_space
+        self.idle.seed(0)
+
+    def _reset(self, wanted: list) -> None:
+        """Resets the copies whose entry of ``wanted`` is a seed."""
+        mask = [seed is not None for seed in wanted]
         if not any(mask):
-            return None
+            return
+        seeds = [0 if seed is None else seed for seed in wanted]
         try:
-            obs, _ = venv.reset(seed=wanted, options={"reset_mask": np.array(mask, dtype=np.bool_)})
-        except Exception as e:
-            where = ", ".join(f"slot {s} for the episode with seed {wanted[s]}" for s in range(n) if mask[s])
-            raise RuntimeError(
-                f"env {name}: a reset in a worker process raised {type(e).__name__}: {e} ({where}); "
-                "the checkpoint is intact"
-            ) from e
-        return obs
-
-    mask, wanted = [True] * n, [0] * n
-    for s in range(n):
-        seed = evolution.start(s)
-        if seed is not None:
-            busy[s], seeds[s], wanted[s] = True, seed, seed
-    obs = reset(mask, wanted)
-    while any(busy):
-        actions = [
-            unflatten(evolution.act(s, _observe(flatten, obs[s], name, seeds[s], steps[s], s)))
-            if busy[s] else idle.sample()
-            for s in range(n)
-        ]
-        try:
-            obs, rewards, terminated, truncated, _ = venv.step(np.stack([np.asarray(a) for a in actions]))
+            obs, _ = self.venv.reset(seed=seeds, options={"reset_mask": np.array(mask, dtype=np.bool_)})
         except Exception as e:
             where = ", ".join(
-                f"slot {s} after {_steps(steps[s])} of the episode with seed {seeds[s]}" for s in range(n) if busy[s]
+                f"slot {s} for the episode with seed {seeds[s]}" for s in range(self.slots) if mask[s]
             )
             raise RuntimeError(
-                f"env {name}: a step in a worker process raised {type(e).__name__}: {e} ({where}); "
+                f"env {self.name}: a reset in a worker process raised {type(e).__name__}: {e} ({where}); "
                 "the checkpoint is intact"
             ) from e
-        mask, wanted = [False] * n, [0] * n
-        for s in range(n):
-            ended = bool(terminated[s]) or bool(truncated[s])
-            if not busy[s]:
-                mask[s] = ended
+        for s in range(self.slots):
+            if mask[s]:
+                self.obs[s], self.ended[s] = obs[s], False
+                self.seeds[s], self.steps[s] = seeds[s], 0
+
+    def reset(self, seeds: list) -> list:
+        # The copies never reset, or ended and left alone, start again too (their results unused).
+        wanted = [
+            seed if seed is not None else (0 if self.ended[s] else None) for s, seed in enumerate(seeds)
+        ]
+        self._reset(wanted)
+        return [
+            None if seed is None else _observe(self.flatten, self.obs[s], self.name, seed, 0, s)
+            for s, seed in enumerate(seeds)
+        ]
+
+    def step(self, actions: list) -> list:
+        # A copy left alone whose episode ended is kept alive for the others.
+        self._reset([0 if action is None and self.ended[s] else None for s, action in enumerate(actions)])
+        stacked = np.stack([
+            np.asarray(self.unflatten(a) if a is not None else self.idle.sample()) for a in actions
+        ])
+        try:
+            obs, rewards, terminated, truncated, _ = self.venv.step(stacked)
+        except Exception as e:
+            where = ", ".join(
+                f"slot {s} after {_steps(self.steps[s])} of the episode with seed {self.seeds[s]}"
+                for s in range(self.slots) if actions[s] is not None
+            )
+            raise RuntimeError(
+                f"env {self.name}: a step in a worker process raised {type(e).__name__}: {e} ({where}); "
+                "the checkpoint is intact"
+            ) from e
+        out: list = [None] * self.slots
+        for s in range(self.slots):
+            self.obs[s] = obs[s]
+            self.ended[s] = bool(terminated[s]) or bool(truncated[s])
+            self.steps[s] += 1
+            if actions[s] is None:
                 continue
-            steps[s] += 1
-            reward = _reward_of(rewards[s], name, seeds[s], steps[s], s)
-            status, seed = evolution.reward(s, reward, bool(terminated[s]), bool(truncated[s]))
-            if status == "finished":
-                seed = evolution.start(s)
-                busy[s] = seed is not None
-            if status != "continue" or ended:
-                # A new episode, or (no individual left) a copy kept alive for the others.
-                mask[s], wanted[s] = True, seed if seed is not None else 0
-                seeds[s], steps[s] = wanted[s], 0
-        fresh = reset(mask, wanted)
-        if fresh is not None:
-            obs = np.where(np.array(mask).reshape((n,) + (1,) * (np.ndim(obs) - 1)), fresh, obs)
-
-
-def _validate(evolution, env, flatten, unflatten, name, seeds, max_steps) -> float:
-    """The best program's mean return over the validation seeds, each episode from a fresh copy
-    and at most ``max_steps`` long, as ``gnprl_gym::play`` plays them."""
-    returns = []
-    for seed in seeds:
-        policy = evolution.best_policy()
-        policy.reset(seed)
-        obs, _ = _reset(env, seed, name, 0)
-        episode, t, done = 0.0, 0, False
-        while not done:
-            values = _observe(flatten, obs, name, seed, t, 0)
-            try:
-                action = unflatten(policy.act(values))
-            except ValueError as e:
-                # "observation: observation[0] is NaN at step 3": where, and which episode.
-                raise ValueError(f"env {name}: {e} of the validation episode with seed {seed}") from None
-            obs, reward, terminated, truncated, _ = _step(env, action, name, 0, seed, t)
-            t += 1
-            reward = _reward_of(reward, name, seed, t, 0)
-            policy.reward(reward, bool(terminated), bool(truncated))
-            episode += reward
-            done = terminated or truncated or t >= max_steps
-        returns.append(episode)
-    return sum(returns) / max(len(returns), 1)
+            seed, t = self.seeds[s], self.steps[s]
+            reward = _reward_of(rewards[s], self.name, seed, t, s)
+            out[s] = (_observe(self.flatten, obs[s], self.name, seed, t, s), reward,
+                      bool(terminated[s]), bool(truncated[s]))
+        return out
 
 
 def _setting(config: dict, key: str):

@@ -69,7 +69,7 @@ fn _gnprl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gym::gym_train, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_rollout, m)?)?;
     m.add_function(wrap_pyfunction!(gym::gym_play, m)?)?;
-    m.add_class::<gym::external::GymEvolution>()?;
+    m.add_function(wrap_pyfunction!(gym::external::gym_train_external, m)?)?;
     m.add_class::<gym::native_env::GymNativeEnv>()?;
     m.add_function(wrap_pyfunction!(stats::mann_whitney_greater, m)?)?;
     m.add_function(wrap_pyfunction!(stats::holm, m)?)?;

@@ -59,14 +59,6 @@ def test_the_registry_s_solved_returns_are_gymnasium_s():
         assert solved == gym.spec(env_id).reward_threshold, env_id
 
 
-#: The paper's selection (no re-scoring, the last generation's best, no confirmation): what the
-#: Python-stepped evolution does, so that a native run compares with it.
-PAPER_SELECTION = {
-    "gnp": {"episode": {"rescore_top": 0, "rescore_episodes": 0}},
-    "run": {"champion": "last-best", "confirmation_episodes": 0},
-}
-
-
 @pytest.fixture(scope="module")
 def cartpole(tmp_path_factory):
     """A small CartPole-v1 run: its directory and program."""
@@ -361,9 +353,9 @@ class Reach(gym.Env):
 
 def test_evolve_on_an_environment_in_python_is_the_native_run_for_a_native_environment():
     kwargs = dict(population=24, generations=3, episodes=2, seed=5, stop_at=None)
-    # The Python-stepped path neither re-scores nor keeps a validated champion yet: the native
-    # run equals it with that selection off.
-    native = gnprl.evolve("CartPole-v1", 2, config=PAPER_SELECTION, **kwargs)
+    # One trainer (Rust's) for both: the Python-stepped run re-scores the elite, validates each
+    # generation's best and keeps the validated champion exactly as the native run does.
+    native = gnprl.evolve("CartPole-v1", 2, **kwargs)
     python = gnprl.evolve(lambda: gym.make("CartPole-v1"), 2, slots=5, **kwargs)
     assert python.to_json() == native.to_json()
     assert "external = true" in python.config
@@ -389,7 +381,11 @@ def test_evolve_on_a_user_s_own_environment(tmp_path):
     program.reset(9)
     action = program.act(obs)
     assert action.shape == (1,) and action.dtype == np.float32 and env.action_space.contains(action)
-    # Acting learns (Sarsa's updates inside a step need no reward): the program moved on.
+    # Playing learns (Sarsa, from the rewards it is given): the program moved on.
+    for _ in range(5):
+        obs, reward, terminated, truncated, _ = env.step(action)
+        program.reward(reward, terminated, truncated)
+        action = program.act(obs)
     assert program.to_json() != trained
     again = gnprl.evolve(Reach, 2, population=30, generations=4, episodes=1, seed=2, stop_at=None)
     assert again.to_json() == trained
@@ -458,17 +454,11 @@ def test_an_environment_that_fails_is_an_error_naming_it_and_the_checkpoint_stay
 
 def test_validation_and_reward_scale_in_python_are_the_native_ones(tmp_path):
     # Episodes cut at 120 steps (below CartPole's 500), rewards scaled for Sarsa, a target never
-    # reached: every generation is validated, in Rust for the native id and in Python for the
-    # same environment made by a function.
+    # reached: every generation is validated, on the native environment for the native id and
+    # on Python's copies for the same environment made by a function; the same files.
     kwargs = dict(population=20, generations=3, episodes=1, seed=2, stop_at=1e9,
                   config={"gnp": {"episode": {"steps": 120}}, "task": {"reward_scale": 0.01}})
-    native_config = {
-        "gnp": {"episode": {"steps": 120, **PAPER_SELECTION["gnp"]["episode"]}},
-        "task": {"reward_scale": 0.01},
-        "run": PAPER_SELECTION["run"],
-    }
-    native = gnprl.evolve("CartPole-v1", 2, checkpoint_dir=tmp_path / "native",
-                          **{**kwargs, "config": native_config})
+    native = gnprl.evolve("CartPole-v1", 2, checkpoint_dir=tmp_path / "native", **kwargs)
     python = gnprl.evolve(lambda: gym.make("CartPole-v1"), 2, checkpoint_dir=tmp_path / "python", **kwargs)
     assert python.to_json() == native.to_json()
 
@@ -477,6 +467,8 @@ def test_validation_and_reward_scale_in_python_are_the_native_ones(tmp_path):
         return [float(r.split(",")[5]) for r in rows]
 
     assert validation(tmp_path / "python") == validation(tmp_path / "native")
+    for name in ["generations.csv", "best.json", "summary.json", "layout.json"]:
+        assert (tmp_path / "python" / name).read_text() == (tmp_path / "native" / name).read_text(), name
     assert all(0 < v <= 120 for v in validation(tmp_path / "native"))
     # The scaled reward reaches the loaded program's Sarsa too: a plain loop is gnprl gym test.
     seeds = [1_000_000, 1_000_001, 1_000_002]
@@ -626,8 +618,7 @@ def test_an_adaptive_program_acts_from_python_as_it_plays_natively(tmp_path):
 def test_an_adaptive_run_on_an_environment_in_python_is_the_native_run():
     kwargs = dict(population=16, generations=2, episodes=1, seed=3, stop_at=None)
     native = gnprl.evolve("Pendulum-v1", "adaptive",
-                          config={"gnp": {**_QUICK_DETECTOR, **PAPER_SELECTION["gnp"]}, "run": PAPER_SELECTION["run"]},
-                          **kwargs)
+                          config={"gnp": _QUICK_DETECTOR}, **kwargs)
     python = gnprl.evolve(lambda: gym.make("Pendulum-v1"), "adaptive", slots=3,
                           config={"gnp": _QUICK_DETECTOR}, **kwargs)
     assert python.to_json() == native.to_json()

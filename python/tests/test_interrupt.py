@@ -25,7 +25,10 @@ signal.signal(signal.SIGINT, signal.default_int_handler)
 gnprl.evolve(
     lambda: gym.make("Acrobot-v1"), 2, population=16, generations=12, episodes=1, seed=4,
     stop_at=None, checkpoint_dir=sys.argv[1], resume=sys.argv[2] == "resume",
-    config={"run": {"checkpoint_every": 1}},
+    # The library's selection (the elite re-scored, a validated champion), on fewer episodes
+    # than its defaults so that the test stays short.
+    config={"run": {"checkpoint_every": 1, "validation_episodes": 10},
+            "gnp": {"episode": {"rescore_top": 2, "rescore_episodes": 3}}},
     progress=lambda p: print(p["generation"], flush=True),
 )
 """

@@ -1,9 +1,11 @@
 //! How programs change: initialisation, evaluation, selection, crossover and mutation (paper §2.4).
 //!
-//! One generation reads like the paper's procedure:
+//! One generation ([`Run::advance`], the step every task's evolution takes) reads like the
+//! paper's procedure:
 //! 1. evaluate every individual for one episode (Sarsa learning as it runs) — [`evaluate_population`]
 //!    (and, where the configuration asks, re-score the fittest few on more episodes — [`rescore`],
-//!    not the paper's);
+//!    not the paper's); who plays the episodes is an [`Evaluator`]: copies of a task in parallel
+//!    ([`OnCopies`]), or a caller whose environments run elsewhere ([`Run::advance_with`]);
 //! 2. copy the elite unchanged, with its Q values — [`next_generation`] (after the
 //!    generation's statistics and best: [`select_and_breed`], the step every evolution takes);
 //! 3. fill the crossover share with pairs of tournament-selected parents exchanging whole nodes
@@ -89,9 +91,90 @@ pub fn evaluate<T: Task + Clone>(
     total
 }
 
+/// One evaluation a generation asks for: individual `individual`'s episodes, the first reset
+/// with `task_seed` (episode `e > 0` with a seed derived from it, as [`evaluate`] derives it),
+/// its ε-greedy choices from the stream of `stream_seed`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Evaluation {
+    pub individual: usize,
+    pub task_seed: u64,
+    pub stream_seed: u64,
+}
+
+impl Evaluation {
+    /// The reset seed of episode `episode` (0-based), as [`evaluate`] derives it.
+    pub fn episode_seed(&self, episode: u32) -> u64 {
+        if episode == 0 {
+            self.task_seed
+        } else {
+            derive(self.task_seed, &[u64::from(episode)])
+        }
+    }
+}
+
+/// Who plays a generation's evaluations. [`Run::advance`] plays them on copies of a task, in
+/// parallel ([`OnCopies`]); a caller whose environments run elsewhere (in Python) plays them
+/// where its environments are, through [`Run::advance_with`].
+///
+/// The contract: `programs[k]` plays `evaluations[k]` exactly as [`evaluate`] plays it under
+/// `config` (its episodes, its Q reset, Sarsa learning in place, the stream of its seed), and
+/// `outcomes[k]` is what `evaluate` returns for it. On an error the programs may be half
+/// evaluated; [`Run::advance_with`] then keeps its generation as it was.
+pub trait Evaluator {
+    type Error;
+
+    fn evaluate(
+        &mut self,
+        programs: &mut [Program],
+        evaluations: &[Evaluation],
+        config: &GnpConfig,
+    ) -> Result<Vec<EpisodeOutcome>, Self::Error>;
+}
+
+/// The evaluations played on fresh copies of a task template, in parallel (rayon): bit-identical
+/// for any number of threads, since each evaluation's task seed and stream are its own.
+pub struct OnCopies<'a, T>(pub &'a T);
+
+impl<T: Task + Clone + Send + Sync> Evaluator for OnCopies<'_, T> {
+    type Error = std::convert::Infallible;
+
+    fn evaluate(
+        &mut self,
+        programs: &mut [Program],
+        evaluations: &[Evaluation],
+        config: &GnpConfig,
+    ) -> Result<Vec<EpisodeOutcome>, Self::Error> {
+        Ok(programs
+            .par_iter_mut()
+            .zip(evaluations)
+            .map(|(program, e)| evaluate(program, self.0, config, e.task_seed, e.stream_seed))
+            .collect())
+    }
+}
+
+/// The evaluations of `generation`'s population, one per individual: individual `i` meets the
+/// task seeds of index `i`, or all of them those of index 0 with `episode.shared_seeds`; its
+/// ε-greedy stream is its own.
+pub fn population_evaluations(
+    size: usize,
+    config: &GnpConfig,
+    run_seed: u64,
+    generation: u32,
+) -> Vec<Evaluation> {
+    (0..size)
+        .map(|i| {
+            let seeds_of = if config.episode.shared_seeds { 0 } else { i };
+            Evaluation {
+                individual: i,
+                task_seed: task_seed(run_seed, generation, seeds_of),
+                stream_seed: evaluation_seed(run_seed, generation, i),
+            }
+        })
+        .collect()
+}
+
 /// Evaluates the whole population in parallel (rayon); `outcomes[i]` belongs to `population[i]`.
-/// Bit-identical for any number of threads. Individual `i` meets the task seeds of index `i`, or
-/// all of them those of index 0 with `episode.shared_seeds`; its ε-greedy stream is its own.
+/// Bit-identical for any number of threads ([`population_evaluations`] gives each its seeds).
 pub fn evaluate_population<T: Task + Clone + Send + Sync>(
     population: &mut [Program],
     template: &T,
@@ -99,20 +182,9 @@ pub fn evaluate_population<T: Task + Clone + Send + Sync>(
     run_seed: u64,
     generation: u32,
 ) -> Vec<EpisodeOutcome> {
-    population
-        .par_iter_mut()
-        .enumerate()
-        .map(|(i, program)| {
-            let seeds_of = if config.episode.shared_seeds { 0 } else { i };
-            evaluate(
-                program,
-                template,
-                config,
-                task_seed(run_seed, generation, seeds_of),
-                evaluation_seed(run_seed, generation, i),
-            )
-        })
-        .collect()
+    let evaluations = population_evaluations(population.len(), config, run_seed, generation);
+    let Ok(outcomes) = OnCopies(template).evaluate(population, &evaluations, config);
+    outcomes
 }
 
 /// Re-scores the `config.episode.rescore_top` fittest individuals (ties: the lower index) on
@@ -131,9 +203,28 @@ pub fn rescore<T: Task + Clone + Send + Sync>(
     run_seed: u64,
     generation: u32,
 ) {
+    let Ok(()) = rescore_with(
+        &mut OnCopies(template),
+        population,
+        outcomes,
+        config,
+        run_seed,
+        generation,
+    );
+}
+
+/// [`rescore`] with the evaluations played by `evaluator`.
+pub fn rescore_with<E: Evaluator>(
+    evaluator: &mut E,
+    population: &mut [Program],
+    outcomes: &mut [EpisodeOutcome],
+    config: &GnpConfig,
+    run_seed: u64,
+    generation: u32,
+) -> Result<(), E::Error> {
     let top = config.episode.rescore_top.min(population.len() as u32) as usize;
     if top == 0 || config.episode.rescore_episodes == 0 {
-        return;
+        return Ok(());
     }
     let mut order: Vec<usize> = (0..population.len()).collect();
     // Stable: among equal fitness the lower index ranks first.
@@ -146,21 +237,22 @@ pub fn rescore<T: Task + Clone + Send + Sync>(
         run_seed,
         &[purpose::RESCORE, u64::from(generation), purpose::TASK],
     );
-    let mut chosen: Vec<(usize, Program)> =
-        order.iter().map(|&i| (i, population[i].clone())).collect();
-    let extra: Vec<EpisodeOutcome> = chosen
-        .par_iter_mut()
-        .map(|(i, program)| {
-            let stream = derive(
+    let evaluations: Vec<Evaluation> = order
+        .iter()
+        .map(|&i| Evaluation {
+            individual: i,
+            task_seed,
+            stream_seed: derive(
                 run_seed,
-                &[purpose::RESCORE, u64::from(generation), *i as u64],
-            );
-            evaluate(program, template, &again, task_seed, stream)
+                &[purpose::RESCORE, u64::from(generation), i as u64],
+            ),
         })
         .collect();
+    let mut chosen: Vec<Program> = order.iter().map(|&i| population[i].clone()).collect();
+    let extra = evaluator.evaluate(&mut chosen, &evaluations, &again)?;
     let first = f64::from(config.episode.episodes.max(1));
     let more = f64::from(config.episode.rescore_episodes);
-    for ((i, program), extra) in chosen.into_iter().zip(extra) {
+    for ((&i, program), extra) in order.iter().zip(chosen).zip(extra) {
         population[i] = program;
         let o = &mut outcomes[i];
         o.fitness = (o.fitness * first + extra.fitness * more) / (first + more);
@@ -168,6 +260,7 @@ pub fn rescore<T: Task + Clone + Send + Sync>(
         o.steps += extra.steps;
         o.transitions += extra.transitions;
     }
+    Ok(())
 }
 
 /// Tournament selection: `size` individuals drawn uniformly with replacement, the fittest wins
@@ -456,24 +549,44 @@ impl Run {
         self.generation >= self.config.evolution.generations
     }
 
-    /// One generation: evaluate the population, then breed its successor.
+    /// One generation, the paper's procedure (module doc): evaluate the population on copies of
+    /// `template` (and re-score its fittest, where the configuration asks), then breed its
+    /// successor.
     pub fn advance<T: Task + Clone + Send + Sync>(&mut self, template: &T) -> GenerationReport {
+        let Ok(report) = self.advance_in_place(&mut OnCopies(template));
+        report
+    }
+
+    /// [`advance`](Run::advance) with the evaluations played by `evaluator`, the same generation
+    /// bit for bit when it keeps [`Evaluator`]'s contract. On an error the run is where it was:
+    /// the generation is not counted and the population is the one before it (so that its
+    /// checkpoint can be written and resumed).
+    pub fn advance_with<E: Evaluator>(
+        &mut self,
+        evaluator: &mut E,
+    ) -> Result<GenerationReport, E::Error> {
+        let before = self.population.clone();
+        self.advance_in_place(evaluator).inspect_err(|_| {
+            self.population = before;
+        })
+    }
+
+    fn advance_in_place<E: Evaluator>(
+        &mut self,
+        evaluator: &mut E,
+    ) -> Result<GenerationReport, E::Error> {
         let generation = self.generation;
-        let mut outcomes = evaluate_population(
-            &mut self.population,
-            template,
-            &self.config,
-            self.seed,
-            generation,
-        );
-        rescore(
+        let evaluations =
+            population_evaluations(self.population.len(), &self.config, self.seed, generation);
+        let mut outcomes = evaluator.evaluate(&mut self.population, &evaluations, &self.config)?;
+        rescore_with(
+            evaluator,
             &mut self.population,
             &mut outcomes,
-            template,
             &self.config,
             self.seed,
             generation,
-        );
+        )?;
         let fitness: Vec<f64> = outcomes.iter().map(|o| o.fitness).collect();
         let (stats, best) = select_and_breed(
             &mut self.population,
@@ -484,11 +597,11 @@ impl Run {
             generation,
         );
         self.generation += 1;
-        GenerationReport {
+        Ok(GenerationReport {
             generation,
             stats,
             outcomes,
             best,
-        }
+        })
     }
 }

@@ -199,13 +199,9 @@ impl GymConfig {
         solved: Option<f64>,
     ) -> GymConfig {
         let mut config = GymConfig::defaults(env, subnodes, max_steps, solved);
+        // The same trainer as a native run's (crate::external): the same re-scoring,
+        // confirmation and validated champion.
         config.external = true;
-        // The Python-stepped evolution neither re-scores, confirms nor keeps a validated
-        // champion yet (crate::external).
-        config.gnp.episode.rescore_top = 0;
-        config.gnp.episode.rescore_episodes = 0;
-        config.run.champion = Champion::LastBest;
-        config.run.confirmation_episodes = 0;
         config
     }
 
@@ -274,31 +270,6 @@ impl GymConfig {
                 format!("{} + {}", r.validation_episodes, r.confirmation_episodes),
                 "at most 100000 each (the validation seeds' range)",
             ));
-        }
-        if self.external {
-            // The Python-stepped evolution (crate::external) has its own loop, which neither
-            // re-scores nor confirms nor keeps a validated champion yet.
-            if self.gnp.episode.rescore_top > 0 {
-                return Err(option(
-                    "gnp.episode.rescore_top",
-                    self.gnp.episode.rescore_top.to_string(),
-                    "0 for an environment stepped from Python (not supported there yet)",
-                ));
-            }
-            if r.confirmation_episodes > 0 {
-                return Err(option(
-                    "run.confirmation_episodes",
-                    r.confirmation_episodes.to_string(),
-                    "0 for an environment stepped from Python (not supported there yet)",
-                ));
-            }
-            if r.champion != Champion::LastBest {
-                return Err(option(
-                    "run.champion",
-                    "\"validated\"".into(),
-                    "\"last-best\" for an environment stepped from Python (not supported there yet)",
-                ));
-            }
         }
         Ok(())
     }

@@ -88,6 +88,10 @@ pub enum Error {
         "{env} runs outside gnprl (trained by gnprl.evolve in Python): play it from Python, where its environment is"
     )]
     External { env: String },
+    /// The environments a caller steps failed (an exception in Python): the caller's own error,
+    /// which it keeps and raises itself.
+    #[error("env {env}: {message}")]
+    Pool { env: String, message: String },
     #[error("interrupted")]
     Interrupted,
 }

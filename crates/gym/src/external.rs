@@ -1,179 +1,121 @@
-//! Evolution for an environment that runs outside this crate (in Python): the caller steps the
-//! environments, [`Evolution`] runs the programs (the environment's layout is `outside.rs`'s
-//! [`Layout::external`]); [`save_external`] and [`resume_external`] its run directory.
+//! Training on environments the caller steps (Python's `gnprl.evolve` on any Gymnasium
+//! environment): the caller hands over an [`EnvPool`], `slots()` copies of its environment that
+//! it resets and steps when asked, and [`train_external`] runs the one trainer
+//! ([`crate::train`]'s loop: the budget, validation, confirmation, the champion, checkpoints,
+//! progress, the stop) with every episode played on the pool. The caller only steps
+//! environments; everything else is decided here.
 //!
-//! The protocol, one generation: the caller hands each free slot (one per environment copy it
-//! steps) an individual with [`Evolution::start`], resets that slot's environment with the seed
-//! it returns, then for every step asks [`Evolution::act`] for the action and gives
-//! [`Evolution::reward`] the outcome, which says whether the slot goes on, resets its
-//! environment for the individual's next episode (with the seed it gives), or is free again.
-//! Once every individual finished, [`Evolution::advance`] breeds the next generation.
+//! How the episodes are played ([`Stepped`]): a batch of jobs (a generation's evaluations, the
+//! re-scored elite's, a validation's episodes) is dealt to the free slots in order; a slot keeps
+//! its job from the job's first episode to its last, and every step of the batch is one call of
+//! [`EnvPool::step`] with an action for each busy slot.
 //!
 //! Invariant: for an environment equal to a native one (the same observations, rewards and
-//! ends for the same seeds and actions) with the native layout, a generation is
-//! [`gnp::evolution::Run::advance`]'s generation bit for bit — the same episode seeds, the same
-//! executor streams, the same Q values, fitness and offspring — whatever the number of slots
-//! and the order in which their steps arrive (each individual's episodes run in order on one
-//! slot; tests/gym/external.rs checks it against the native run).
+//! ends for the same seeds and actions) with the native layout, a run is the native run bit for
+//! bit — the same episode seeds, executor streams, Q values, fitness, offspring, validations
+//! and files — whatever the number of slots (each job runs in order on one slot, and its seeds
+//! and stream are its own; tests/gym/external.rs checks it against [`crate::train()`]).
 
 use crate::config::GymConfig;
 use crate::error::Error;
+use crate::play::TestMode;
 use crate::policy::{Observed, PolicyAction};
-use crate::run_dir::{
-    GenerationRow, generations_csv, json, read_checkpoint, write, write_checkpoint,
-};
 use crate::space::Layout;
-use crate::train::GymSummary;
-use gnp::evolution::{evaluation_seed, initial_population, select_and_breed, task_seed};
+use crate::train::{Episodes, TrainOptions, Trained, train_on};
+use gnp::evolution::{Evaluation, Evaluator, GenerationReport, Run};
 use gnp::seed::{GnpRng, derive};
-use gnp::{EpisodeEnd, ExecParams, GnpConfig, Library, Program, Stepper, Task};
+use gnp::{EpisodeEnd, EpisodeOutcome, ExecParams, GnpConfig, Program, Stepper, Task};
 use std::path::Path;
 
-/// One individual's evaluation in progress on one slot.
-#[derive(Clone, Debug)]
-struct Slot {
-    individual: usize,
-    episode: u32,
+/// What one step of a slot's environment gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepOutcome {
+    pub observation: Vec<f64>,
+    pub reward: f64,
+    pub terminated: bool,
+    pub truncated: bool,
+}
+
+/// Copies of an environment that the caller steps: the pool a run outside this crate plays its
+/// episodes on. An error (the caller's own, e.g. an exception in Python) ends the run; the
+/// trainer keeps the checkpoint of the last whole generation.
+pub trait EnvPool {
+    /// How many copies step side by side (at least 1).
+    fn slots(&self) -> usize;
+    /// Resets copy `s` with seed `seeds[s]` where it is `Some`; the new observations there
+    /// (flattened to numbers), `None` elsewhere.
+    fn reset(&mut self, seeds: &[Option<u64>]) -> Result<Vec<Option<Vec<f64>>>, Error>;
+    /// Steps copy `s` with `actions[s]` where it is `Some`; each stepped copy's outcome there,
+    /// `None` elsewhere.
+    fn step(&mut self, actions: &[Option<PolicyAction>])
+    -> Result<Vec<Option<StepOutcome>>, Error>;
+}
+
+/// Trains the run of `config` (an external run: [`GymConfig::external`]) into `out` over
+/// `layout`, its episodes played on `pool`: [`crate::train()`]'s run and files, the
+/// environment stepped by the caller.
+pub fn train_external(
+    config: &GymConfig,
+    out: &Path,
+    options: &TrainOptions,
+    layout: Layout,
+    pool: &mut dyn EnvPool,
+) -> Result<Trained, Error> {
+    config.validate()?;
+    layout.validate()?;
+    if pool.slots() == 0 {
+        return Err(Error::Option {
+            key: "slots",
+            value: "0".into(),
+            expected: "at least 1 environment",
+        });
+    }
+    let mut episodes = Stepped {
+        reward_scale: config.task.reward_scale,
+        layout,
+        pool,
+    };
+    train_on(config, out, options, &mut episodes)
+}
+
+/// Claims `out` for the external run of `config` by the one rule of every trainer
+/// (`gnprl_io::run_dir::claim`): whether it holds a run to resume, or an error when it holds
+/// one and `resume` is false, or one of another configuration. The caller asks before it
+/// measures a layout: a resumed run keeps the one in its `layout.json`.
+pub fn claim_external(out: &Path, config: &GymConfig, resume: bool) -> Result<bool, Error> {
+    let claim = gnprl_io::run_dir::claim(out, resume, |text| config.same_as_toml(text))?;
+    Ok(claim == gnprl_io::run_dir::Claim::Resume)
+}
+
+/// A run's episodes played on a caller's pool: an [`Evaluator`] for `gnp`'s generation and the
+/// trainer's [`Episodes`].
+pub(crate) struct Stepped<'a> {
+    layout: Layout,
+    reward_scale: f64,
+    pool: &'a mut dyn EnvPool,
+}
+
+/// One job of a batch: a program (Q values and all), its stream, and its episodes' seeds.
+struct Job {
     program: Program,
     rng: GnpRng,
+    seeds: Vec<u64>,
+}
+
+/// A slot's job under way.
+struct Busy {
+    job: usize,
+    episode: usize,
     stepper: Stepper,
-    observed: Observed,
+    /// The observation the next act sees.
+    observation: Vec<f64>,
     episode_return: f64,
     steps: u32,
-    fitness_sum: f64,
+    outcome: EpisodeOutcome,
 }
 
-/// What a slot does after a step ([`Evolution::reward`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SlotStatus {
-    /// The episode goes on: ask for the next action.
-    Continue,
-    /// The individual's next episode: reset the slot's environment with this seed.
-    NextEpisode(u64),
-    /// The individual is evaluated; the slot is free.
-    Finished,
-}
-
-/// A training run whose environments the caller steps.
-#[derive(Clone, Debug)]
-pub struct Evolution {
-    gnp: GnpConfig,
-    seed: u64,
-    layout: Layout,
-    library: Library,
-    params: ExecParams,
-    generation: u32,
-    population: Vec<Program>,
-    fitness: Vec<Option<f64>>,
-    next: usize,
-    slots: Vec<Option<Slot>>,
-    history: Vec<GenerationRow>,
-    best: Option<Program>,
-    steps: u64,
-    reward_scale: f64,
-}
-
-impl Evolution {
-    /// Sarsa learns from the environment's reward times `scale` (`task.reward_scale`); the
-    /// fitness stays the plain return.
-    pub fn with_reward_scale(mut self, scale: f64) -> Evolution {
-        self.reward_scale = scale;
-        self
-    }
-
-    /// A run of `gnp` (validated here; fixed or adaptive subnodes) from `seed` over `layout`, with `slots`
-    /// environments stepped side by side.
-    pub fn new(
-        gnp: GnpConfig,
-        seed: u64,
-        layout: Layout,
-        slots: usize,
-    ) -> Result<Evolution, Error> {
-        gnp.validate().map_err(Error::Config)?;
-        layout.validate()?;
-        if slots == 0 {
-            return Err(Error::Option {
-                key: "slots",
-                value: "0".into(),
-                expected: "at least 1 environment",
-            });
-        }
-        let library = layout.library();
-        let population = initial_population(&gnp, &library, seed);
-        let n = population.len();
-        Ok(Evolution {
-            params: ExecParams::from_config(&gnp),
-            gnp,
-            seed,
-            layout,
-            library,
-            generation: 0,
-            population,
-            fitness: vec![None; n],
-            next: 0,
-            slots: vec![None; slots],
-            history: Vec::new(),
-            best: None,
-            steps: 0,
-            reward_scale: 1.0,
-        })
-    }
-
-    /// A run continued at `generation` with `population` (from a checkpoint).
-    #[allow(clippy::too_many_arguments)]
-    pub fn resume(
-        gnp: GnpConfig,
-        seed: u64,
-        layout: Layout,
-        slots: usize,
-        generation: u32,
-        population: Vec<Program>,
-        history: Vec<GenerationRow>,
-        best: Option<Program>,
-        steps: u64,
-    ) -> Result<Evolution, Error> {
-        let mut evolution = Evolution::new(gnp, seed, layout, slots)?;
-        if population.len() != evolution.population.len() {
-            return Err(Error::Parse {
-                origin: "checkpoint".into(),
-                message: format!(
-                    "{} programs, but the population has {}",
-                    population.len(),
-                    evolution.population.len()
-                ),
-            });
-        }
-        evolution.generation = generation;
-        evolution.population = population;
-        evolution.history = history;
-        evolution.best = best;
-        evolution.steps = steps;
-        Ok(evolution)
-    }
-
-    fn slot(&mut self, slot: usize) -> Result<&mut Slot, Error> {
-        let count = self.slots.len();
-        self.slots
-            .get_mut(slot)
-            .ok_or(Error::Option {
-                key: "slot",
-                value: slot.to_string(),
-                expected: "a slot index below the number of slots",
-            })?
-            .as_mut()
-            .ok_or_else(|| Error::Parse {
-                origin: format!("slot {slot} of {count}"),
-                message: "no individual is being evaluated there (start it first)".into(),
-            })
-    }
-
-    /// The seed of episode `episode` of individual `individual` this generation, as
-    /// [`gnp::evolution::evaluate`] derives it.
-    /// The error for a value `slot`'s environment gave after `steps` steps of its episode.
-    fn misbehaved(&self, slot: usize, problem: String, steps: u32) -> Error {
-        let seed = self.slots[slot]
-            .as_ref()
-            .map_or(0, |s| self.episode_seed(s.individual, s.episode));
+impl Stepped<'_> {
+    fn misbehaved(&self, slot: usize, seed: u64, steps: u32, problem: String) -> Error {
         Error::Misbehaved {
             env: self.layout.env.clone(),
             problem,
@@ -183,291 +125,205 @@ impl Evolution {
         }
     }
 
-    fn episode_seed(&self, individual: usize, episode: u32) -> u64 {
-        let index = if self.gnp.episode.shared_seeds {
-            0
-        } else {
-            individual
-        };
-        let first = task_seed(self.seed, self.generation, index);
-        if episode == 0 {
-            first
-        } else {
-            derive(first, &[u64::from(episode)])
-        }
-    }
-
-    /// Gives `slot` the next individual of the generation to evaluate and returns the seed to
-    /// reset its environment with; `None` when every individual has been handed out (or the
-    /// slot is busy).
-    pub fn start(&mut self, slot: usize) -> Result<Option<u64>, Error> {
-        if slot >= self.slots.len() {
-            return Err(Error::Option {
-                key: "slot",
-                value: slot.to_string(),
-                expected: "a slot index below the number of slots",
-            });
-        }
-        if self.slots[slot].is_some() || self.next >= self.population.len() {
-            return Ok(None);
-        }
-        let individual = self.next;
-        self.next += 1;
-        let mut program = self.population[individual].clone();
-        if self.gnp.learning.reset_q_before_evaluation {
-            program.reset_q();
-        }
-        let mut rng = gnp::seed::rng(evaluation_seed(self.seed, self.generation, individual));
-        let stepper = Stepper::new(&program, &self.params, &mut rng);
-        let observed = Observed::new(self.layout.clone());
-        self.slots[slot] = Some(Slot {
-            individual,
-            episode: 0,
-            program,
-            rng,
-            stepper,
-            observed,
-            episode_return: 0.0,
-            steps: 0,
-            fitness_sum: 0.0,
-        });
-        Ok(Some(self.episode_seed(individual, 0)))
-    }
-
-    /// The action of `slot`'s program for `observation`.
-    pub fn act(&mut self, slot: usize, observation: &[f64]) -> Result<PolicyAction, Error> {
-        let s = self.slot(slot)?;
-        let problem = if observation.len() != s.observed.seen.len() {
-            Some(format!(
+    /// The problem with an observation the program cannot judge, if it has one.
+    fn check(&self, observation: &[f64]) -> Option<String> {
+        let features = &self.layout.features;
+        if observation.len() != features.len() {
+            return Some(format!(
                 "an observation of {} values, for {} features",
                 observation.len(),
-                s.observed.seen.len()
-            ))
-        } else {
-            observation.iter().position(|x| !x.is_finite()).map(|k| {
-                format!(
-                    "{} is {}",
-                    s.observed.layout.features[k].label(k),
-                    observation[k]
-                )
-            })
-        };
-        if let Some(problem) = problem {
-            let steps = s.steps;
-            return Err(self.misbehaved(slot, problem, steps));
-        }
-        let s = self.slot(slot)?;
-        s.observed.seen.copy_from_slice(observation);
-        s.stepper.act(&mut s.program, &mut s.observed, &mut s.rng);
-        Ok(s.observed.action())
-    }
-
-    /// The outcome of the step `slot`'s last action took. The episode also ends at the
-    /// configured number of steps (as truncated).
-    pub fn reward(
-        &mut self,
-        slot: usize,
-        reward: f64,
-        terminated: bool,
-        truncated: bool,
-    ) -> Result<SlotStatus, Error> {
-        if !reward.is_finite() {
-            let steps = self.slot(slot)?.steps + 1;
-            return Err(self.misbehaved(slot, format!("the reward is {reward}"), steps));
-        }
-        let max_steps = self.params.steps;
-        let episodes = self.gnp.episode.episodes.max(1);
-        let scale = self.reward_scale;
-        let s = self.slot(slot)?;
-        let end = EpisodeEnd::of(terminated, truncated);
-        s.stepper.reward(&mut s.program, reward * scale, end);
-        s.episode_return += reward;
-        s.steps += 1;
-        if end.is_none() && s.steps < max_steps {
-            return Ok(SlotStatus::Continue);
-        }
-        s.fitness_sum += s.episode_return;
-        let steps = s.steps;
-        self.steps += u64::from(steps);
-        let params = self.params;
-        let s = self.slot(slot)?;
-        if s.episode + 1 < episodes {
-            s.episode += 1;
-            s.episode_return = 0.0;
-            s.steps = 0;
-            s.stepper = Stepper::new(&s.program, &params, &mut s.rng);
-            s.observed.reset(0);
-            let (individual, episode) = (s.individual, s.episode);
-            return Ok(SlotStatus::NextEpisode(
-                self.episode_seed(individual, episode),
+                features.len()
             ));
         }
-        let s = self.slots[slot].take().expect("the slot was checked");
-        self.fitness[s.individual] = Some(s.fitness_sum / f64::from(episodes));
-        self.population[s.individual] = s.program;
-        Ok(SlotStatus::Finished)
+        observation
+            .iter()
+            .position(|x| !x.is_finite())
+            .map(|k| format!("{} is {}", features[k].label(k), observation[k]))
     }
 
-    /// Whether every individual of the generation has been evaluated.
-    pub fn generation_done(&self) -> bool {
-        self.fitness.iter().all(Option::is_some)
-    }
-
-    /// Breeds the next generation from the evaluated one and returns the evaluated one's row.
-    pub fn advance(&mut self) -> Result<GenerationRow, Error> {
-        if !self.generation_done() {
-            let left = self.fitness.iter().filter(|f| f.is_none()).count();
-            return Err(Error::Parse {
-                origin: format!("generation {}", self.generation),
-                message: format!("{left} individuals are not evaluated yet"),
-            });
-        }
-        let fitness: Vec<f64> = self.fitness.iter().map(|f| f.expect("checked")).collect();
-        let (stats, best) = select_and_breed(
-            &mut self.population,
-            &fitness,
-            &self.gnp,
-            &self.library,
-            self.seed,
-            self.generation,
-        );
-        self.best = Some(best);
-        let row = GenerationRow {
-            generation: self.generation,
-            best: stats.best,
-            mean: stats.mean,
-            median: stats.median,
-            worst: stats.worst,
-            validation: None,
-            confirmation: None,
-            confirmation_lower: None,
+    /// Plays every job to its end on the pool's slots under `params`, each episode at most
+    /// `params.steps` steps; the jobs' programs are left as their episodes left them.
+    /// `outcomes[k]` sums job `k`'s episodes (its `fitness` the sum of their returns).
+    fn play(
+        &mut self,
+        jobs: &mut [Job],
+        params: &ExecParams,
+    ) -> Result<Vec<EpisodeOutcome>, Error> {
+        let n = self.pool.slots();
+        let zero = EpisodeOutcome {
+            fitness: 0.0,
+            total_reward: 0.0,
+            steps: 0,
+            transitions: 0,
         };
-        self.history.push(row);
-        self.generation += 1;
-        self.fitness = vec![None; self.population.len()];
-        self.next = 0;
-        Ok(row)
+        let mut outcomes = vec![zero; jobs.len()];
+        let mut slots: Vec<Option<Busy>> = (0..n).map(|_| None).collect();
+        let mut tasks: Vec<Observed> = (0..n).map(|_| Observed::new(self.layout.clone())).collect();
+        let mut next = 0;
+        let mut resets: Vec<Option<u64>> = vec![None; n];
+        // Deals the next job, if any, to free slot `s`.
+        let mut deal =
+            |s: usize, slots: &mut [Option<Busy>], resets: &mut [Option<u64>], jobs: &mut [Job]| {
+                if next < jobs.len() {
+                    let job = &mut jobs[next];
+                    slots[s] = Some(Busy {
+                        job: next,
+                        episode: 0,
+                        stepper: Stepper::new(&job.program, params, &mut job.rng),
+                        observation: Vec::new(),
+                        episode_return: 0.0,
+                        steps: 0,
+                        outcome: zero,
+                    });
+                    resets[s] = Some(job.seeds[0]);
+                    next += 1;
+                }
+            };
+        for s in 0..n {
+            deal(s, &mut slots, &mut resets, jobs);
+        }
+        loop {
+            if resets.iter().any(Option::is_some) {
+                let observations = self.pool.reset(&resets)?;
+                for s in 0..n {
+                    let Some(seed) = resets[s] else { continue };
+                    let busy = slots[s].as_mut().expect("a reset slot holds a job");
+                    busy.observation = observations.get(s).cloned().flatten().ok_or_else(|| {
+                        self.misbehaved(s, seed, 0, "no observation from the reset".into())
+                    })?;
+                    tasks[s].reset(seed);
+                }
+                resets.fill(None);
+            }
+            if slots.iter().all(Option::is_none) {
+                return Ok(outcomes);
+            }
+            let mut actions: Vec<Option<PolicyAction>> = vec![None; n];
+            for s in 0..n {
+                let Some(busy) = slots[s].as_mut() else {
+                    continue;
+                };
+                let job = &mut jobs[busy.job];
+                if let Some(problem) = self.check(&busy.observation) {
+                    let seed = job.seeds[busy.episode];
+                    return Err(self.misbehaved(s, seed, busy.steps, problem));
+                }
+                tasks[s].seen.copy_from_slice(&busy.observation);
+                let transitions = busy
+                    .stepper
+                    .act(&mut job.program, &mut tasks[s], &mut job.rng);
+                busy.outcome.transitions += u64::from(transitions);
+                actions[s] = Some(tasks[s].action());
+            }
+            let stepped = self.pool.step(&actions)?;
+            for s in 0..n {
+                let Some(busy) = slots[s].as_mut() else {
+                    continue;
+                };
+                let job = &mut jobs[busy.job];
+                let seed = job.seeds[busy.episode];
+                let Some(step) = stepped.get(s).cloned().flatten() else {
+                    return Err(self.misbehaved(
+                        s,
+                        seed,
+                        busy.steps,
+                        "no outcome of the step".into(),
+                    ));
+                };
+                busy.steps += 1;
+                if !step.reward.is_finite() {
+                    let problem = format!("the reward is {}", step.reward);
+                    return Err(self.misbehaved(s, seed, busy.steps, problem));
+                }
+                let end = EpisodeEnd::of(step.terminated, step.truncated);
+                let scaled = step.reward * self.reward_scale;
+                busy.stepper.reward(&mut job.program, scaled, end);
+                busy.episode_return += step.reward;
+                busy.outcome.total_reward += scaled;
+                busy.observation = step.observation;
+                if end.is_none() && busy.steps < params.steps {
+                    continue;
+                }
+                busy.outcome.fitness += busy.episode_return;
+                busy.outcome.steps += busy.steps;
+                if busy.episode + 1 < job.seeds.len() {
+                    busy.episode += 1;
+                    busy.episode_return = 0.0;
+                    busy.steps = 0;
+                    busy.stepper = Stepper::new(&job.program, params, &mut job.rng);
+                    resets[s] = Some(job.seeds[busy.episode]);
+                } else {
+                    outcomes[busy.job] = busy.outcome;
+                    slots[s] = None;
+                    deal(s, &mut slots, &mut resets, jobs);
+                }
+            }
+        }
     }
+}
 
-    /// The best program of the last evaluated generation, with its Q values.
-    pub fn best(&self) -> Option<&Program> {
-        self.best.as_ref()
+impl Evaluator for Stepped<'_> {
+    type Error = Error;
+
+    /// [`gnp::evolution::evaluate`]'s evaluations, on the pool: each program's episodes in
+    /// order on one slot, its Q values carried from one to the next, the fitness their mean.
+    fn evaluate(
+        &mut self,
+        programs: &mut [Program],
+        evaluations: &[Evaluation],
+        config: &GnpConfig,
+    ) -> Result<Vec<EpisodeOutcome>, Error> {
+        let episodes = config.episode.episodes.max(1);
+        let mut jobs: Vec<Job> = programs
+            .iter()
+            .zip(evaluations)
+            .map(|(program, e)| {
+                let mut program = program.clone();
+                if config.learning.reset_q_before_evaluation {
+                    program.reset_q();
+                }
+                Job {
+                    program,
+                    rng: gnp::seed::rng(e.stream_seed),
+                    seeds: (0..episodes).map(|i| e.episode_seed(i)).collect(),
+                }
+            })
+            .collect();
+        let mut outcomes = self.play(&mut jobs, &ExecParams::from_config(config))?;
+        for ((program, job), outcome) in programs.iter_mut().zip(jobs).zip(&mut outcomes) {
+            *program = job.program;
+            outcome.fitness /= f64::from(episodes);
+        }
+        Ok(outcomes)
     }
+}
 
-    pub fn generation(&self) -> u32 {
-        self.generation
-    }
-
-    pub fn population(&self) -> &[Program] {
-        &self.population
-    }
-
-    pub fn layout(&self) -> &Layout {
+impl Episodes for Stepped<'_> {
+    fn layout(&self) -> &Layout {
         &self.layout
     }
 
-    /// Environment steps played so far.
-    pub fn steps(&self) -> u64 {
-        self.steps
+    fn advance(&mut self, run: &mut Run) -> Result<GenerationReport, Error> {
+        run.advance_with(self)
     }
 
-    /// Sets the last row's validation (the caller's validation episodes of [`best`]).
-    ///
-    /// [`best`]: Evolution::best
-    pub fn set_validation(&mut self, validation: f64) {
-        if let Some(row) = self.history.last_mut() {
-            row.validation = Some(validation);
-        }
+    /// [`crate::play()`]'s episodes in *adapting* mode on the pool: each from a copy of
+    /// `program`, its stream derived from its seed.
+    fn returns(
+        &mut self,
+        program: &Program,
+        config: &GnpConfig,
+        seeds: &[u64],
+    ) -> Result<Vec<f64>, Error> {
+        let mut jobs: Vec<Job> = seeds
+            .iter()
+            .map(|&seed| Job {
+                program: program.clone(),
+                rng: gnp::seed::rng(derive(seed, &[crate::purpose::TEST_CHOICES])),
+                seeds: vec![seed],
+            })
+            .collect();
+        let outcomes = self.play(&mut jobs, &TestMode::Adapting.params(config))?;
+        Ok(outcomes.iter().map(|o| o.fitness).collect())
     }
-
-    pub fn history(&self) -> &[GenerationRow] {
-        &self.history
-    }
-}
-
-/// Writes an external run's files into `out` after a generation: `config.toml`, `layout.json`,
-/// `generations.csv`, `best.json` and, every `run.checkpoint_every` generations or when
-/// `finished`, `checkpoint.json` (then also `summary.json` when finished).
-pub fn save_external(
-    out: &Path,
-    config: &GymConfig,
-    evolution: &Evolution,
-    finished: bool,
-) -> Result<(), Error> {
-    gnprl_io::create_dir(out)?;
-    let config_toml = config.to_toml();
-    let config_path = out.join("config.toml");
-    if config_path.is_file() && !config.same_as_toml(&gnprl_io::read_text(&config_path)?) {
-        return Err(Error::OtherRun {
-            dir: out.to_path_buf(),
-        });
-    }
-    write(config_path, &config_toml)?;
-    write(out.join("layout.json"), &json(evolution.layout()))?;
-    let history = evolution.history();
-    write(
-        out.join("generations.csv"),
-        &generations_csv(history, false),
-    )?;
-    let best = evolution.best();
-    if let Some(best) = best {
-        write(out.join("best.json"), &best.to_json_string())?;
-    }
-    if finished
-        || evolution
-            .generation()
-            .is_multiple_of(config.run.checkpoint_every)
-    {
-        write_checkpoint(
-            out,
-            &config_toml,
-            evolution.generation(),
-            history,
-            evolution.steps(),
-            best.map(|b| (b, &[][..])),
-            evolution.population(),
-            None,
-        )?;
-    }
-    if finished {
-        let summary = GymSummary::of(config, history, evolution.steps(), None);
-        write(out.join("summary.json"), &json(&summary))?;
-    }
-    Ok(())
-}
-
-/// Claims `out` for the external run of `config` by the one rule of every trainer
-/// (`gnprl_io::run_dir::claim`): whether to resume the run it holds ([`resume_external`]),
-/// or an error when it holds one and `resume` is false, or one of another configuration.
-pub fn claim_external(out: &Path, config: &GymConfig, resume: bool) -> Result<bool, Error> {
-    let claim = gnprl_io::run_dir::claim(out, resume, |text| config.same_as_toml(text))?;
-    Ok(claim == gnprl_io::run_dir::Claim::Resume)
-}
-
-/// An external run continued from the checkpoint in `out`, if there is one for `config`.
-pub fn resume_external(
-    out: &Path,
-    config: &GymConfig,
-    layout: Layout,
-    slots: usize,
-) -> Result<Option<Evolution>, Error> {
-    gnprl_io::remove_stale_temps(out)?;
-    let path = out.join(gnprl_io::run_dir::CHECKPOINT_FILE);
-    if !path.is_file() {
-        return Ok(None);
-    }
-    layout.validate()?;
-    let restored = read_checkpoint(out, config, &layout.library())?;
-    Evolution::resume(
-        config.gnp.clone(),
-        config.seed,
-        layout,
-        slots,
-        restored.generation,
-        restored.population,
-        restored.history,
-        restored.last_best,
-        restored.steps,
-    )
-    .map(Some)
 }

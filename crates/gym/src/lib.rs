@@ -27,14 +27,15 @@
 //! * `faults`: [`FeatureSchedule`] (`100:2,200:0+3`), [`FaultMode`] (zero, freeze, noise),
 //!   [`Protocol`] (Simulation I and II), [`FeatureOrder`].
 //! * `config`: [`GymConfig`] (`config.toml`).
-//! * `train`: [`train()`], one run.
+//! * `train`: [`train()`], one run, and [`train_on`], the one trainer every run goes through
+//!   (its episodes played by an [`Episodes`]: the native task's copies, or a caller's pool).
 //! * `run_dir`: a run directory's files ([`GenerationRow`], checkpoints, [`load_program`],
 //!   [`config_beside`]).
 //! * `play`: testing a trained program.
 //! * `policy`: [`Policy`] — a program as a policy for another's loop (observation in, action
 //!   out, reward back), the Python package's `Program.act`.
-//! * `external`: [`Evolution`] — a run whose environments the caller steps (Python's
-//!   `gnprl.evolve` on any Gymnasium environment), its run directory.
+//! * `external`: [`train_external`] — a run whose environments the caller steps ([`EnvPool`]:
+//!   Python's `gnprl.evolve` on any Gymnasium environment), the same trainer and files.
 //! * `outside`: such an environment's spaces ([`ObservationSpace`], [`ActionSpace`],
 //!   [`Declared`], [`check_declared`]) and [`Layout::external`].
 //! * `sweep`: [`GymSweep`] — gym runs as a task of `gnprl-sweep` (`task = "gym"` in a spec).
@@ -45,7 +46,7 @@
 //! ## Invariants
 //! * The algorithm is `gnp`'s, untouched: the crate implements [`gnp::Task`] and calls
 //!   `gnp::evolution::Run` and `gnp::run_episode`, the code path of the wall task; a program
-//!   stepped from outside ([`Policy`], [`Evolution`]) goes through `gnp::Stepper`, which is
+//!   stepped from outside ([`Policy`], [`train_external`]) goes through `gnp::Stepper`, which is
 //!   `run_episode`'s episode one step at a time.
 //! * A run is a pure function of its configuration, and gives the same bytes on 1 or 2 threads:
 //!   every random stream derives from the run's seed or an episode's seed.
@@ -73,7 +74,7 @@ pub use diagnose::{
     report as diagnosis_report, to_csv as diagnosis_csv, write_report as write_diagnosis,
 };
 pub use error::Error;
-pub use external::{Evolution, SlotStatus, claim_external, resume_external, save_external};
+pub use external::{EnvPool, StepOutcome, claim_external, train_external};
 pub use faults::{
     FaultMode, FaultedView, FeatureOrder, FeatureSchedule, FeatureSet, MAX_FEATURES, NoiseStream,
     Protocol,
@@ -93,8 +94,8 @@ pub use space::{
 pub use sweep::{GymRow, GymSweep, GymSweepError, GymTest, GymTestKind, GymTrained};
 pub use task::GymTask;
 pub use train::{
-    GymSummary, PREDICTED_TEST_EPISODES, Progress, RUN_FALSE_PASS, TrainOptions, Trained,
-    confirmation_level, layout_beside, lower_bound, task_of, train, write_graph,
+    Episodes, GymSummary, PREDICTED_TEST_EPISODES, Progress, RUN_FALSE_PASS, TrainOptions, Trained,
+    confirmation_level, layout_beside, lower_bound, task_of, train, train_on, write_graph,
 };
 
 /// The environments a run can name, with the return at which Gymnasium counts each solved

@@ -16,7 +16,7 @@ use gnp::seed::{GnpRng, derive};
 use gnp::{EpisodeEnd, ExecParams, GnpConfig, Library, Program, Stepper, Task};
 
 /// The observation a program judges and the action its processings set: the task of a program
-/// stepped from outside ([`Policy`], [`crate::Evolution`]).
+/// stepped from outside ([`Policy`], [`crate::train_external`]).
 #[derive(Clone, Debug)]
 pub(crate) struct Observed {
     pub(crate) layout: Layout,

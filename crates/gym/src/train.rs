@@ -1,4 +1,6 @@
-//! Training on a Gymnasium environment, with checkpoints and byte-identical resume.
+//! Training on a Gymnasium environment, with checkpoints and byte-identical resume: the one
+//! trainer, [`train_on`], whose episodes an [`Episodes`] plays (the native task's copies for
+//! [`train`], a caller's environments for [`crate::train_external`]).
 //!
 //! Files in the output directory (all written atomically):
 //! * `config.toml` — the run's configuration;
@@ -7,8 +9,10 @@
 //! * `generations.csv` — `generation,best,mean,median,worst,validation` (mean returns; the
 //!   validation column is empty without `run.stop_at`);
 //! * `checkpoint.json` — the population (with Q values) and history, every
-//!   `run.checkpoint_every` generations and after the last;
-//! * `best.json` — the best program of the last generation, with its Q values;
+//!   `run.checkpoint_every` generations, after the last, and when a stop or an error of the
+//!   episodes ends the run;
+//! * `best.json` — the champion (the last generation's best, or the validated one), with its Q
+//!   values;
 //! * `summary.json` — the run's headline numbers ([`GymSummary`]), written last.
 //!
 //! Invariants: a run is a pure function of its configuration; stopping it (Ctrl-C, or a crash)
@@ -24,8 +28,8 @@ use crate::run_dir::{
 };
 use crate::space::Layout;
 use crate::task::GymTask;
-use gnp::evolution::Run;
-use gnp::{Program, ProgramDocument, Subnodes, ValidationDocument};
+use gnp::evolution::{GenerationReport, Run};
+use gnp::{GnpConfig, Program, ProgramDocument, Subnodes, ValidationDocument};
 use gnprl_io::run_dir::Claim;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -201,24 +205,59 @@ pub fn task_of(config: &GymConfig) -> Result<GymTask, Error> {
     Ok(GymTask::new(env, layout)?.with_reward_scale(config.task.reward_scale))
 }
 
+/// Where a run's episodes are played: on copies of the native task ([`train`]), or on
+/// environments the caller steps ([`crate::train_external`]). The one trainer, [`train_on`],
+/// asks nothing else of a task.
+pub trait Episodes {
+    /// What the run's functions mean.
+    fn layout(&self) -> &Layout;
+    /// One generation of `run` ([`Run::advance`] or [`Run::advance_with`]); on an error the
+    /// run is where it was.
+    fn advance(&mut self, run: &mut Run) -> Result<GenerationReport, Error>;
+    /// The return of a copy of `program` on each of `seeds` in *adapting* mode (the mode it
+    /// trained in), as [`play`] plays them.
+    fn returns(
+        &mut self,
+        program: &Program,
+        config: &GnpConfig,
+        seeds: &[u64],
+    ) -> Result<Vec<f64>, Error>;
+}
+
+/// The native environment's episodes: copies of its task, in parallel.
+struct Native(GymTask);
+
+impl Episodes for Native {
+    fn layout(&self) -> &Layout {
+        self.0.layout()
+    }
+
+    fn advance(&mut self, run: &mut Run) -> Result<GenerationReport, Error> {
+        Ok(run.advance(&self.0))
+    }
+
+    fn returns(
+        &mut self,
+        program: &Program,
+        config: &GnpConfig,
+        seeds: &[u64],
+    ) -> Result<Vec<f64>, Error> {
+        let played = play(program, &self.0, config, seeds, &PlayOptions::default())?;
+        Ok(played.iter().map(|e| e.total).collect())
+    }
+}
+
 /// The mean and sample sd of `program`'s returns over `seeds` in *adapting* mode (the mode it
 /// trained in), as a held-out record of `role`.
 fn held_out(
     program: &Program,
-    template: &GymTask,
+    episodes: &mut dyn Episodes,
     config: &GymConfig,
     seeds: &[u64],
     role: &str,
     generation: u32,
 ) -> Result<ValidationDocument, Error> {
-    let played = play(
-        program,
-        template,
-        &config.gnp,
-        seeds,
-        &PlayOptions::default(),
-    )?;
-    let returns: Vec<f64> = played.iter().map(|e| e.total).collect();
+    let returns = episodes.returns(program, &config.gnp, seeds)?;
     let (mean, sd) = mean_sd(&returns);
     Ok(ValidationDocument {
         role: role.to_string(),
@@ -234,8 +273,22 @@ fn held_out(
 /// Trains the run of `config` into `out` (resuming its checkpoint with `options.resume`).
 pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<Trained, Error> {
     config.validate()?;
-    let template = task_of(config)?;
-    let library = template.layout().library();
+    train_on(config, out, options, &mut Native(task_of(config)?))
+}
+
+/// The one trainer: the run of `config` into `out`, its episodes played by `episodes`.
+/// Each generation: evaluate and breed ([`Episodes::advance`]); validate the generation's best,
+/// and confirm it when it passes; keep the champion; report progress; checkpoint; stop at the
+/// target, the budget or the caller's signal. An error of the episodes while a generation is
+/// evaluated keeps the checkpoint of the generations before it.
+pub fn train_on(
+    config: &GymConfig,
+    out: &Path,
+    options: &TrainOptions,
+    episodes: &mut dyn Episodes,
+) -> Result<Trained, Error> {
+    config.validate()?;
+    let library = episodes.layout().library();
     let config_toml = config.to_toml();
     // The one rule of every trainer (gnprl_io::run_dir): a run is never overwritten, and is
     // resumed only with its own configuration.
@@ -270,7 +323,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
             )
         };
     write(config_path, &config_toml)?;
-    write(out.join("layout.json"), &json(template.layout()))?;
+    write(out.join("layout.json"), &json(episodes.layout()))?;
 
     let confirms = config.run.confirmation_episodes > 0;
     let save = |run: &Run,
@@ -301,7 +354,14 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
             save(&run, &history, steps, &last_best, &last_records, &champion)?;
             return Err(Error::Interrupted);
         }
-        let report = run.advance(&template);
+        let report = match episodes.advance(&mut run) {
+            Ok(report) => report,
+            Err(e) => {
+                // The run is where it was before this generation: keep what it did.
+                save(&run, &history, steps, &last_best, &last_records, &champion)?;
+                return Err(e);
+            }
+        };
         steps += report
             .outcomes
             .iter()
@@ -315,7 +375,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
             let seeds = validation_seeds(config.run.validation_episodes);
             records.push(held_out(
                 &report.best,
-                &template,
+                &mut *episodes,
                 config,
                 &seeds,
                 "validation",
@@ -328,7 +388,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
                 let seeds = confirmation_seeds(attempt, config.run.confirmation_episodes);
                 records.push(held_out(
                     &report.best,
-                    &template,
+                    &mut *episodes,
                     config,
                     &seeds,
                     "confirmation",
@@ -409,7 +469,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
         summary,
         best,
         history,
-        layout: template.layout().clone(),
+        layout: episodes.layout().clone(),
     })
 }
 

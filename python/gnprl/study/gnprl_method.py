@@ -65,8 +65,9 @@ RESCORE_EPISODES = 10
 
 def space(trial: Any, env_id: str) -> dict:
     """One trial's settings (Optuna's define-by-run API). The selection keys (re-scoring, a
-    validated champion) only where the environment is native: the Python-stepped path has no
-    selection yet (docs/guide/gym.md, "Selection that generalises")."""
+    validated champion) only where the environment is native: LunarLander-v3's committed
+    tuning was made when the Python-stepped path had no selection, and the space stays the one
+    that made it (docs/guide/study.md)."""
     params = {
         "population": trial.suggest_int("population", 20, 300, log=True),
         "episodes": trial.suggest_categorical("episodes", [1, 3, 5]),
@@ -154,8 +155,6 @@ def train(
     params = dict(params or {})
     config, population, episodes = _config(params)
     native = env_id in GYM_ENVIRONMENTS
-    if not native and (params.get("rescore_top") or params.get("validation_episodes")):
-        raise ValueError(f"params: {env_id} steps in Python, which has no re-scoring or validation yet")
     rescored = min(int(params.get("rescore_top", 0)), population) * RESCORE_EPISODES
     validated = int(params.get("validation_episodes", 0))
     per_generation = population * episodes + rescored + validated

@@ -1,15 +1,17 @@
-//! A run whose environments Python steps (`GymEvolution`, over `gnprl_gym::Evolution`), with
-//! what `gnprl/_external.py` asks before it: whether a space's declared sizes can be held
+//! A run whose environments Python steps (`gym_train_external`, over
+//! `gnprl_gym::train_external`: Python's copies as its `EnvPool`), with what
+//! `gnprl/_external.py` asks before it: whether a space's declared sizes can be held
 //! (`gym_check_space`), the layout of an environment gnprl does not simulate
 //! (`gym_external_layout`) and its resolved configuration (`gym_external_config`).
 
-use super::{EvolveArguments, GymPolicy, action_object, from_gym};
+use super::{EvolveArguments, action_object, deadline_of, from_gym, progress_dict};
 use crate::errors::bad;
+use crate::progress::Bridge;
 use gnprl_gym::{
-    ActionSpace, Declared, Evolution, GymConfig, Layout, ObservationSpace, Policy, SlotStatus,
+    ActionSpace, Declared, EnvPool, GymConfig, Layout, ObservationSpace, PolicyAction, StepOutcome,
+    TrainOptions,
 };
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 use std::path::PathBuf;
 
 /// Whether gnprl can hold a space that declares these sizes, before anything is made from it
@@ -154,157 +156,117 @@ pub fn gym_external_config(
     Ok(config.to_toml())
 }
 
-/// A training run whose environments Python steps (`gnprl_gym::Evolution`), with its files.
-#[pyclass(module = "gnprl._gnprl")]
-pub struct GymEvolution {
-    evolution: Evolution,
-    config: GymConfig,
+/// The environments of a Python-stepped run as the trainer's pool: `pool` is the Python object
+/// (`gnprl._external`'s copies) whose `reset(seeds)` and `step(actions)` step its copies. The
+/// first exception it raises (an environment's, or Ctrl-C's `KeyboardInterrupt`) ends the run
+/// and is raised again when the run returns, unchanged.
+struct PyPool<'py> {
+    pool: Bound<'py, PyAny>,
+    slots: usize,
+    env: String,
+    failure: Option<PyErr>,
 }
 
-/// A slot's status after a step, for Python: `("continue", None)`, `("next", seed)` or
-/// `("finished", None)`.
-fn status(status: SlotStatus) -> (&'static str, Option<u64>) {
-    match status {
-        SlotStatus::Continue => ("continue", None),
-        SlotStatus::NextEpisode(seed) => ("next", Some(seed)),
-        SlotStatus::Finished => ("finished", None),
-    }
-}
-
-#[pymethods]
-impl GymEvolution {
-    /// A run of `config_toml` (an external run's configuration) over `layout_json` with `slots`
-    /// environments; with `resume_dir`, continued from the checkpoint there if it has one.
-    #[new]
-    #[pyo3(signature = (config_toml, layout_json, slots, resume_dir=None))]
-    fn new(
-        config_toml: &str,
-        layout_json: &str,
-        slots: usize,
-        resume_dir: Option<PathBuf>,
-    ) -> PyResult<GymEvolution> {
-        let config =
-            GymConfig::from_toml(config_toml, "config").map_err(|e| from_gym("config", e))?;
-        let layout: Layout = serde_json::from_str(layout_json).map_err(|e| bad("layout", e))?;
-        layout.validate().map_err(|e| from_gym("layout", e))?;
-        let scale = config.task.reward_scale;
-        if let Some(dir) = resume_dir
-            && let Some(evolution) =
-                gnprl_gym::resume_external(&dir, &config, layout.clone(), slots)
-                    .map_err(|e| from_gym("checkpoint_dir", e))?
-        {
-            let evolution = evolution.with_reward_scale(scale);
-            return Ok(GymEvolution { evolution, config });
-        }
-        let evolution = Evolution::new(config.gnp.clone(), config.seed, layout, slots)
-            .map_err(|e| from_gym("config", e))?
-            .with_reward_scale(scale);
-        Ok(GymEvolution { evolution, config })
-    }
-
-    /// Gives `slot` the next individual; the seed to reset its environment with, or None.
-    fn start(&mut self, slot: usize) -> PyResult<Option<u64>> {
-        self.evolution.start(slot).map_err(|e| from_gym("slot", e))
-    }
-
-    fn act<'py>(
-        &mut self,
-        py: Python<'py>,
-        slot: usize,
-        observation: Vec<f64>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let action = self
-            .evolution
-            .act(slot, &observation)
-            .map_err(|e| from_gym("observation", e))?;
-        action_object(py, action)
-    }
-
-    fn reward(
-        &mut self,
-        slot: usize,
-        reward: f64,
-        terminated: bool,
-        truncated: bool,
-    ) -> PyResult<(&'static str, Option<u64>)> {
-        self.evolution
-            .reward(slot, reward, terminated, truncated)
-            .map(status)
-            .map_err(|e| from_gym("reward", e))
-    }
-
-    fn generation_done(&self) -> bool {
-        self.evolution.generation_done()
-    }
-
-    /// Breeds the next generation; the evaluated one's numbers as a dict.
-    fn advance<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let row = self
-            .evolution
-            .advance()
-            .map_err(|e| from_gym("generation", e))?;
-        let d = PyDict::new(py);
-        d.set_item("generation", row.generation)?;
-        d.set_item("best", row.best)?;
-        d.set_item("mean", row.mean)?;
-        d.set_item("median", row.median)?;
-        d.set_item("worst", row.worst)?;
-        Ok(d)
-    }
-
-    fn set_validation(&mut self, validation: f64) {
-        self.evolution.set_validation(validation);
-    }
-
-    /// The best program of the last generation as a policy (a fresh copy).
-    fn best_policy(&self) -> PyResult<GymPolicy> {
-        let best = self
-            .evolution
-            .best()
-            .ok_or_else(|| bad("generation", "no generation has been evaluated"))?;
-        let policy = Policy::new(
-            best.clone(),
-            self.evolution.layout().clone(),
-            &self.config.gnp,
-        )
-        .map_err(|e| from_gym("config", e))?
-        .with_reward_scale(self.config.task.reward_scale);
-        Ok(GymPolicy {
-            policy,
-            config: self.config.clone(),
+impl PyPool<'_> {
+    fn caught<T>(&mut self, result: PyResult<T>) -> Result<T, gnprl_gym::Error> {
+        result.map_err(|e| {
+            let message = e.to_string();
+            self.failure.get_or_insert(e);
+            gnprl_gym::Error::Pool {
+                env: self.env.clone(),
+                message,
+            }
         })
     }
+}
 
-    /// Writes the run's files into `dir` (a checkpoint every `run.checkpoint_every`
-    /// generations; everything, `summary.json` included, when `finished`).
-    fn save(&self, dir: PathBuf, finished: bool) -> PyResult<()> {
-        gnprl_gym::save_external(&dir, &self.config, &self.evolution, finished)
-            .map_err(|e| from_gym("checkpoint_dir", e))
+impl EnvPool for PyPool<'_> {
+    fn slots(&self) -> usize {
+        self.slots
     }
 
-    #[getter]
-    fn generation(&self) -> u32 {
-        self.evolution.generation()
+    fn reset(&mut self, seeds: &[Option<u64>]) -> Result<Vec<Option<Vec<f64>>>, gnprl_gym::Error> {
+        let result = self
+            .pool
+            .call_method1("reset", (seeds.to_vec(),))
+            .and_then(|r| r.extract::<Vec<Option<Vec<f64>>>>());
+        self.caught(result)
     }
 
-    #[getter]
-    fn steps(&self) -> u64 {
-        self.evolution.steps()
-    }
-
-    #[getter]
-    fn history<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        self.evolution
-            .history()
+    fn step(
+        &mut self,
+        actions: &[Option<PolicyAction>],
+    ) -> Result<Vec<Option<StepOutcome>>, gnprl_gym::Error> {
+        let py = self.pool.py();
+        let result = actions
             .iter()
-            .map(|row| {
-                let d = PyDict::new(py);
-                d.set_item("generation", row.generation)?;
-                d.set_item("best", row.best)?;
-                d.set_item("mean", row.mean)?;
-                d.set_item("validation", row.validation)?;
-                Ok(d)
+            .map(|a| match a {
+                Some(a) => action_object(py, a.clone()),
+                None => Ok(py.None().into_bound(py)),
             })
-            .collect()
+            .collect::<PyResult<Vec<_>>>()
+            .and_then(|objects| self.pool.call_method1("step", (objects,)))
+            .and_then(|r| r.extract::<Vec<Option<(Vec<f64>, f64, bool, bool)>>>());
+        let stepped = self.caught(result)?;
+        Ok(stepped
+            .into_iter()
+            .map(|s| {
+                s.map(|(observation, reward, terminated, truncated)| StepOutcome {
+                    observation,
+                    reward,
+                    terminated,
+                    truncated,
+                })
+            })
+            .collect())
     }
+}
+
+/// One training run of `config_toml` (an external run's configuration) over `layout_json`
+/// into `out`, its environments stepped by `pool` (`pool.slots` copies): `gnprl gym train`'s
+/// trainer and files (`gnprl_gym::train_external`). Returns `summary.json` as JSON text.
+/// Between generations the interpreter's signals are checked and `progress`, if given, is
+/// called with the generation's numbers; an exception there stops the run after the
+/// generation with a checkpoint. An exception in `pool` ends the run at once, the checkpoint
+/// of the generations before kept; either is raised when the run returns.
+#[pyfunction]
+#[pyo3(signature = (out, config_toml, layout_json, pool, resume, progress, seconds=None))]
+pub fn gym_train_external(
+    out: PathBuf,
+    config_toml: &str,
+    layout_json: &str,
+    pool: Bound<'_, PyAny>,
+    resume: bool,
+    progress: Option<Py<PyAny>>,
+    seconds: Option<f64>,
+) -> PyResult<String> {
+    let deadline = deadline_of(seconds)?;
+    let config = GymConfig::from_toml(config_toml, "config").map_err(|e| from_gym("config", e))?;
+    let layout: Layout = serde_json::from_str(layout_json).map_err(|e| bad("layout", e))?;
+    let slots: usize = pool.getattr("slots")?.extract()?;
+    let mut pool = PyPool {
+        pool,
+        slots,
+        env: config.env.clone(),
+        failure: None,
+    };
+    let bridge = Bridge::new(progress);
+    let report = |p: &gnprl_gym::Progress| bridge.report(|d| progress_dict(d, p));
+    let result = gnprl_gym::train_external(
+        &config,
+        &out,
+        &TrainOptions {
+            resume,
+            progress: &report,
+            stop: Some(bridge.stop()),
+            deadline,
+        },
+        layout,
+        &mut pool,
+    );
+    if let Some(e) = pool.failure.take().or_else(|| bridge.failure()) {
+        return Err(e);
+    }
+    let trained = result.map_err(|e| from_gym("checkpoint_dir", e))?;
+    Ok(serde_json::to_string(&trained.summary).expect("a summary serialises"))
 }

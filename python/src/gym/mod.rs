@@ -4,7 +4,7 @@
 //! ([`gym_schedule`]) and what the native task knows of an environment ([`gym_layout`]). The
 //! Python side is `gnprl.evolve`, `gnprl.GymProgram` and `gnprl.wrappers`.
 //!
-//! [`external`]: a run whose environments Python steps (`GymEvolution`, the layout and the
+//! [`external`]: a run whose environments Python steps (`gym_train_external`, the layout and the
 //! configuration of an environment gnprl does not simulate, the space-size check);
 //! [`native_env`]: a native environment stepped from Python (`GymNativeEnv`).
 
@@ -16,6 +16,7 @@ use crate::progress::Bridge;
 use gnprl_gym::{Error, GymConfig, Policy, PolicyAction, TrainOptions};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use std::path::{Path, PathBuf};
 
 /// A gym error met while handling `argument`, as a Python exception.
@@ -108,6 +109,30 @@ impl EvolveArguments<'_> {
     }
 }
 
+/// A wall-clock budget of `seconds` from now, if given (`gnprl gym train --max-seconds`).
+fn deadline_of(seconds: Option<f64>) -> PyResult<Option<std::time::Instant>> {
+    match seconds {
+        None => Ok(None),
+        Some(s) if s.is_finite() && s > 0.0 => Ok(Some(
+            std::time::Instant::now() + std::time::Duration::from_secs_f64(s),
+        )),
+        Some(s) => Err(bad(
+            "seconds",
+            format!("{s} is not a number of seconds > 0"),
+        )),
+    }
+}
+
+/// A generation's progress as the dict a `progress` callback gets.
+fn progress_dict(d: &Bound<'_, PyDict>, p: &gnprl_gym::Progress) -> PyResult<()> {
+    d.set_item("generation", p.generation)?;
+    d.set_item("generations", p.generations)?;
+    d.set_item("best", p.best)?;
+    d.set_item("mean", p.mean)?;
+    d.set_item("validation", p.validation)?;
+    Ok(())
+}
+
 /// One training run on a native environment into `out` (`gnprl gym train`). Returns
 /// `summary.json` as JSON text. The GIL is released while training; between generations the
 /// interpreter's signals are checked (Ctrl-C stops after the generation with a checkpoint,
@@ -134,18 +159,7 @@ pub fn gym_train(
     seconds: Option<f64>,
 ) -> PyResult<String> {
     let subnodes: gnp::Subnodes = subnodes.parse().map_err(|e| bad("subnodes", e))?;
-    let deadline = match seconds {
-        None => None,
-        Some(s) if s.is_finite() && s > 0.0 => {
-            Some(std::time::Instant::now() + std::time::Duration::from_secs_f64(s))
-        }
-        Some(s) => {
-            return Err(bad(
-                "seconds",
-                format!("{s} is not a number of seconds > 0"),
-            ));
-        }
-    };
+    let deadline = deadline_of(seconds)?;
     let config = EvolveArguments {
         population,
         generations,
@@ -156,16 +170,7 @@ pub fn gym_train(
     }
     .apply(GymConfig::new(env, subnodes).map_err(|e| from_gym("env", e))?)?;
     let bridge = Bridge::new(progress);
-    let report = |p: &gnprl_gym::Progress| {
-        bridge.report(|d| {
-            d.set_item("generation", p.generation)?;
-            d.set_item("generations", p.generations)?;
-            d.set_item("best", p.best)?;
-            d.set_item("mean", p.mean)?;
-            d.set_item("validation", p.validation)?;
-            Ok(())
-        })
-    };
+    let report = |p: &gnprl_gym::Progress| bridge.report(|d| progress_dict(d, p));
     let result = py.detach(|| {
         gnprl_gym::train(
             &config,

@@ -1,97 +1,124 @@
 //! A run whose environments the caller steps: with the native environment and layout, the
-//! native run's generations bit for bit, whatever the number of slots.
+//! native run bit for bit (its files), whatever the number of slots, with re-scoring,
+//! validation, confirmation and the validated champion; a caller's failure keeps the
+//! checkpoint; bad values are errors naming the episode.
 
 use super::small_config;
-use gnp::Program;
-use gnp::evolution::Run;
 use gnprl_envs::{Action, Env};
 use gnprl_gym::{
-    ActionSpace, Evolution, Layout, MAX_ACTION_DIMENSIONS, MAX_DISCRETE_VALUES, ObservationSpace,
-    PolicyAction, SlotStatus, task_of,
+    ActionSpace, EnvPool, Error, GymConfig, Layout, MAX_ACTION_DIMENSIONS, MAX_DISCRETE_VALUES,
+    ObservationSpace, PolicyAction, StepOutcome, TrainOptions, task_of, train, train_external,
 };
 use proptest::prelude::*;
+use std::path::Path;
 
-/// Generations of `Evolution` over `slots` copies of the native environment, stepped round
-/// robin: each generation's row and the final population.
-fn driven(
-    config: &gnprl_gym::GymConfig,
-    slots: usize,
-    generations: u32,
-) -> (Vec<[f64; 4]>, Vec<String>) {
-    let layout = task_of(config).unwrap().layout().clone();
-    let mut evolution = Evolution::new(config.gnp.clone(), config.seed, layout, slots).unwrap();
-    let mut envs: Vec<Box<dyn Env>> = (0..slots)
-        .map(|_| gnprl_envs::make(&config.env).unwrap())
-        .collect();
-    let mut rows = Vec::new();
-    for _ in 0..generations {
-        let mut busy = vec![false; slots];
-        loop {
-            for s in 0..slots {
-                if !busy[s]
-                    && let Some(seed) = evolution.start(s).unwrap()
-                {
-                    envs[s].reset(seed);
-                    busy[s] = true;
-                }
-            }
-            if !busy.iter().any(|&b| b) {
-                break;
-            }
-            for s in 0..slots {
-                if !busy[s] {
-                    continue;
-                }
-                let obs: Vec<f64> = envs[s]
-                    .observation()
-                    .iter()
-                    .map(|&x| f64::from(x))
-                    .collect();
-                let step = match evolution.act(s, &obs).unwrap() {
-                    PolicyAction::Discrete(a) => envs[s].step(Action::Discrete(a)),
-                    PolicyAction::Continuous(v) => envs[s].step(Action::Continuous(&v)),
-                    PolicyAction::MultiDiscrete(_) => unreachable!(),
-                }
-                .unwrap();
-                match evolution
-                    .reward(s, step.reward, step.terminated, step.truncated)
-                    .unwrap()
-                {
-                    SlotStatus::Continue => {}
-                    SlotStatus::NextEpisode(seed) => {
-                        envs[s].reset(seed);
-                    }
-                    SlotStatus::Finished => busy[s] = false,
+const FILES: [&str; 6] = [
+    "config.toml",
+    "layout.json",
+    "generations.csv",
+    "checkpoint.json",
+    "best.json",
+    "summary.json",
+];
+
+fn files(dir: &Path) -> Vec<String> {
+    FILES
+        .iter()
+        .map(|f| std::fs::read_to_string(dir.join(f)).unwrap())
+        .collect()
+}
+
+fn quiet(resume: bool) -> TrainOptions<'static> {
+    TrainOptions {
+        resume,
+        progress: &|_| {},
+        stop: None,
+        deadline: None,
+    }
+}
+
+/// Copies of a native environment as a caller's pool; it fails (as a Python exception would)
+/// at reset number `fail_at_reset`, if given.
+struct NativePool {
+    envs: Vec<Box<dyn Env>>,
+    resets: u64,
+    fail_at_reset: Option<u64>,
+}
+
+impl NativePool {
+    fn new(id: &str, slots: usize) -> NativePool {
+        NativePool {
+            envs: (0..slots).map(|_| gnprl_envs::make(id).unwrap()).collect(),
+            resets: 0,
+            fail_at_reset: None,
+        }
+    }
+
+    fn observation(env: &dyn Env) -> Vec<f64> {
+        env.observation().iter().map(|&x| f64::from(x)).collect()
+    }
+}
+
+impl EnvPool for NativePool {
+    fn slots(&self) -> usize {
+        self.envs.len()
+    }
+
+    fn reset(&mut self, seeds: &[Option<u64>]) -> Result<Vec<Option<Vec<f64>>>, Error> {
+        let mut out = Vec::new();
+        for (env, seed) in self.envs.iter_mut().zip(seeds) {
+            out.push(seed.map(|seed| {
+                env.reset(seed);
+                NativePool::observation(env.as_ref())
+            }));
+            if seed.is_some() {
+                self.resets += 1;
+                if self.fail_at_reset == Some(self.resets) {
+                    return Err(Error::Pool {
+                        env: "CartPole-v1".into(),
+                        message: "the caller's environment raised".into(),
+                    });
                 }
             }
         }
-        assert!(evolution.generation_done());
-        let row = evolution.advance().unwrap();
-        rows.push([row.best, row.mean, row.median, row.worst]);
+        Ok(out)
     }
-    let population = evolution
-        .population()
-        .iter()
-        .map(Program::to_json_string)
-        .collect();
-    (rows, population)
+
+    fn step(
+        &mut self,
+        actions: &[Option<PolicyAction>],
+    ) -> Result<Vec<Option<StepOutcome>>, Error> {
+        Ok(self
+            .envs
+            .iter_mut()
+            .zip(actions)
+            .map(|(env, action)| {
+                let step = match action.as_ref()? {
+                    PolicyAction::Discrete(a) => env.step(Action::Discrete(*a)),
+                    PolicyAction::Continuous(v) => env.step(Action::Continuous(v)),
+                    PolicyAction::MultiDiscrete(_) => unreachable!("no native env has one"),
+                }
+                .unwrap();
+                Some(StepOutcome {
+                    observation: NativePool::observation(env.as_ref()),
+                    reward: step.reward,
+                    terminated: step.terminated,
+                    truncated: step.truncated,
+                })
+            })
+            .collect())
+    }
 }
 
-fn native(config: &gnprl_gym::GymConfig, generations: u32) -> (Vec<[f64; 4]>, Vec<String>) {
-    let task = task_of(config).unwrap();
-    let mut run = Run::new(config.gnp.clone(), task.layout().library(), config.seed);
-    let mut rows = Vec::new();
-    for _ in 0..generations {
-        let s = run.advance(&task).stats;
-        rows.push([s.best, s.mean, s.median, s.worst]);
-    }
-    (
-        rows,
-        run.population()
-            .iter()
-            .map(Program::to_json_string)
-            .collect(),
-    )
+/// The files of `config`'s run trained natively, and stepped by a caller on `slots` copies.
+fn both(config: &GymConfig, slots: usize) -> (Vec<String>, Vec<String>) {
+    let native = tempfile::tempdir().unwrap();
+    train(config, native.path(), &quiet(false)).unwrap();
+    let stepped = tempfile::tempdir().unwrap();
+    let layout = task_of(config).unwrap().layout().clone();
+    let mut pool = NativePool::new(&config.env, slots);
+    train_external(config, stepped.path(), &quiet(false), layout, &mut pool).unwrap();
+    (files(native.path()), files(stepped.path()))
 }
 
 #[test]
@@ -100,27 +127,197 @@ fn an_externally_stepped_run_is_the_native_run_bit_for_bit() {
         let mut config = small_config(id, 24, 3);
         config.gnp.episode.episodes = episodes;
         config.gnp.episode.shared_seeds = shared;
-        let expected = native(&config, 3);
         for slots in [1, 5] {
-            assert_eq!(driven(&config, slots, 3), expected, "{id}, {slots} slots");
+            let (native, stepped) = both(&config, slots);
+            assert_eq!(stepped, native, "{id}, {slots} slots");
         }
     }
+}
+
+#[test]
+fn an_externally_stepped_run_selects_its_champion_as_a_native_run_does() {
+    // Gymnasium's defaults for a run: the elite re-scored on more episodes, every generation's
+    // best validated, confirmed once it passes, the validated champion kept. A low target, so
+    // that the confirmation and the stop come within a few generations.
+    let mut config = GymConfig::new("CartPole-v1", gnp::Subnodes::Fixed(2)).unwrap();
+    config.set_population(30);
+    config.gnp.evolution.generations = 6;
+    config.gnp.episode.rescore_top = 3;
+    config.gnp.episode.rescore_episodes = 2;
+    config.run.stop_at = Some(40.0);
+    config.run.validation_episodes = 5;
+    config.run.confirmation_episodes = 8;
+    // Exploration, so that each held-out episode's choices depend on its own stream.
+    config.gnp.learning.epsilon = 0.1;
+    config.validate().unwrap();
+    let (native, stepped) = both(&config, 4);
+    assert_eq!(stepped, native);
+    assert!(native[2].contains("confirmation_lower"), "{}", native[2]);
+    let best: serde_json::Value = serde_json::from_str(&native[4]).unwrap();
+    assert!(!best["validation"].as_array().unwrap().is_empty(), "{best}");
 }
 
 #[test]
 fn an_externally_stepped_adaptive_run_is_the_native_run_bit_for_bit() {
     // Pendulum-v1 pays costs (negative rewards), which the detector watches too; a short
     // warm-up, so that trouble and recoveries happen within its 200-step episodes.
-    let mut config = small_config("Pendulum-v1", 16, 3);
+    let mut config = small_config("Pendulum-v1", 16, 2);
     config.gnp.program.subnodes = gnp::Subnodes::Adaptive;
     config.gnp.adaptive.warmup = 20;
     config.gnp.adaptive.fast_window = 5;
     config.gnp.adaptive.slow_window = 40;
     config.gnp.adaptive.recover_hold = 10;
-    let expected = native(&config, 2);
+    config.validate().unwrap();
     for slots in [1, 3] {
-        assert_eq!(driven(&config, slots, 2), expected, "{slots} slots");
+        let (native, stepped) = both(&config, slots);
+        assert_eq!(stepped, native, "{slots} slots");
     }
+}
+
+#[test]
+fn a_caller_s_failure_keeps_the_checkpoint_and_the_run_resumes_to_the_uninterrupted_one() {
+    let mut config = small_config("CartPole-v1", 12, 5);
+    config.run.checkpoint_every = 1;
+    let straight = tempfile::tempdir().unwrap();
+    train(&config, straight.path(), &quiet(false)).unwrap();
+    let layout = task_of(&config).unwrap().layout().clone();
+    let dir = tempfile::tempdir().unwrap();
+    // 12 resets a generation: the failure comes in the third generation's evaluation.
+    let mut failing = NativePool::new("CartPole-v1", 3);
+    failing.fail_at_reset = Some(2 * 12 + 5);
+    let err = train_external(
+        &config,
+        dir.path(),
+        &quiet(false),
+        layout.clone(),
+        &mut failing,
+    )
+    .unwrap_err();
+    assert!(matches!(err, Error::Pool { .. }), "{err}");
+    let csv = std::fs::read_to_string(dir.path().join("generations.csv")).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        1 + 2,
+        "two whole generations kept: {csv}"
+    );
+    // Without --resume the run is refused; with it, it ends as if nothing had happened.
+    let mut pool = NativePool::new("CartPole-v1", 2);
+    let refused = train_external(
+        &config,
+        dir.path(),
+        &quiet(false),
+        layout.clone(),
+        &mut pool,
+    );
+    assert!(matches!(refused, Err(Error::Exists { .. })), "{refused:?}");
+    train_external(&config, dir.path(), &quiet(true), layout, &mut pool).unwrap();
+    assert_eq!(files(dir.path()), files(straight.path()));
+}
+
+/// A caller's environment of two features that gives the observations and rewards of a script.
+struct Scripted {
+    reset: Vec<f64>,
+    steps: Vec<(Vec<f64>, f64)>,
+    at: usize,
+    seed: Option<u64>,
+}
+
+impl EnvPool for Scripted {
+    fn slots(&self) -> usize {
+        1
+    }
+    fn reset(&mut self, seeds: &[Option<u64>]) -> Result<Vec<Option<Vec<f64>>>, Error> {
+        self.seed = seeds[0];
+        self.at = 0;
+        Ok(vec![Some(self.reset.clone())])
+    }
+    fn step(&mut self, _: &[Option<PolicyAction>]) -> Result<Vec<Option<StepOutcome>>, Error> {
+        let (observation, reward) = self.steps[self.at.min(self.steps.len() - 1)].clone();
+        self.at += 1;
+        Ok(vec![Some(StepOutcome {
+            observation,
+            reward,
+            terminated: false,
+            truncated: false,
+        })])
+    }
+}
+
+fn mine() -> (GymConfig, Layout) {
+    let layout = Layout::external(
+        "Mine-v0",
+        ObservationSpace::Box {
+            names: vec!["x".into(), "v".into()],
+            low: vec![-1.0, -3.0],
+            high: vec![1.0, 3.0],
+            measured: vec![false, false],
+        },
+        ActionSpace::Discrete { n: 2 },
+        1024,
+        21,
+    )
+    .unwrap();
+    let mut config = GymConfig::external("Mine-v0", gnp::Subnodes::Fixed(2), 50, None);
+    config.set_population(10);
+    config.gnp.evolution.generations = 1;
+    config.validate().unwrap();
+    (config, layout)
+}
+
+#[test]
+fn a_bad_value_of_a_caller_s_environment_names_the_episode_its_steps_and_the_slot() {
+    let (config, layout) = mine();
+    let run = |script: Scripted| {
+        let mut script = script;
+        let dir = tempfile::tempdir().unwrap();
+        let err = train_external(
+            &config,
+            dir.path(),
+            &quiet(false),
+            layout.clone(),
+            &mut script,
+        )
+        .unwrap_err();
+        assert!(err.is_bad_input(), "{err}");
+        (err.to_string(), script.seed.unwrap())
+    };
+    let fine = vec![0.0, 0.0];
+    let (message, seed) = run(Scripted {
+        reset: vec![0.0],
+        steps: vec![(fine.clone(), 1.0)],
+        at: 0,
+        seed: None,
+    });
+    assert_eq!(
+        message,
+        format!(
+            "env Mine-v0: an observation of 1 values, for 2 features, after 0 steps of the episode with seed {seed} (slot 0)"
+        )
+    );
+    let (message, seed) = run(Scripted {
+        reset: fine.clone(),
+        steps: vec![(fine.clone(), 1.0), (vec![0.0, f64::INFINITY], 1.0)],
+        at: 0,
+        seed: None,
+    });
+    assert_eq!(
+        message,
+        format!(
+            "env Mine-v0: observation[1] (v) is inf, after 2 steps of the episode with seed {seed} (slot 0)"
+        )
+    );
+    let (message, seed) = run(Scripted {
+        reset: fine.clone(),
+        steps: vec![(fine.clone(), 1.0), (fine.clone(), f64::NAN)],
+        at: 0,
+        seed: None,
+    });
+    assert_eq!(
+        message,
+        format!(
+            "env Mine-v0: the reward is NaN, after 2 steps of the episode with seed {seed} (slot 0)"
+        )
+    );
 }
 
 #[test]
@@ -164,40 +361,6 @@ fn an_external_layout_comes_from_the_spaces_and_bad_spaces_are_refused() {
         unbounded.contains("measure an unbounded feature"),
         "{unbounded}"
     );
-    let mut evolution =
-        Evolution::new(small_config("CartPole-v1", 10, 1).gnp, 1, layout, 2).unwrap();
-    let message = evolution.act(1, &[0.0, 0.0]).unwrap_err().to_string();
-    assert!(message.contains("start it first"), "{message}");
-    let message = evolution.start(5).unwrap_err().to_string();
-    assert!(message.contains("slot = 5"), "{message}");
-    let seed = evolution.start(0).unwrap().unwrap();
-    // A bad value names the environment, the value, the episode's seed and its steps so far.
-    let message = evolution.act(0, &[0.0]).unwrap_err().to_string();
-    assert_eq!(
-        message,
-        format!(
-            "env Mine-v0: an observation of 1 values, for 2 features, after 0 steps of the episode with seed {seed} (slot 0)"
-        )
-    );
-    let message = evolution.act(0, &[0.0, f64::INFINITY]).unwrap_err();
-    assert!(message.is_bad_input());
-    assert_eq!(
-        message.to_string(),
-        format!(
-            "env Mine-v0: observation[1] (v) is inf, after 0 steps of the episode with seed {seed} (slot 0)"
-        )
-    );
-    evolution.act(0, &[0.0, 0.0]).unwrap();
-    evolution.reward(0, 1.0, false, false).unwrap();
-    evolution.act(0, &[0.0, 0.0]).unwrap();
-    let message = evolution.reward(0, f64::NAN, false, false).unwrap_err();
-    assert_eq!(
-        message.to_string(),
-        format!(
-            "env Mine-v0: the reward is NaN, after 2 steps of the episode with seed {seed} (slot 0)"
-        )
-    );
-    assert!(evolution.advance().is_err());
 }
 
 #[test]
@@ -237,7 +400,10 @@ fn a_layout_that_could_not_drive_a_program_is_refused_not_a_panic() {
         message.contains("action dimension 0: 0 grid values"),
         "{message}"
     );
-    let err = Evolution::new(small_config("Pendulum-v1", 10, 1).gnp, 1, bad, 1).unwrap_err();
+    let config = small_config("Pendulum-v1", 10, 1);
+    let dir = tempfile::tempdir().unwrap();
+    let mut pool = NativePool::new("Pendulum-v1", 1);
+    let err = train_external(&config, dir.path(), &quiet(false), bad, &mut pool).unwrap_err();
     assert!(err.to_string().contains("grid values"), "{err}");
 }
 
