@@ -11,7 +11,10 @@ round is the closest to the cost of the code):
 * ``KheperaWallVectorEnv.step`` with 16 to 1024 robots per call (steps counted per robot);
 * Gymnasium's own CartPole-v1 (``gymnasium.make``) stepped with fixed random actions, and a
   GNP-RL program's ``GymProgram.act`` and ``reward`` over recorded CartPole observations: the
-  Python path's cost per step beside the environment's own.
+  Python path's cost per step beside the environment's own;
+* ``gnprl.evolve`` training on Gymnasium's CartPole-v1 stepped in Python (made by a function,
+  8 copies, the paper's selection so that every step is a training step): environment steps
+  per second of the whole run, Rust's trainer asking Python's copies for every step.
 
 The actions are runs of random wheel speeds drawn once, mostly forward, so that the robot reaches
 walls and the simulator casts rays as it does in training (docs/PERFORMANCE.md has the
@@ -25,6 +28,7 @@ import json
 import os
 import statistics
 import sys
+import tempfile
 import time
 
 # Run as a script, this file's directory (python/) comes first on sys.path, and its gnprl/ — the
@@ -109,6 +113,20 @@ def observations(steps: int) -> list:
     return out
 
 
+def evolve_stepped(generations: int) -> float:
+    """Environment steps per second of ``gnprl.evolve`` on CartPole-v1 stepped in Python."""
+    selection = {"gnp": {"episode": {"rescore_top": 0, "rescore_episodes": 0}},
+                 "run": {"champion": "last-best", "confirmation_episodes": 0}}
+    with tempfile.TemporaryDirectory() as out:
+        start = time.perf_counter()
+        gnprl.evolve(lambda: gym.make("CartPole-v1"), 2, population=100, generations=generations,
+                     episodes=1, seed=1, stop_at=None, checkpoint_dir=out, config=selection, slots=8)
+        seconds = time.perf_counter() - start
+        with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
+            steps = json.load(f)["steps"]
+    return steps / seconds
+
+
 def rounds(measure, count: int) -> dict:
     values = [measure() for _ in range(count)]
     return {"best": max(values), "median": statistics.median(values), "rounds": count}
@@ -136,6 +154,9 @@ def main(argv=None) -> dict:
     recorded = observations(steps)
     results["CartPole-v1 step (Gymnasium)"] = rounds(lambda: cartpole(steps), count)
     results["GymProgram.act + reward"] = rounds(lambda: program_calls(program, recorded), count)
+    results["gnprl.evolve, CartPole-v1 in Python"] = rounds(
+        lambda: evolve_stepped(10 if args.quick else 30), count
+    )
     gym_alone = 1 / results["CartPole-v1 step (Gymnasium)"]["best"]
     overhead = 1 / results["GymProgram.act + reward"]["best"]
     width = max(map(len, results))
@@ -145,6 +166,11 @@ def main(argv=None) -> dict:
     print(
         f"GymProgram.act + reward: {overhead * 1e6:.2f} µs per step, against {gym_alone * 1e6:.2f} µs "
         f"for Gymnasium's own CartPole-v1 step: +{overhead / gym_alone:.0%} (best rounds)"
+    )
+    stepped = 1 / results["gnprl.evolve, CartPole-v1 in Python"]["best"]
+    print(
+        f"gnprl.evolve on CartPole-v1 stepped in Python: {stepped * 1e6:.2f} µs per environment "
+        f"step, Gymnasium's own step included (best round)"
     )
     results["gym_program_overhead_seconds_per_step"] = overhead
     if args.json:
