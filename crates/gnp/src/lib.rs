@@ -44,6 +44,7 @@
 pub mod adaptive;
 pub mod config;
 mod error;
+mod evaluation;
 pub mod evolution;
 mod exec;
 mod program;

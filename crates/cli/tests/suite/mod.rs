@@ -2,6 +2,7 @@
 
 mod claims;
 mod cli;
+mod errors;
 mod gym;
 mod interrupt;
 mod replay;

@@ -513,3 +513,72 @@ fn every_source_file_is_named_in_its_crate_s_section() {
         "source files ARCHITECTURE.md does not name in their crate's section: {unnamed:?}"
     );
 }
+
+/// Every file of code or tests the repository keeps (Rust under `crates/` and `python/src`,
+/// Python under `python/`), with its path from the root.
+fn code_files() -> Vec<PathBuf> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            let name = path.file_name().unwrap().to_string_lossy().to_string();
+            if path.is_dir() {
+                if !name.starts_with('.') && name != "target" && name != "__pycache__" {
+                    walk(&path, out);
+                }
+            } else if path.extension().is_some_and(|e| e == "rs" || e == "py") {
+                out.push(path);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(&root().join("crates"), &mut out);
+    walk(&root().join("python"), &mut out);
+    out.sort();
+    out
+}
+
+/// A file a reader can hold: at most 600 lines, tests included (split by what they test).
+#[test]
+fn no_file_of_code_or_tests_is_over_600_lines() {
+    let long: Vec<String> = code_files()
+        .iter()
+        .filter_map(|path| {
+            let lines = std::fs::read_to_string(path).unwrap().lines().count();
+            (lines > 600).then(|| format!("{} ({lines} lines)", path.display()))
+        })
+        .collect();
+    assert!(code_files().len() > 100, "the walk found the sources");
+    assert!(long.is_empty(), "files over 600 lines: {long:#?}");
+}
+
+/// A library's errors are typed (`thiserror`), never a bare `String` a caller cannot match:
+/// no `Result<_, String>` in any library crate's code (the binary's argument parsers, which
+/// clap wants as strings, are its own).
+#[test]
+fn no_library_returns_a_result_of_string() {
+    let mut found = Vec::new();
+    for src in source_roots() {
+        if src.starts_with(root().join("crates/cli")) {
+            continue;
+        }
+        for path in modules(&src).into_values() {
+            let code =
+                code_of(&std::fs::read_to_string(&path).unwrap()).replace(char::is_whitespace, "");
+            if code.contains(",String>") && code.contains("Result<") {
+                for (i, line) in std::fs::read_to_string(&path).unwrap().lines().enumerate() {
+                    let line = line.replace(char::is_whitespace, "");
+                    if line.contains("Result<")
+                        && line.contains(",String>")
+                        && !line.starts_with("//")
+                    {
+                        found.push(format!("{}:{}", path.display(), i + 1));
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "Result<_, String> in a library: {found:#?}"
+    );
+}

@@ -7,6 +7,7 @@ mod reproduce;
 mod scenario;
 mod sweep;
 mod train;
+mod verdicts;
 mod wall;
 
 use gnprl::{ExperimentConfig, Preset};
