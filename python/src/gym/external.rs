@@ -4,12 +4,10 @@
 //! (`gym_check_space`), the layout of an environment gnprl does not simulate
 //! (`gym_external_layout`) and its resolved configuration (`gym_external_config`).
 
-use super::{EvolveArguments, action_object, deadline_of, from_gym, progress_dict};
+use super::{EvolveArguments, action_object, bridged, deadline_of, from_gym, summary_of};
 use crate::errors::bad;
-use crate::progress::Bridge;
 use gnprl_gym::{
     ActionSpace, Declared, EnvPool, GymConfig, Layout, ObservationSpace, PolicyAction, StepOutcome,
-    TrainOptions,
 };
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -250,23 +248,9 @@ pub fn gym_train_external(
         env: config.env.clone(),
         failure: None,
     };
-    let bridge = Bridge::new(progress);
-    let report = |p: &gnprl_gym::Progress| bridge.report(|d| progress_dict(d, p));
-    let result = gnprl_gym::train_external(
-        &config,
-        &out,
-        &TrainOptions {
-            resume,
-            progress: &report,
-            stop: Some(bridge.stop()),
-            deadline,
-        },
-        layout,
-        &mut pool,
-    );
-    if let Some(e) = pool.failure.take().or_else(|| bridge.failure()) {
-        return Err(e);
-    }
-    let trained = result.map_err(|e| from_gym("checkpoint_dir", e))?;
-    Ok(serde_json::to_string(&trained.summary).expect("a summary serialises"))
+    let (result, failure) = bridged(resume, progress, deadline, |options| {
+        gnprl_gym::train_external(&config, &out, options, layout, &mut pool)
+    });
+    // The pool's exception came first: the run ended on it.
+    summary_of(result, pool.failure.take().or(failure))
 }

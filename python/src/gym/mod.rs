@@ -123,6 +123,39 @@ fn deadline_of(seconds: Option<f64>) -> PyResult<Option<std::time::Instant>> {
     }
 }
 
+/// Runs `train` with a run's options from Python: `progress` called after each generation
+/// through a [`Bridge`] (an exception there, or Ctrl-C, stops the run after the generation),
+/// and `deadline`. Returns what `train` returned and the exception that stopped it, if one did.
+fn bridged<T>(
+    resume: bool,
+    progress: Option<Py<PyAny>>,
+    deadline: Option<std::time::Instant>,
+    train: impl FnOnce(&TrainOptions) -> T,
+) -> (T, Option<PyErr>) {
+    let bridge = Bridge::new(progress);
+    let report = |p: &gnprl_gym::Progress| bridge.report(|d| progress_dict(d, p));
+    let result = train(&TrainOptions {
+        resume,
+        progress: &report,
+        stop: Some(bridge.stop()),
+        deadline,
+    });
+    (result, bridge.failure())
+}
+
+/// A finished run's `summary.json` as JSON text, or the exception that stopped it (raised
+/// unchanged), or its error.
+fn summary_of(
+    result: Result<gnprl_gym::Trained, Error>,
+    failure: Option<PyErr>,
+) -> PyResult<String> {
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    let trained = result.map_err(|e| from_gym("checkpoint_dir", e))?;
+    Ok(serde_json::to_string(&trained.summary).expect("a summary serialises"))
+}
+
 /// A generation's progress as the dict a `progress` callback gets.
 fn progress_dict(d: &Bound<'_, PyDict>, p: &gnprl_gym::Progress) -> PyResult<()> {
     d.set_item("generation", p.generation)?;
@@ -169,25 +202,10 @@ pub fn gym_train(
         keys_toml: config,
     }
     .apply(GymConfig::new(env, subnodes).map_err(|e| from_gym("env", e))?)?;
-    let bridge = Bridge::new(progress);
-    let report = |p: &gnprl_gym::Progress| bridge.report(|d| progress_dict(d, p));
-    let result = py.detach(|| {
-        gnprl_gym::train(
-            &config,
-            &out,
-            &TrainOptions {
-                resume,
-                progress: &report,
-                stop: Some(bridge.stop()),
-                deadline,
-            },
-        )
+    let (result, failure) = bridged(resume, progress, deadline, |options| {
+        py.detach(|| gnprl_gym::train(&config, &out, options))
     });
-    if let Some(e) = bridge.failure() {
-        return Err(e);
-    }
-    let trained = result.map_err(|e| from_gym("checkpoint_dir", e))?;
-    Ok(serde_json::to_string(&trained.summary).expect("a summary serialises"))
+    summary_of(result, failure)
 }
 
 /// The native task's fault model (`gnprl_gym::FaultedView`) for `ObservationFaults`: what a

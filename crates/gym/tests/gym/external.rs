@@ -3,39 +3,13 @@
 //! validation, confirmation and the validated champion; a caller's failure keeps the
 //! checkpoint; bad values are errors naming the episode.
 
-use super::small_config;
+use super::{files, quiet, small_config};
 use gnprl_envs::{Action, Env};
 use gnprl_gym::{
     ActionSpace, EnvPool, Error, GymConfig, Layout, MAX_ACTION_DIMENSIONS, MAX_DISCRETE_VALUES,
-    ObservationSpace, PolicyAction, StepOutcome, TrainOptions, task_of, train, train_external,
+    ObservationSpace, PolicyAction, StepOutcome, task_of, train, train_external,
 };
 use proptest::prelude::*;
-use std::path::Path;
-
-const FILES: [&str; 6] = [
-    "config.toml",
-    "layout.json",
-    "generations.csv",
-    "checkpoint.json",
-    "best.json",
-    "summary.json",
-];
-
-fn files(dir: &Path) -> Vec<String> {
-    FILES
-        .iter()
-        .map(|f| std::fs::read_to_string(dir.join(f)).unwrap())
-        .collect()
-}
-
-fn quiet(resume: bool) -> TrainOptions<'static> {
-    TrainOptions {
-        resume,
-        progress: &|_| {},
-        stop: None,
-        deadline: None,
-    }
-}
 
 /// Copies of a native environment as a caller's pool; it fails (as a Python exception would)
 /// at reset number `fail_at_reset`, if given.

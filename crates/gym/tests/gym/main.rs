@@ -13,6 +13,34 @@ mod training;
 use gnp::{NodeId, Program, ProgramConfig, Subnodes};
 use gnprl_gym::{GymConfig, GymTask, Layout, LayoutOptions};
 
+/// The files of a finished run directory, in a fixed order.
+pub const FILES: [&str; 6] = [
+    "config.toml",
+    "layout.json",
+    "generations.csv",
+    "checkpoint.json",
+    "best.json",
+    "summary.json",
+];
+
+/// The text of each of a run directory's [`FILES`].
+pub fn files(dir: &std::path::Path) -> Vec<String> {
+    FILES
+        .iter()
+        .map(|f| std::fs::read_to_string(dir.join(f)).unwrap())
+        .collect()
+}
+
+/// Training options that report nothing and never stop early.
+pub fn quiet(resume: bool) -> gnprl_gym::TrainOptions<'static> {
+    gnprl_gym::TrainOptions {
+        resume,
+        progress: &|_| {},
+        stop: None,
+        deadline: None,
+    }
+}
+
 /// The task of `id` with the default layout.
 pub fn task(id: &str) -> GymTask {
     let env = gnprl_envs::make(id).unwrap();

@@ -1,35 +1,9 @@
 //! Training: the same bytes on 1 and 2 threads, an interrupted run resumed to the same bytes,
 //! stopping at a validation target, the usage order, bad configurations.
 
-use super::{on_threads, small_config};
+use super::{files, on_threads, quiet, small_config};
 use gnprl_gym::{Error, GymConfig, PlayOptions, TrainOptions, play, test_seeds, train};
-use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
-
-const FILES: [&str; 6] = [
-    "config.toml",
-    "layout.json",
-    "generations.csv",
-    "checkpoint.json",
-    "best.json",
-    "summary.json",
-];
-
-fn files(dir: &Path) -> Vec<String> {
-    FILES
-        .iter()
-        .map(|f| std::fs::read_to_string(dir.join(f)).unwrap())
-        .collect()
-}
-
-fn quiet(resume: bool) -> TrainOptions<'static> {
-    TrainOptions {
-        resume,
-        progress: &|_| {},
-        stop: None,
-        deadline: None,
-    }
-}
 
 #[test]
 fn a_run_gives_the_same_bytes_on_one_and_two_threads() {
