@@ -280,7 +280,7 @@ pub fn train(config: &GymConfig, out: &Path, options: &TrainOptions) -> Result<T
 /// Each generation: evaluate and breed ([`Episodes::advance`]); validate the generation's best,
 /// and confirm it when it passes; keep the champion; report progress; checkpoint; stop at the
 /// target, the budget or the caller's signal. An error of the episodes while a generation is
-/// evaluated keeps the checkpoint of the generations before it.
+/// evaluated or validated writes the checkpoint of every generation before it, then returns.
 pub fn train_on(
     config: &GymConfig,
     out: &Path,
@@ -348,12 +348,51 @@ pub fn train_on(
         )
     };
     let solved = |history: &[GenerationRow]| solved_generation(config, history);
+    // A generation's held-out records: its best validated, and confirmed when it passes.
+    let validate = |report: &GenerationReport,
+                    episodes: &mut dyn Episodes,
+                    attempt: u32|
+     -> Result<Vec<ValidationDocument>, Error> {
+        let mut records = Vec::new();
+        if !config.run.validates() {
+            return Ok(records);
+        }
+        let seeds = validation_seeds(config.run.validation_episodes);
+        let role = "validation";
+        records.push(held_out(
+            &report.best,
+            episodes,
+            config,
+            &seeds,
+            role,
+            report.generation,
+        )?);
+        if let Some(target) = config.run.stop_at
+            && confirms
+            && records[0].mean >= target
+        {
+            let seeds = confirmation_seeds(attempt, config.run.confirmation_episodes);
+            let role = "confirmation";
+            records.push(held_out(
+                &report.best,
+                episodes,
+                config,
+                &seeds,
+                role,
+                report.generation,
+            )?);
+        }
+        Ok(records)
+    };
     let generations = config.gnp.evolution.generations;
     while !run.is_finished() && solved(&history).is_none() {
         if options.stop.is_some_and(|s| s.load(Ordering::SeqCst)) {
             save(&run, &history, steps, &last_best, &last_records, &champion)?;
             return Err(Error::Interrupted);
         }
+        // Validation can fail too (an environment's error in a held-out episode): the run
+        // before this generation is then what is kept.
+        let before = config.run.validates().then(|| run.clone());
         let report = match episodes.advance(&mut run) {
             Ok(report) => report,
             Err(e) => {
@@ -362,40 +401,30 @@ pub fn train_on(
                 return Err(e);
             }
         };
+        // This generation's confirmation, if it has one, is the run's number `attempt`: it
+        // picks the confirmation's seeds and the level of its bound.
+        let attempt = history.iter().filter(|r| r.confirmation.is_some()).count() as u32;
+        let records = match validate(&report, &mut *episodes, attempt) {
+            Ok(records) => records,
+            Err(e) => {
+                if let Some(before) = &before {
+                    save(
+                        before,
+                        &history,
+                        steps,
+                        &last_best,
+                        &last_records,
+                        &champion,
+                    )?;
+                }
+                return Err(e);
+            }
+        };
         steps += report
             .outcomes
             .iter()
             .map(|o| u64::from(o.steps))
             .sum::<u64>();
-        // This generation's confirmation, if it has one, is the run's number `attempt`: it
-        // picks the confirmation's seeds and the level of its bound.
-        let attempt = history.iter().filter(|r| r.confirmation.is_some()).count() as u32;
-        let mut records = Vec::new();
-        if config.run.validates() {
-            let seeds = validation_seeds(config.run.validation_episodes);
-            records.push(held_out(
-                &report.best,
-                &mut *episodes,
-                config,
-                &seeds,
-                "validation",
-                report.generation,
-            )?);
-            if let Some(target) = config.run.stop_at
-                && confirms
-                && records[0].mean >= target
-            {
-                let seeds = confirmation_seeds(attempt, config.run.confirmation_episodes);
-                records.push(held_out(
-                    &report.best,
-                    &mut *episodes,
-                    config,
-                    &seeds,
-                    "confirmation",
-                    report.generation,
-                )?);
-            }
-        }
         let validation = records.first().map(|v| v.mean);
         let confirmation = records.get(1).map(|v| v.mean);
         let confirmation_lower = records.get(1).map(|r| lower_bound(r, attempt));

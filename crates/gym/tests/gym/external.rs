@@ -151,7 +151,8 @@ fn an_externally_stepped_adaptive_run_is_the_native_run_bit_for_bit() {
 #[test]
 fn a_caller_s_failure_keeps_the_checkpoint_and_the_run_resumes_to_the_uninterrupted_one() {
     let mut config = small_config("CartPole-v1", 12, 5);
-    config.run.checkpoint_every = 1;
+    // No checkpoint falls due before the failure: what the run keeps, the failure wrote.
+    config.run.checkpoint_every = 10;
     let straight = tempfile::tempdir().unwrap();
     train(&config, straight.path(), &quiet(false)).unwrap();
     let layout = task_of(&config).unwrap().layout().clone();
@@ -184,6 +185,48 @@ fn a_caller_s_failure_keeps_the_checkpoint_and_the_run_resumes_to_the_uninterrup
         &mut pool,
     );
     assert!(matches!(refused, Err(Error::Exists { .. })), "{refused:?}");
+    train_external(&config, dir.path(), &quiet(true), layout, &mut pool).unwrap();
+    assert_eq!(files(dir.path()), files(straight.path()));
+}
+
+#[test]
+fn a_failure_in_a_validation_keeps_the_generations_before_it() {
+    let mut config = small_config("CartPole-v1", 12, 5);
+    // No checkpoint falls due before the failure: what the run keeps, the failure wrote.
+    config.run.checkpoint_every = 10;
+    config.run.champion = gnprl_gym::Champion::Validated;
+    config.run.validation_episodes = 3;
+    let straight = tempfile::tempdir().unwrap();
+    train(&config, straight.path(), &quiet(false)).unwrap();
+    let layout = task_of(&config).unwrap().layout().clone();
+    let dir = tempfile::tempdir().unwrap();
+    // 12 evaluation and 3 validation resets a generation: the failure comes in the third
+    // generation's validation, after its evaluation.
+    let mut failing = NativePool::new("CartPole-v1", 3);
+    failing.fail_at_reset = Some(2 * 15 + 12 + 2);
+    let err = train_external(
+        &config,
+        dir.path(),
+        &quiet(false),
+        layout.clone(),
+        &mut failing,
+    )
+    .unwrap_err();
+    assert!(matches!(err, Error::Pool { .. }), "{err}");
+    let csv = std::fs::read_to_string(dir.path().join("generations.csv")).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        1 + 2,
+        "two whole generations kept: {csv}"
+    );
+    let checkpoint: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("checkpoint.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        checkpoint["generation"], 2,
+        "the population of generation 2, not 3"
+    );
+    let mut pool = NativePool::new("CartPole-v1", 2);
     train_external(&config, dir.path(), &quiet(true), layout, &mut pool).unwrap();
     assert_eq!(files(dir.path()), files(straight.path()));
 }
