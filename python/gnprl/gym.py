@@ -189,7 +189,10 @@ def evolve(
     vectorization: str = "sync",
     seconds: Optional[float] = None,
 ) -> GymProgram:
-    """Evolves a GNP-RL program for ``env`` and returns the last generation's best.
+    """Evolves a GNP-RL program for ``env`` and returns the run's champion (its ``best.json``:
+    by default the generation best that reached ``stop_at``, else the one with the highest
+    held-out mean: ``gnprl gym train``'s rule, whether the environment runs in Rust or in
+    Python).
 
     Args:
         env: a native environment's id (``GYM_ENVIRONMENTS``): trained in Rust, as
