@@ -186,7 +186,8 @@ pub(crate) fn generations_csv(history: &[GenerationRow], confirms: bool) -> Stri
 }
 
 pub(crate) fn write(path: PathBuf, text: &str) -> Result<(), Error> {
-    gnprl_io::write_atomic(&path, text.as_bytes())?;
+    // Into the run's directory, which its claim made: one removed under the run stays removed.
+    gnprl_io::write_atomic_into(&path, text.as_bytes())?;
     Ok(())
 }
 

@@ -16,7 +16,8 @@
 //! [`remove_stale_temps`].
 //!
 //! ## Where to start
-//! * [`write_atomic`] — a whole file or none, missing parent directories created.
+//! * [`write_atomic`] — a whole file or none, missing parent directories created;
+//!   [`write_atomic_into`] — the same into a directory that must exist (a run's files).
 //! * [`read_text`] — a UTF-8 text file.
 //! * [`IoError`] — every function's error; [`IoError::is_bad_input`] tells the caller's mistake
 //!   from the machine's.
@@ -78,11 +79,17 @@ pub fn read_text(path: &Path) -> Result<String, IoError> {
 /// directories. The file gets the permissions `File::create` would give it (0666 less the umask),
 /// not the private 0600 of a temporary file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
+    let parent = parent_of(path);
     fs::create_dir_all(parent).map_err(|e| IoError::new(parent, e))?;
+    write_atomic_into(path, bytes)
+}
+
+/// [`write_atomic`] into a directory that must exist: a missing one is an error, never made
+/// again. A run writes its files so once its directory is made (`run_dir::claim`), so that a
+/// directory removed under a running run (by its user, or by a worker's orphan watch) stays
+/// removed.
+pub fn write_atomic_into(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
+    let parent = parent_of(path);
     let name = path
         .file_name()
         .ok_or_else(|| {
@@ -111,6 +118,14 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     temp.persist(path)
         .map_err(|e| IoError::new(path, e.error))?;
     Ok(())
+}
+
+/// The directory a file is written in (`.` for a bare name).
+fn parent_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
 }
 
 /// Creates a directory and its parents.

@@ -416,3 +416,28 @@ fn options_and_toml_keys_lay_over_a_configuration_one_way() {
         "{error}"
     );
 }
+
+#[test]
+fn a_run_directory_removed_under_a_running_run_is_not_made_again() {
+    // A worker's orphan watch (gnprl._orphans) or a user removes the directory mid-run: the
+    // run's next write fails naming the path instead of making an empty directory anew.
+    let mut config = small_config("CartPole-v1", 12, 6);
+    config.run.checkpoint_every = 1;
+    let root = tempfile::tempdir().unwrap();
+    let out = root.path().join("removed").join("run");
+    let remove = |p: &gnprl_gym::Progress| {
+        if p.generation == 1 {
+            std::fs::remove_dir_all(root.path().join("removed")).unwrap();
+        }
+    };
+    let options = TrainOptions {
+        resume: false,
+        progress: &remove,
+        stop: None,
+        deadline: None,
+    };
+    let err = train(&config, &out, &options).unwrap_err();
+    assert!(matches!(err, Error::Io(_)), "{err}");
+    assert!(err.to_string().contains("removed/run"), "{err}");
+    assert!(!root.path().join("removed").exists());
+}
