@@ -173,7 +173,9 @@ def evolve_external(
     # a native run's counts its environment's layout.
     started = time.perf_counter()
     first = make_env()
-    try:
+    with contextlib.ExitStack() as stack:
+        # Every copy is closed and every worker ended however the run ends, a bad setting too.
+        stack.callback(first.close)
         spec = getattr(first, "spec", None)
         name = spec.id if spec is not None and spec.id else type(first.unwrapped).__name__
         max_steps = int(spec.max_episode_steps) if spec is not None and spec.max_episode_steps else 1000
@@ -181,18 +183,13 @@ def evolve_external(
         target = solved if stop_at == "solved" else stop_at
         observation, flatten = observation_spec(first.observation_space, name)
         action, unflatten = action_spec(first.action_space, name)
-    except BaseException:
-        first.close()
-        raise
-    config_toml = _gnprl.gym_external_config(
-        name, subnodes, max_steps, solved, population, generations, episodes, seed, target, keys
-    )
-    settings = tomllib.loads(config_toml)
-    thresholds, action_grid, rollouts = (
-        _setting(settings, f"task.{key}") for key in ("thresholds", "action_grid", "range_rollouts")
-    )
-    with contextlib.ExitStack() as stack:
-        stack.callback(first.close)
+        config_toml = _gnprl.gym_external_config(
+            name, subnodes, max_steps, solved, population, generations, episodes, seed, target, keys
+        )
+        settings = tomllib.loads(config_toml)
+        thresholds, action_grid, rollouts = (
+            _setting(settings, f"task.{key}") for key in ("thresholds", "action_grid", "range_rollouts")
+        )
         if checkpoint_dir is None:
             out = stack.enter_context(tempfile.TemporaryDirectory(prefix="gnprl-evolve-"))
             resume = False
