@@ -148,20 +148,22 @@ fn an_externally_stepped_adaptive_run_is_the_native_run_bit_for_bit() {
     }
 }
 
-#[test]
-fn a_caller_s_failure_keeps_the_checkpoint_and_the_run_resumes_to_the_uninterrupted_one() {
-    let mut config = small_config("CartPole-v1", 12, 5);
-    // No checkpoint falls due before the failure: what the run keeps, the failure wrote.
-    config.run.checkpoint_every = 10;
+/// `config`'s run stepped on 3 copies that fail (as a Python exception would) at reset number
+/// `fail_at`, in its third generation: the error is the pool's, and the directory keeps the
+/// two whole generations before it. Returns that directory, the run's layout, and the files of
+/// the same run never stopped.
+fn failed_in_the_third_generation(
+    config: &GymConfig,
+    fail_at: u64,
+) -> (tempfile::TempDir, Layout, Vec<String>) {
     let straight = tempfile::tempdir().unwrap();
-    train(&config, straight.path(), &quiet(false)).unwrap();
-    let layout = task_of(&config).unwrap().layout().clone();
+    train(config, straight.path(), &quiet(false)).unwrap();
+    let layout = task_of(config).unwrap().layout().clone();
     let dir = tempfile::tempdir().unwrap();
-    // 12 resets a generation: the failure comes in the third generation's evaluation.
     let mut failing = NativePool::new("CartPole-v1", 3);
-    failing.fail_at_reset = Some(2 * 12 + 5);
+    failing.fail_at_reset = Some(fail_at);
     let err = train_external(
-        &config,
+        config,
         dir.path(),
         &quiet(false),
         layout.clone(),
@@ -175,6 +177,16 @@ fn a_caller_s_failure_keeps_the_checkpoint_and_the_run_resumes_to_the_uninterrup
         1 + 2,
         "two whole generations kept: {csv}"
     );
+    (dir, layout, files(straight.path()))
+}
+
+#[test]
+fn a_caller_s_failure_keeps_the_checkpoint_and_the_run_resumes_to_the_uninterrupted_one() {
+    let mut config = small_config("CartPole-v1", 12, 5);
+    // No checkpoint falls due before the failure: what the run keeps, the failure wrote.
+    config.run.checkpoint_every = 10;
+    // 12 resets a generation: the failure comes in the third generation's evaluation.
+    let (dir, layout, straight) = failed_in_the_third_generation(&config, 2 * 12 + 5);
     // Without --resume the run is refused; with it, it ends as if nothing had happened.
     let mut pool = NativePool::new("CartPole-v1", 2);
     let refused = train_external(
@@ -186,39 +198,18 @@ fn a_caller_s_failure_keeps_the_checkpoint_and_the_run_resumes_to_the_uninterrup
     );
     assert!(matches!(refused, Err(Error::Exists { .. })), "{refused:?}");
     train_external(&config, dir.path(), &quiet(true), layout, &mut pool).unwrap();
-    assert_eq!(files(dir.path()), files(straight.path()));
+    assert_eq!(files(dir.path()), straight);
 }
 
 #[test]
 fn a_failure_in_a_validation_keeps_the_generations_before_it() {
     let mut config = small_config("CartPole-v1", 12, 5);
-    // No checkpoint falls due before the failure: what the run keeps, the failure wrote.
     config.run.checkpoint_every = 10;
     config.run.champion = gnprl_gym::Champion::Validated;
     config.run.validation_episodes = 3;
-    let straight = tempfile::tempdir().unwrap();
-    train(&config, straight.path(), &quiet(false)).unwrap();
-    let layout = task_of(&config).unwrap().layout().clone();
-    let dir = tempfile::tempdir().unwrap();
     // 12 evaluation and 3 validation resets a generation: the failure comes in the third
     // generation's validation, after its evaluation.
-    let mut failing = NativePool::new("CartPole-v1", 3);
-    failing.fail_at_reset = Some(2 * 15 + 12 + 2);
-    let err = train_external(
-        &config,
-        dir.path(),
-        &quiet(false),
-        layout.clone(),
-        &mut failing,
-    )
-    .unwrap_err();
-    assert!(matches!(err, Error::Pool { .. }), "{err}");
-    let csv = std::fs::read_to_string(dir.path().join("generations.csv")).unwrap();
-    assert_eq!(
-        csv.lines().count(),
-        1 + 2,
-        "two whole generations kept: {csv}"
-    );
+    let (dir, layout, straight) = failed_in_the_third_generation(&config, 2 * 15 + 12 + 2);
     let checkpoint: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("checkpoint.json")).unwrap())
             .unwrap();
@@ -228,7 +219,7 @@ fn a_failure_in_a_validation_keeps_the_generations_before_it() {
     );
     let mut pool = NativePool::new("CartPole-v1", 2);
     train_external(&config, dir.path(), &quiet(true), layout, &mut pool).unwrap();
-    assert_eq!(files(dir.path()), files(straight.path()));
+    assert_eq!(files(dir.path()), straight);
 }
 
 /// A caller's environment of two features that gives the observations and rewards of a script.
